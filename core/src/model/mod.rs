@@ -1,0 +1,144 @@
+//! Running models: the state conventions shared by every model and the
+//! ball-hopper (BHop) model of Section IV-B.
+//!
+//! Conventions (ARCHITECTURE): world frame, `y` horizontal, `z` vertical, gravity
+//! `g` along −z; an apex state `Z = [y, z, ẏ]` (2) carries the **world** height of
+//! the centre of mass.
+
+pub mod bhop;
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Standard gravity used throughout the paper's experiments, m/s².
+pub const G: f64 = 9.81;
+
+/// Physical parameters of a hopper (Section VI-A: `m = 80 kg`, `ρ0 = 1 m`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Params {
+    /// Body mass `m`, kg.
+    pub mass: f64,
+    /// Rest leg length `ρ0`, m. The BHop model's virtual ground is `ρ0` above the ground.
+    pub rho0: f64,
+    /// Gravitational acceleration `g`, m/s².
+    pub g: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            mass: 80.0,
+            rho0: 1.0,
+            g: G,
+        }
+    }
+}
+
+impl Params {
+    /// Apex energy (Section III-B) of an apex at world height `z` and speed `ẏ`
+    /// above ground of height `h`: `E = m g (z − h − ρ0) + ½ m ẏ²`, joules.
+    pub fn apex_energy(&self, z: f64, ydot: f64, h: f64) -> f64 {
+        self.mass * self.g * (z - h - self.rho0) + 0.5 * self.mass * ydot * ydot
+    }
+}
+
+/// Apex state `Z = [y, z, ẏ]` (2): position (m, world frame) and horizontal speed (m/s)
+/// at the top of a flight phase, where `ż = 0`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Apex {
+    /// Horizontal position, m.
+    pub y: f64,
+    /// World height of the centre of mass, m.
+    pub z: f64,
+    /// Horizontal speed, m/s.
+    pub ydot: f64,
+}
+
+impl Apex {
+    /// An apex state from its three components.
+    pub const fn new(y: f64, z: f64, ydot: f64) -> Self {
+        Apex { y, z, ydot }
+    }
+
+    /// `[y, z, ẏ]`.
+    pub fn to_array(self) -> [f64; 3] {
+        [self.y, self.z, self.ydot]
+    }
+
+    /// The apex from `[y, z, ẏ]`.
+    pub fn from_array(a: [f64; 3]) -> Self {
+        Apex::new(a[0], a[1], a[2])
+    }
+
+    /// Refuses NaN and infinite components.
+    pub fn check_finite(self) -> Result<Self, ModelError> {
+        for (name, v) in [("y", self.y), ("z", self.z), ("ydot", self.ydot)] {
+            if !v.is_finite() {
+                return Err(ModelError::NonFinite {
+                    what: name,
+                    value: v,
+                });
+            }
+        }
+        Ok(self)
+    }
+
+    /// Largest absolute component difference (m and m/s mixed, as in the paper's
+    /// apex coordinates).
+    pub fn max_abs_diff(self, other: Apex) -> f64 {
+        (self.y - other.y)
+            .abs()
+            .max((self.z - other.z).abs())
+            .max((self.ydot - other.ydot).abs())
+    }
+}
+
+/// Flight state `X = [y, z, ẏ, ż]` (1).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FlightState {
+    /// Horizontal position, m.
+    pub y: f64,
+    /// World height, m.
+    pub z: f64,
+    /// Horizontal velocity, m/s.
+    pub ydot: f64,
+    /// Vertical velocity, m/s.
+    pub zdot: f64,
+}
+
+/// What can go wrong when evaluating a model's maps.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ModelError {
+    /// An input was NaN or infinite.
+    #[error("{what} is not a finite number ({value})")]
+    NonFinite {
+        /// Which input.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The apex lies below the virtual ground of the ground it is meant to land on.
+    #[error(
+        "apex height {z} m is below the virtual ground {virtual_ground} m \
+         (ground height + leg length): the leg would already be in the ground"
+    )]
+    BelowVirtualGround {
+        /// The apex's world height, m.
+        z: f64,
+        /// Ground height + ρ0, m.
+        virtual_ground: f64,
+    },
+    /// The stance map sends the body downwards: there is no liftoff, so no next apex.
+    #[error("the control gives a liftoff velocity ż = {zdot} m/s that does not leave the ground")]
+    NoLiftoff {
+        /// Vertical liftoff velocity, m/s.
+        zdot: f64,
+    },
+    /// No control of the model's form reaches the target apex from the initial one.
+    #[error("no control reaches the target apex: {reason}")]
+    Unreachable {
+        /// Why.
+        reason: &'static str,
+    },
+}

@@ -1,0 +1,3 @@
+//! # stride-online
+//!
+//! The incremental planner and its event runtime (see `docs/ARCHITECTURE.md`).

@@ -1,0 +1,3 @@
+//! # stride-sim
+//!
+//! Simulators, experiments, figures and the `stride` command-line tool.

@@ -1,0 +1,1 @@
+//! Shared helpers for stride's cross-crate integration tests.
