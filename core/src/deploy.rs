@@ -1,0 +1,119 @@
+//! The deployment (Fig. 7): a total order of instantiated policies by backchaining
+//! from the goal policies, with `pickbest` by the safety measure (34).
+
+use crate::index::BoxIndex;
+use crate::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
+use crate::prepares::PreparesGraph;
+use slotmap::{SecondaryMap, SlotMap};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// The deployed policy list and the controller's lookup structures.
+#[derive(Debug, Clone, Default)]
+pub struct Deployment {
+    /// `PolicyList` of Fig. 7, in deployed order.
+    pub order: Vec<PolicyId>,
+    /// Position of each deployed instance in `order`.
+    pub rank: SecondaryMap<PolicyId, u32>,
+    /// For each situated policy with a deployed instance, its first (lowest-rank)
+    /// instance: the only one the stride controller (Fig. 8) can ever select, since
+    /// all instances of a situated policy share its domain.
+    pub first_instance: SecondaryMap<SituatedId, PolicyId>,
+    /// Domains of the situated policies in `first_instance`, for the controller.
+    pub index: BoxIndex<SituatedId>,
+}
+
+/// Queue entry: ordered by safety, ties broken by content so the order does not
+/// depend on id allocation.
+struct Queued {
+    safety: f64,
+    tie: (i64, usize, i64, usize),
+    id: PolicyId,
+}
+
+impl PartialEq for Queued {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Queued {}
+impl PartialOrd for Queued {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Queued {
+    fn cmp(&self, o: &Self) -> Ordering {
+        self.safety
+            .total_cmp(&o.safety)
+            .then_with(|| o.tie.cmp(&self.tie))
+    }
+}
+
+impl Deployment {
+    /// DEPLOY of Fig. 7, given the goal policies `P_G` and the prepares graph.
+    ///
+    /// `pickbest` takes the safest queued policy (34); `findUnusedPrepares` returns
+    /// the instances whose goals lie in the picked policy's domain and that are
+    /// neither listed nor queued. Every listed policy after the goal policies has
+    /// its goal inside the domain of an earlier one, which is what the controller's
+    /// guarantee rests on.
+    ///
+    /// # Complexity
+    /// `O(E log V)` for `E` stored goal-in-domain edges: each situated policy is
+    /// expanded once, when its first instance is listed.
+    pub fn build(
+        goal_policies: &[PolicyId],
+        situated: &SlotMap<SituatedId, SituatedPolicy>,
+        instantiated: &SlotMap<PolicyId, InstantiatedPolicy>,
+        graph: &PreparesGraph,
+    ) -> Deployment {
+        let entry = |id: PolicyId| {
+            let a = &instantiated[id];
+            let s = &situated[a.situated];
+            let (ts, tt) = a
+                .target
+                .map(|t| (situated[t].segment.index, situated[t].template))
+                .unwrap_or((i64::MIN, usize::MAX));
+            Queued {
+                safety: a.safety,
+                tie: (s.segment.index, s.template, ts, tt),
+                id,
+            }
+        };
+        let mut used: SecondaryMap<PolicyId, ()> = SecondaryMap::new();
+        let mut queue = BinaryHeap::new();
+        for &g in goal_policies {
+            if used.insert(g, ()).is_none() {
+                queue.push(entry(g));
+            }
+        }
+        let mut d = Deployment::default();
+        while let Some(Queued { id, .. }) = queue.pop() {
+            d.rank.insert(id, d.order.len() as u32);
+            d.order.push(id);
+            let s = instantiated[id].situated;
+            if d.first_instance.contains_key(s) {
+                continue; // its preparers were queued when its first instance was listed
+            }
+            d.first_instance.insert(s, id);
+            d.index.insert(s, situated[s].domain_box);
+            for b in graph.preparers_of(s) {
+                if used.insert(b, ()).is_none() {
+                    queue.push(entry(b));
+                }
+            }
+        }
+        d
+    }
+
+    /// Number of deployed instances.
+    pub fn len(&self) -> usize {
+        self.order.len()
+    }
+
+    /// Whether nothing is deployed.
+    pub fn is_empty(&self) -> bool {
+        self.order.is_empty()
+    }
+}

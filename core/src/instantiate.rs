@@ -1,0 +1,166 @@
+//! Choosing the intermediate goal of an instantiated policy (31): a point of
+//! `G_f(Φ_i^{p_i}) ∩ D(Φ_j^{p_j})` that maximises its distance to the boundary of
+//! the prepared domain `D(Φ_j^{p_j})`, and whose nominal flight clears the terrain.
+//!
+//! # How
+//! A goal apex of policy `i` is determined by its liftoff velocity `v = (ẏ, ż)`
+//! (the apex height is `h_i + ρ0 + ż²/2g`) and its position `y`, which (49)–(50)
+//! confine to an interval of width `d_u − d_l − 2l`. In `v`-coordinates the domain of
+//! `j` is simple: `ẏ ∈ R_V(j)`, energy `E_j = ½m|v|² + mg(h_i − h_j) ∈ R_E(j)` (an
+//! annulus), and a `y`-interval of width `2l`. So:
+//!
+//! 1. take the candidate liftoff velocities precomputed per template on a regular
+//!    24 × 24 grid over the goal-velocity set (`GoalVelocitySet::samples`, about
+//!    200 points) whose `ẏ ∈ R_V(j)` (a slice, they are sorted);
+//! 2. for each, intersect the two `y`-intervals; if they meet, put `y` as close to
+//!    the centre of `j`'s interval as the intersection allows and score the apex by
+//!    `d_g` ([`crate::region::TemplateRegions::domain_margin`]);
+//! 3. refine the best by a compass search in `v` (step halved 4 times from half a
+//!    grid cell), keeping every step inside the exact goal-velocity test;
+//! 4. accept the best candidate whose nominal flight, from liftoff on segment `i`
+//!    through the goal apex down to segment `j`, meets no other ground first
+//!    ([`crate::flight::first_contact`]); if the refined best does not clear, the
+//!    remaining grid candidates are tried in order of score.
+//!
+//! # Cost
+//! At most ~200 cheap candidate scores (a handful of flops and two square roots
+//! each) plus ~16 exact membership tests and one or two terrain walks per pair.
+//! A coarse grid can miss an intersection thinner than a grid cell: such pairs are
+//! simply not instantiated, which only loses some edges, never correctness.
+
+use crate::flight::{first_contact, BallisticArc, Contact};
+use crate::model::Apex;
+use crate::policy::SituatedPolicy;
+use crate::region::TemplateRegions;
+use crate::terrain::Terrain;
+
+/// A chosen intermediate goal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GoalChoice {
+    /// The goal apex, world frame.
+    pub goal: Apex,
+    /// Its distance to the boundary of the prepared domain, `d_g`.
+    pub margin: f64,
+}
+
+/// The pair (policy `i`, prepared policy `j`) in the frame of `i`.
+struct Pair<'a> {
+    ri: &'a TemplateRegions,
+    si: &'a SituatedPolicy,
+    rj: &'a TemplateRegions,
+    sj: &'a SituatedPolicy,
+}
+
+impl Pair<'_> {
+    /// The best goal with liftoff velocity `v`, if any lies in the intersection.
+    fn goal_for(&self, v: [f64; 2]) -> Option<GoalChoice> {
+        let p = &self.ri.params;
+        let l = self.ri.half_length;
+        let (vy, vz) = (v[0], v[1]);
+        let tj = &self.rj.template;
+        if !tj.velocity.contains(vy) {
+            return None;
+        }
+        let dh = self.si.segment.height - self.sj.segment.height;
+        let zeta_i = vz * vz / (2.0 * p.g);
+        let zeta_j = zeta_i + dh;
+        if zeta_j < 0.0 {
+            return None;
+        }
+        let e_j = 0.5 * p.mass * (vy * vy + vz * vz) + p.mass * p.g * dh;
+        if !tj.energy.contains(e_j) {
+            return None;
+        }
+        let d = self.ri.template.controls.dy;
+        let up = vy * vz / p.g;
+        let (a1, b1) = (self.si.segment.center + l + d.lo + up, self.si.segment.center - l + d.hi + up);
+        let cj = self.sj.segment.center - vy * (2.0 * zeta_j / p.g).sqrt();
+        let (lo, hi) = (a1.max(cj - l), b1.min(cj + l));
+        if lo > hi {
+            return None;
+        }
+        let goal = Apex::new(cj.clamp(lo, hi), self.si.segment.height + p.rho0 + zeta_i, vy);
+        let margin = self.sj.domain_margin(self.rj, goal);
+        (margin > 0.0).then_some(GoalChoice { goal, margin })
+    }
+
+    /// Whether the nominal flight from liftoff on `i` through `goal` lands on `j` first.
+    fn flight_is_clear(&self, terrain: &Terrain, goal: Apex) -> bool {
+        let p = &self.ri.params;
+        let vz = (2.0 * p.g * (goal.z - self.si.segment.height - p.rho0)).max(0.0).sqrt();
+        let arc = BallisticArc {
+            y0: goal.y - goal.ydot * vz / p.g,
+            z0: self.si.segment.height + p.rho0,
+            vy: goal.ydot,
+            vz,
+            g: p.g,
+        };
+        matches!(first_contact(terrain, p.rho0, &arc, 0.0),
+            Contact::Touchdown { y, height, .. }
+                if (height - self.sj.segment.height).abs() < 1e-12 && self.sj.segment.contains(y))
+    }
+}
+
+/// Statistics of one call, for the planner's counters.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ChoiceWork {
+    /// Candidate liftoff velocities scored.
+    pub candidates: usize,
+    /// Whether the best candidate's flight was blocked by terrain.
+    pub blocked: bool,
+}
+
+/// Chooses the intermediate goal for `i` preparing `j`, or `None` when the regions
+/// do not meet (on the candidate grid) or every meeting point's flight is blocked.
+pub fn choose_goal(
+    ri: &TemplateRegions,
+    si: &SituatedPolicy,
+    rj: &TemplateRegions,
+    sj: &SituatedPolicy,
+    terrain: &Terrain,
+    work: &mut ChoiceWork,
+) -> Option<GoalChoice> {
+    let pair = Pair { ri, si, rj, sj };
+    let vel = rj.template.velocity;
+    let cands = ri.goal_velocities.samples_with_speed_in(vel.lo, vel.hi);
+    work.candidates += cands.len();
+    let mut best: Option<(GoalChoice, [f64; 2])> = None;
+    for &v in cands {
+        if let Some(c) = pair.goal_for(v) {
+            if best.is_none_or(|(b, _)| c.margin > b.margin) {
+                best = Some((c, v));
+            }
+        }
+    }
+    let (mut choice, mut v) = best?;
+    // Compass search on the exact region.
+    let w = &ri.goal_velocities;
+    let mut step = [w.sample_step[0] / 2.0, w.sample_step[1] / 2.0];
+    for _ in 0..4 {
+        let mut improved = true;
+        while improved {
+            improved = false;
+            for dir in [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]] {
+                let cand = [v[0] + dir[0] * step[0], v[1] + dir[1] * step[1]];
+                if !w.contains(cand) {
+                    continue;
+                }
+                if let Some(c) = pair.goal_for(cand) {
+                    if c.margin > choice.margin {
+                        choice = c;
+                        v = cand;
+                        improved = true;
+                    }
+                }
+            }
+        }
+        step = [step[0] / 2.0, step[1] / 2.0];
+    }
+    if pair.flight_is_clear(terrain, choice.goal) {
+        return Some(choice);
+    }
+    work.blocked = true;
+    let mut all: Vec<GoalChoice> = cands.iter().filter_map(|&v| pair.goal_for(v)).collect();
+    all.sort_by(|a, b| b.margin.total_cmp(&a.margin));
+    all.into_iter().find(|c| pair.flight_is_clear(terrain, c.goal))
+}

@@ -1,0 +1,287 @@
+//! The static planner: terrain → segments → situated → instantiated → prepares
+//! graph → deployment (the data flow of `docs/ARCHITECTURE.md`), for a goal known
+//! in advance and a terrain known in full.
+
+use crate::deploy::Deployment;
+use crate::index::BoxIndex;
+use crate::instantiate::{choose_goal, ChoiceWork};
+use crate::model::{Apex, ModelError, Params};
+use crate::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
+use crate::prepares::PreparesGraph;
+use crate::region::{RegionError, TemplateRegions};
+use crate::safety::{safety, SafetyWeights};
+use crate::template::{paper_templates, PolicyTemplate};
+use crate::terrain::Terrain;
+use serde::Serialize;
+use slotmap::{SecondaryMap, SlotMap};
+use thiserror::Error;
+
+/// What the planner is built from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanConfig {
+    /// The hopper.
+    pub params: Params,
+    /// Half segment length `l` (the paper's `2l = 0.15 m`).
+    pub half_length: f64,
+    /// The templates (4); default the paper's twenty (33).
+    pub templates: Vec<PolicyTemplate>,
+    /// Weights of the safety measure (34).
+    pub weights: SafetyWeights,
+}
+
+impl Default for PlanConfig {
+    fn default() -> Self {
+        PlanConfig {
+            params: Params::default(),
+            half_length: 0.075,
+            templates: paper_templates(),
+            weights: SafetyWeights::default(),
+        }
+    }
+}
+
+/// Why a plan cannot be built.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum PlanError {
+    /// A template is malformed or has empty regions.
+    #[error(transparent)]
+    Region(#[from] RegionError),
+    /// The goal has a NaN or infinite component.
+    #[error("goal: {0}")]
+    Goal(#[from] ModelError),
+    /// No situated policy's feasible goal region contains the goal.
+    #[error(
+        "the goal [{:.3}, {:.3}, {:.3}] lies outside every feasible goal region on this terrain: \
+         no stride can end there (try an apex 1.1–1.9 m above flat ground, with |ẏ| ≤ 2.5 m/s)",
+        goal.y, goal.z, goal.ydot
+    )]
+    GoalUnreachable {
+        /// The goal.
+        goal: Apex,
+    },
+    /// The terrain has no segment of length `2l` anywhere.
+    #[error("the terrain has no flat stretch of at least 2l = {0} m: no foothold")]
+    NoSegments(f64),
+    /// Bad configuration.
+    #[error("invalid planner configuration: {0}")]
+    Config(String),
+}
+
+/// Counters of a build, comparable with Section VI-B.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct PlanStats {
+    /// Ground segments in the cover.
+    pub segments: usize,
+    /// Situated policies (segments × templates).
+    pub situated: usize,
+    /// Instantiated policies, goal policies included.
+    pub instantiated: usize,
+    /// Goal policies (situated policies whose goal region contains the goal).
+    pub goal_policies: usize,
+    /// Pairs `(a, b)` with `a ⪰ b` (Def. 2), expanded.
+    pub edges: usize,
+    /// Edges stored in the factored graph.
+    pub stored_edges: usize,
+    /// Deployed instances (Fig. 7's PolicyList).
+    pub deployed: usize,
+    /// Situated policies with a deployed instance.
+    pub deployed_situated: usize,
+    /// Domain/goal region comparisons after the bounding-box check, per situated policy: mean.
+    pub comparisons_mean: f64,
+    /// … and maximum.
+    pub comparisons_max: usize,
+    /// Situated pairs whose best intermediate goal's flight hit terrain.
+    pub blocked_choices: usize,
+    /// Candidate intermediate goals scored while instantiating.
+    pub candidates_scored: usize,
+    /// Wall-clock build time, s.
+    pub build_seconds: f64,
+}
+
+/// A complete static plan: policies, prepares graph and deployment.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// Configuration used.
+    pub config: PlanConfig,
+    /// Regions of each template.
+    pub regions: Vec<TemplateRegions>,
+    /// The terrain planned on.
+    pub terrain: Terrain,
+    /// The global goal `Z_g`.
+    pub goal: Apex,
+    /// Situated policies `P_S` (8).
+    pub situated: SlotMap<SituatedId, SituatedPolicy>,
+    /// Instantiated policies `P_I` (31), goal policies included.
+    pub instantiated: SlotMap<PolicyId, InstantiatedPolicy>,
+    /// Goal policies `P_G`.
+    pub goal_policies: Vec<PolicyId>,
+    /// The prepares graph.
+    pub graph: PreparesGraph,
+    /// The deployment.
+    pub deployment: Deployment,
+    /// Counters.
+    pub stats: PlanStats,
+}
+
+impl Plan {
+    /// Plans on `terrain` towards `goal`.
+    ///
+    /// # Complexity
+    /// Linear in the terrain length: every region query goes through a bounding-box
+    /// index bucketed along `y`, so each policy is compared only with its neighbours.
+    pub fn build(config: PlanConfig, terrain: Terrain, goal: Apex) -> Result<Plan, PlanError> {
+        let start = std::time::Instant::now();
+        goal.check_finite()?;
+        if !(config.half_length > 0.0 && config.half_length.is_finite()) {
+            return Err(PlanError::Config(format!(
+                "half segment length must be positive, got {}",
+                config.half_length
+            )));
+        }
+        let regions = config
+            .templates
+            .iter()
+            .enumerate()
+            .map(|(i, t)| TemplateRegions::new(i, *t, config.params, config.half_length))
+            .collect::<Result<Vec<_>, _>>()?;
+        let segments = terrain.segments(config.half_length);
+        if segments.is_empty() {
+            return Err(PlanError::NoSegments(2.0 * config.half_length));
+        }
+        let mut stats = PlanStats {
+            segments: segments.len(),
+            ..PlanStats::default()
+        };
+
+        // P_S (8), with an index over their domains.
+        let mut situated = SlotMap::with_key();
+        let mut domains: BoxIndex<SituatedId> = BoxIndex::default();
+        let mut graph = PreparesGraph::new();
+        for seg in &segments {
+            for r in &regions {
+                let s = SituatedPolicy::new(r, *seg);
+                let id = situated.insert(s);
+                domains.insert(id, s.domain_box);
+                graph.add_situated(id);
+            }
+        }
+        stats.situated = situated.len();
+
+        let mut instantiated: SlotMap<PolicyId, InstantiatedPolicy> = SlotMap::with_key();
+        let mut by_situated: SecondaryMap<SituatedId, Vec<PolicyId>> = SecondaryMap::new();
+        let w = config.weights;
+
+        // findGoalPolicies: situated policies whose goal region contains Z_g and
+        // whose ascent to it clears the terrain.
+        let mut goal_policies = Vec::new();
+        for (sid, s) in &situated {
+            let r = &regions[s.template];
+            if s.goal_contains(r, goal) && ascent_is_clear(&config.params, &terrain, s, goal) {
+                let id = instantiated.insert(InstantiatedPolicy {
+                    situated: sid,
+                    goal,
+                    target: None,
+                    goal_margin: 0.0,
+                    safety: safety(&w, s.segment.edge_distance, 0.0),
+                });
+                goal_policies.push(id);
+                by_situated.entry(sid).map(|e| e.or_default().push(id));
+            }
+        }
+        if goal_policies.is_empty() {
+            return Err(PlanError::GoalUnreachable { goal });
+        }
+        stats.goal_policies = goal_policies.len();
+
+        // instantiatePolicies (31): one instance per pair i ⪰_c j (Def. 1).
+        let mut work = ChoiceWork::default();
+        let ids: Vec<SituatedId> = situated.keys().collect();
+        for &i in &ids {
+            let si = situated[i];
+            let ri = &regions[si.template];
+            let mut cands = Vec::new();
+            domains.for_each_intersecting(&si.goal_box, |j, _| cands.push(j));
+            stats.comparisons_max = stats.comparisons_max.max(cands.len());
+            stats.comparisons_mean += cands.len() as f64;
+            for j in cands {
+                let sj = situated[j];
+                let rj = &regions[sj.template];
+                let mut wk = ChoiceWork::default();
+                if let Some(c) = choose_goal(ri, &si, rj, &sj, &terrain, &mut wk) {
+                    let id = instantiated.insert(InstantiatedPolicy {
+                        situated: i,
+                        goal: c.goal,
+                        target: Some(j),
+                        goal_margin: c.margin,
+                        safety: safety(&w, si.segment.edge_distance, c.margin),
+                    });
+                    by_situated.entry(i).map(|e| e.or_default().push(id));
+                }
+                work.candidates += wk.candidates;
+                stats.blocked_choices += usize::from(wk.blocked);
+            }
+        }
+        stats.comparisons_mean /= ids.len().max(1) as f64;
+        stats.candidates_scored = work.candidates;
+        stats.instantiated = instantiated.len();
+
+        // buildPreparesGraph (Def. 2).
+        for (a, inst) in &instantiated {
+            graph.add_instantiated(a, inst.situated);
+        }
+        for (a, inst) in &instantiated {
+            if inst.target.is_none() {
+                continue; // a goal policy ends the run; its goal prepares nothing
+            }
+            domains.for_each_containing(inst.goal, |s, _| {
+                let sp = &situated[s];
+                if sp.domain_contains_on(&regions[sp.template], &terrain, inst.goal) {
+                    graph.add_prepares(a, s);
+                }
+            });
+        }
+        stats.edges = graph.prepares_pairs();
+        stats.stored_edges = graph.edge_count();
+
+        let deployment = Deployment::build(&goal_policies, &situated, &instantiated, &graph);
+        stats.deployed = deployment.len();
+        stats.deployed_situated = deployment.first_instance.len();
+        stats.build_seconds = start.elapsed().as_secs_f64();
+        Ok(Plan {
+            config,
+            regions,
+            terrain,
+            goal,
+            situated,
+            instantiated,
+            goal_policies,
+            graph,
+            deployment,
+            stats,
+        })
+    }
+}
+
+/// Whether the ascent from liftoff on `s` to apex `goal` meets no ground on the way up.
+fn ascent_is_clear(p: &Params, terrain: &Terrain, s: &SituatedPolicy, goal: Apex) -> bool {
+    use crate::flight::{first_contact, BallisticArc, Contact};
+    let zeta = goal.z - s.segment.height - p.rho0;
+    if zeta < 0.0 {
+        return false;
+    }
+    let vz = (2.0 * p.g * zeta).sqrt();
+    let arc = BallisticArc {
+        y0: goal.y - goal.ydot * vz / p.g,
+        z0: s.segment.height + p.rho0,
+        vy: goal.ydot,
+        vz,
+        g: p.g,
+    };
+    // The first contact must come after the apex (at t = vz/g).
+    match first_contact(terrain, p.rho0, &arc, 0.0) {
+        Contact::Touchdown { t, .. } | Contact::Collision { t, .. } | Contact::Hole { t, .. } => {
+            t >= vz / p.g - 1e-12
+        }
+    }
+}

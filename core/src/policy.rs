@@ -1,0 +1,122 @@
+//! Situated (8) and instantiated (9)(31) stride policies, with stable identities.
+//!
+//! Identities are generational keys (index + generation, via `slotmap`): an online
+//! planner inserts and retires policies in place, and an id that outlives its policy
+//! never aliases a newer one. Ids are what cross module and process boundaries
+//! ([`PolicyId::to_bits`]); graph node indices never do.
+
+use crate::flight::{first_contact, BallisticArc, Contact};
+use crate::model::{Apex, Params};
+use crate::region::{Box3, TemplateRegions};
+use crate::terrain::{Segment, Terrain};
+use serde::Serialize;
+use slotmap::{Key, KeyData};
+
+slotmap::new_key_type! {
+    /// Stable identity of a situated policy `Φ_i^{p_j}`.
+    pub struct SituatedId;
+    /// Stable identity of an instantiated policy `Φ_i^{p_j}[Z_g]`.
+    pub struct PolicyId;
+}
+
+macro_rules! id_bits {
+    ($t:ty) => {
+        impl $t {
+            /// The id as 64 bits (generation and index), stable for the id's lifetime.
+            pub fn to_bits(self) -> u64 {
+                self.data().as_ffi()
+            }
+            /// The id from [`Self::to_bits`].
+            pub fn from_bits(bits: u64) -> Self {
+                KeyData::from_ffi(bits).into()
+            }
+        }
+    };
+}
+id_bits!(SituatedId);
+id_bits!(PolicyId);
+
+/// A template situated on a ground segment (8): its regions shifted to the segment.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SituatedPolicy {
+    /// Index of the template in the planner's template list.
+    pub template: usize,
+    /// The segment it is situated on.
+    pub segment: Segment,
+    /// World bounding box of the domain.
+    pub domain_box: Box3,
+    /// World bounding box of the feasible goal region.
+    pub goal_box: Box3,
+}
+
+impl SituatedPolicy {
+    /// Situates template `r` on `segment`.
+    pub fn new(r: &TemplateRegions, segment: Segment) -> Self {
+        SituatedPolicy {
+            template: r.index,
+            segment,
+            domain_box: r.domain_box.translated(segment.center, segment.height),
+            goal_box: r.goal_box.translated(segment.center, segment.height),
+        }
+    }
+
+    /// A world apex in the template's local frame.
+    pub fn to_local(&self, z: Apex) -> Apex {
+        Apex::new(z.y - self.segment.center, z.z - self.segment.height, z.ydot)
+    }
+
+    /// Analytic domain membership (41), world apex.
+    pub fn domain_contains(&self, r: &TemplateRegions, z: Apex) -> bool {
+        self.domain_box.contains(z) && r.domain_contains(self.to_local(z))
+    }
+
+    /// Domain membership on real terrain: analytic membership, and the fall from
+    /// the apex really reaches this segment (it is not intercepted by other
+    /// ground on the way down, [`first_contact`]).
+    pub fn domain_contains_on(&self, r: &TemplateRegions, terrain: &Terrain, z: Apex) -> bool {
+        self.domain_contains(r, z) && self.descent_is_clear(&r.params, terrain, z)
+    }
+
+    /// Whether the fall from apex `z` touches down on this segment first.
+    pub fn descent_is_clear(&self, p: &Params, terrain: &Terrain, z: Apex) -> bool {
+        let arc = BallisticArc {
+            y0: z.y,
+            z0: z.z,
+            vy: z.ydot,
+            vz: 0.0,
+            g: p.g,
+        };
+        matches!(first_contact(terrain, p.rho0, &arc, 0.0),
+            Contact::Touchdown { y, height, .. }
+                if (height - self.segment.height).abs() < 1e-12 && self.segment.contains(y))
+    }
+
+    /// Feasible-goal membership (6), world apex.
+    pub fn goal_contains(&self, r: &TemplateRegions, z: Apex) -> bool {
+        self.goal_box.contains(z) && r.goal_contains(self.to_local(z))
+    }
+
+    /// `d_g` of (34): distance of a world apex to this domain's boundary.
+    pub fn domain_margin(&self, r: &TemplateRegions, z: Apex) -> f64 {
+        r.domain_margin(self.to_local(z))
+    }
+}
+
+/// An instantiated policy `Φ^p[Z_g]` (9)(31): a situated policy with a chosen goal.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct InstantiatedPolicy {
+    /// The situated policy it instantiates.
+    #[serde(skip)]
+    pub situated: SituatedId,
+    /// The goal apex, world frame.
+    pub goal: Apex,
+    /// The situated policy whose domain the goal was chosen in (31), or `None` for
+    /// a goal policy, whose goal is the global goal.
+    #[serde(skip)]
+    pub target: Option<SituatedId>,
+    /// `d_g`: distance of the goal to the boundary of the target's domain (0 for
+    /// goal policies).
+    pub goal_margin: f64,
+    /// The safety measure `h` of (34).
+    pub safety: f64,
+}
