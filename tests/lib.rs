@@ -1,1 +1,16 @@
 //! Shared helpers for stride's cross-crate integration tests.
+
+use stride_core::model::Apex;
+use stride_core::plan::{Plan, PlanConfig};
+use stride_core::terrain::Terrain;
+
+/// The standard goal of `rough-10m` (Section VI-B).
+pub const ROUGH_GOAL: Apex = Apex::new(9.5, 1.3, 0.0);
+/// The standard goal of `well-14m`.
+pub const WELL_GOAL: Apex = Apex::new(13.0, 1.3, 0.0);
+
+/// Plans on a built-in course with the default configuration.
+pub fn plan(course: &str, goal: Apex) -> Plan {
+    let t = Terrain::builtin(course).expect("built-in course");
+    Plan::build(PlanConfig::default(), t, goal).expect("plan")
+}

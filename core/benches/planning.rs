@@ -1,2 +1,66 @@
-//! Benchmarks (filled in below).
-fn main() {}
+//! Benchmarks for the README's planning claims, each beside its baseline in the
+//! same run:
+//!
+//! * `build/indexed` vs `build/all_pairs`: the full prepares graph + deployment for
+//!   `rough-10m` with the bounding-box broad phase, against comparing all pairs;
+//! * `lookup/indexed` vs `lookup/scan`: one stride-controller selection at the full
+//!   deployment, through the domain index, against Fig. 8's in-order scan.
+//!
+//! Run with `cargo bench -p stride-core --bench planning`.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use std::hint::black_box;
+use stride_core::control::StrideController;
+use stride_core::model::Apex;
+use stride_core::plan::{BroadPhase, Plan, PlanConfig};
+use stride_core::terrain::Terrain;
+
+fn goal() -> Apex {
+    Apex::new(9.5, 1.3, 0.0)
+}
+
+fn build(c: &mut Criterion) {
+    let terrain = Terrain::builtin("rough-10m").expect("built-in course");
+    let mut g = c.benchmark_group("build");
+    g.sample_size(10);
+    for (name, bp) in [("indexed", BroadPhase::Indexed), ("all_pairs", BroadPhase::AllPairs)] {
+        let cfg = PlanConfig { broad_phase: bp, ..PlanConfig::default() };
+        g.bench_function(BenchmarkId::new(name, "rough-10m"), |b| {
+            b.iter(|| Plan::build(cfg.clone(), terrain.clone(), goal()).expect("plan"))
+        });
+    }
+    g.finish();
+}
+
+fn lookup(c: &mut Criterion) {
+    let terrain = Terrain::builtin("rough-10m").expect("built-in course");
+    let plan = Plan::build(PlanConfig::default(), terrain, goal()).expect("plan");
+    let ctl = StrideController::new(&plan);
+    // The deployed goals: apex states the controller meets in a run, spread over
+    // the whole course and the whole deployment.
+    let states: Vec<Apex> = plan
+        .deployment
+        .order
+        .iter()
+        .step_by(37)
+        .map(|&id| plan.instantiated[id].goal)
+        .collect();
+    let mut g = c.benchmark_group("lookup");
+    let mut i = 0;
+    g.bench_function(BenchmarkId::new("indexed", plan.stats.deployed), |b| {
+        b.iter(|| {
+            i = (i + 1) % states.len();
+            black_box(ctl.select(black_box(states[i])))
+        })
+    });
+    g.bench_function(BenchmarkId::new("scan", plan.stats.deployed), |b| {
+        b.iter(|| {
+            i = (i + 1) % states.len();
+            black_box(ctl.select_by_scan(black_box(states[i])))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, build, lookup);
+criterion_main!(benches);

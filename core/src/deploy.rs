@@ -23,11 +23,24 @@ pub struct Deployment {
     pub index: BoxIndex<SituatedId>,
 }
 
-/// Queue entry: ordered by safety, ties broken by content so the order does not
-/// depend on id allocation.
+/// How `pickbest` of Fig. 7 orders the queue.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PickBest {
+    /// The safest policy first, by (34), as in the paper's experiments.
+    #[default]
+    Safety,
+    /// The policy fewest strides from the goal first (its depth in the backchaining
+    /// tree), then the safest: shorter runs, still any order Fig. 7 allows.
+    DepthThenSafety,
+}
+
+/// Queue entry: ordered by (negated depth when it counts) and safety, ties broken
+/// by content so the order does not depend on id allocation.
 struct Queued {
+    depth_key: i64,
     safety: f64,
     tie: (i64, usize, i64, usize),
+    depth: u32,
     id: PolicyId,
 }
 
@@ -44,8 +57,9 @@ impl PartialOrd for Queued {
 }
 impl Ord for Queued {
     fn cmp(&self, o: &Self) -> Ordering {
-        self.safety
-            .total_cmp(&o.safety)
+        self.depth_key
+            .cmp(&o.depth_key)
+            .then_with(|| self.safety.total_cmp(&o.safety))
             .then_with(|| o.tie.cmp(&self.tie))
     }
 }
@@ -63,12 +77,13 @@ impl Deployment {
     /// `O(E log V)` for `E` stored goal-in-domain edges: each situated policy is
     /// expanded once, when its first instance is listed.
     pub fn build(
+        pick: PickBest,
         goal_policies: &[PolicyId],
         situated: &SlotMap<SituatedId, SituatedPolicy>,
         instantiated: &SlotMap<PolicyId, InstantiatedPolicy>,
         graph: &PreparesGraph,
     ) -> Deployment {
-        let entry = |id: PolicyId| {
+        let entry = |id: PolicyId, depth: u32| {
             let a = &instantiated[id];
             let s = &situated[a.situated];
             let (ts, tt) = a
@@ -76,6 +91,11 @@ impl Deployment {
                 .map(|t| (situated[t].segment.index, situated[t].template))
                 .unwrap_or((i64::MIN, usize::MAX));
             Queued {
+                depth_key: match pick {
+                    PickBest::Safety => 0,
+                    PickBest::DepthThenSafety => -i64::from(depth),
+                },
+                depth,
                 safety: a.safety,
                 tie: (s.segment.index, s.template, ts, tt),
                 id,
@@ -85,11 +105,11 @@ impl Deployment {
         let mut queue = BinaryHeap::new();
         for &g in goal_policies {
             if used.insert(g, ()).is_none() {
-                queue.push(entry(g));
+                queue.push(entry(g, 0));
             }
         }
         let mut d = Deployment::default();
-        while let Some(Queued { id, .. }) = queue.pop() {
+        while let Some(Queued { id, depth, .. }) = queue.pop() {
             d.rank.insert(id, d.order.len() as u32);
             d.order.push(id);
             let s = instantiated[id].situated;
@@ -100,7 +120,7 @@ impl Deployment {
             d.index.insert(s, situated[s].domain_box);
             for b in graph.preparers_of(s) {
                 if used.insert(b, ()).is_none() {
-                    queue.push(entry(b));
+                    queue.push(entry(b, depth + 1));
                 }
             }
         }

@@ -75,7 +75,9 @@ impl Pair<'_> {
         let up = vy * vz / p.g;
         let (a1, b1) = (self.si.segment.center + l + d.lo + up, self.si.segment.center - l + d.hi + up);
         let cj = self.sj.segment.center - vy * (2.0 * zeta_j / p.g).sqrt();
-        let (lo, hi) = (a1.max(cj - l), b1.min(cj + l));
+        // Keep a nanometre off both ends, so the goal passes the exact region
+        // tests after rounding.
+        let (lo, hi) = (a1.max(cj - l) + 1e-9, b1.min(cj + l) - 1e-9);
         if lo > hi {
             return None;
         }

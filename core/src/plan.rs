@@ -2,7 +2,7 @@
 //! graph → deployment (the data flow of `docs/ARCHITECTURE.md`), for a goal known
 //! in advance and a terrain known in full.
 
-use crate::deploy::Deployment;
+use crate::deploy::{Deployment, PickBest};
 use crate::index::BoxIndex;
 use crate::instantiate::{choose_goal, ChoiceWork};
 use crate::model::{Apex, ModelError, Params};
@@ -27,6 +27,22 @@ pub struct PlanConfig {
     pub templates: Vec<PolicyTemplate>,
     /// Weights of the safety measure (34).
     pub weights: SafetyWeights,
+    /// How candidate pairs of regions are found.
+    pub broad_phase: BroadPhase,
+    /// How the deployment orders policies.
+    pub pick_best: PickBest,
+}
+
+/// How the planner finds the pairs of regions to compare.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BroadPhase {
+    /// Through the bounding-box index (Section V-A): linear in terrain length.
+    #[default]
+    Indexed,
+    /// Every pair of situated policies goes to the exact comparison, and every
+    /// goal is tested against every domain: quadratic. The baseline the index is
+    /// measured against.
+    AllPairs,
 }
 
 impl Default for PlanConfig {
@@ -36,6 +52,8 @@ impl Default for PlanConfig {
             half_length: 0.075,
             templates: paper_templates(),
             weights: SafetyWeights::default(),
+            broad_phase: BroadPhase::default(),
+            pick_best: PickBest::default(),
         }
     }
 }
@@ -53,7 +71,7 @@ pub enum PlanError {
     /// No situated policy's feasible goal region contains the goal.
     #[error(
         "the goal [{:.3}, {:.3}, {:.3}] lies outside every feasible goal region on this terrain: \
-         no stride can end there (try an apex 1.1–1.9 m above flat ground, with |ẏ| ≤ 2.5 m/s)",
+         no stride of any template can end there",
         goal.y, goal.z, goal.ydot
     )]
     GoalUnreachable {
@@ -201,7 +219,10 @@ impl Plan {
             let si = situated[i];
             let ri = &regions[si.template];
             let mut cands = Vec::new();
-            domains.for_each_intersecting(&si.goal_box, |j, _| cands.push(j));
+            match config.broad_phase {
+                BroadPhase::Indexed => domains.for_each_intersecting(&si.goal_box, |j, _| cands.push(j)),
+                BroadPhase::AllPairs => cands.extend(ids.iter().copied()),
+            }
             stats.comparisons_max = stats.comparisons_max.max(cands.len());
             stats.comparisons_mean += cands.len() as f64;
             for j in cands {
@@ -234,17 +255,22 @@ impl Plan {
             if inst.target.is_none() {
                 continue; // a goal policy ends the run; its goal prepares nothing
             }
-            domains.for_each_containing(inst.goal, |s, _| {
+            let mut add = |s: SituatedId| {
                 let sp = &situated[s];
-                if sp.domain_contains_on(&regions[sp.template], &terrain, inst.goal) {
+                let r = &regions[sp.template];
+                if r.domain_contains(sp.to_local(inst.goal)) && sp.descent_is_clear(&config.params, &terrain, inst.goal) {
                     graph.add_prepares(a, s);
                 }
-            });
+            };
+            match config.broad_phase {
+                BroadPhase::Indexed => domains.for_each_containing(inst.goal, |s, _| add(s)),
+                BroadPhase::AllPairs => ids.iter().for_each(|&s| add(s)),
+            }
         }
         stats.edges = graph.prepares_pairs();
         stats.stored_edges = graph.edge_count();
 
-        let deployment = Deployment::build(&goal_policies, &situated, &instantiated, &graph);
+        let deployment = Deployment::build(config.pick_best, &goal_policies, &situated, &instantiated, &graph);
         stats.deployed = deployment.len();
         stats.deployed_situated = deployment.first_instance.len();
         stats.build_seconds = start.elapsed().as_secs_f64();
