@@ -24,7 +24,10 @@ fn every_deployed_goal_lies_in_the_domain_of_an_earlier_policy() {
             (d.rank[first] as usize) < rank
                 && sp.domain_contains_on(&plan.regions[sp.template], &plan.terrain, a.goal)
         });
-        assert!(ok, "deployed policy at rank {rank} has no earlier policy preparing it");
+        assert!(
+            ok,
+            "deployed policy at rank {rank} has no earlier policy preparing it"
+        );
         // Its goal is reachable: inside its own feasible goal region (6).
         let sp = &plan.situated[a.situated];
         assert!(sp.goal_contains(&plan.regions[sp.template], a.goal));
@@ -35,16 +38,36 @@ fn every_deployed_goal_lies_in_the_domain_of_an_earlier_policy() {
 fn all_pairs_and_indexed_broad_phases_build_the_same_plan() {
     let t = Terrain::builtin("rough-10m").unwrap();
     // A shorter course keeps the quadratic baseline quick.
-    let short = Terrain::new(t.regions().iter().copied().filter(|r| r.to <= 5.5).collect()).unwrap();
+    let short = Terrain::new(
+        t.regions()
+            .iter()
+            .copied()
+            .filter(|r| r.to <= 5.5)
+            .collect(),
+    )
+    .unwrap();
     let goal = Apex::new(5.2, 1.75, 0.0);
     let a = Plan::build(PlanConfig::default(), short.clone(), goal).unwrap();
-    let cfg = PlanConfig { broad_phase: BroadPhase::AllPairs, ..PlanConfig::default() };
+    let cfg = PlanConfig {
+        broad_phase: BroadPhase::AllPairs,
+        ..PlanConfig::default()
+    };
     let b = Plan::build(cfg, short, goal).unwrap();
     assert_eq!(a.stats.instantiated, b.stats.instantiated);
     assert_eq!(a.stats.edges, b.stats.edges);
     assert_eq!(a.stats.deployed, b.stats.deployed);
-    let ga: Vec<_> = a.deployment.order.iter().map(|&i| a.instantiated[i].goal.to_array()).collect();
-    let gb: Vec<_> = b.deployment.order.iter().map(|&i| b.instantiated[i].goal.to_array()).collect();
+    let ga: Vec<_> = a
+        .deployment
+        .order
+        .iter()
+        .map(|&i| a.instantiated[i].goal.to_array())
+        .collect();
+    let gb: Vec<_> = b
+        .deployment
+        .order
+        .iter()
+        .map(|&i| b.instantiated[i].goal.to_array())
+        .collect();
     assert_eq!(ga, gb);
 }
 

@@ -6,6 +6,8 @@
 //! * `lookup/indexed` vs `lookup/scan`: one stride-controller selection at the full
 //!   deployment, through the domain index, against Fig. 8's in-order scan.
 //!
+//! * `scaling/*`: build time for `rough-10m` repeated 1, 2 and 4 times.
+//!
 //! Run with `cargo bench -p stride-core --bench planning`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -13,7 +15,7 @@ use std::hint::black_box;
 use stride_core::control::StrideController;
 use stride_core::model::Apex;
 use stride_core::plan::{BroadPhase, Plan, PlanConfig};
-use stride_core::terrain::Terrain;
+use stride_core::terrain::{Region, Terrain};
 
 fn goal() -> Apex {
     Apex::new(9.5, 1.3, 0.0)
@@ -23,11 +25,64 @@ fn build(c: &mut Criterion) {
     let terrain = Terrain::builtin("rough-10m").expect("built-in course");
     let mut g = c.benchmark_group("build");
     g.sample_size(10);
-    for (name, bp) in [("indexed", BroadPhase::Indexed), ("all_pairs", BroadPhase::AllPairs)] {
-        let cfg = PlanConfig { broad_phase: bp, ..PlanConfig::default() };
+    for (name, bp) in [
+        ("indexed", BroadPhase::Indexed),
+        ("all_pairs", BroadPhase::AllPairs),
+    ] {
+        let cfg = PlanConfig {
+            broad_phase: bp,
+            ..PlanConfig::default()
+        };
         g.bench_function(BenchmarkId::new(name, "rough-10m"), |b| {
             b.iter(|| Plan::build(cfg.clone(), terrain.clone(), goal()).expect("plan"))
         });
+    }
+    g.finish();
+}
+
+/// `rough-10m` repeated `k` times end to end (11.5 m per copy), and its goal on the last copy.
+fn tiled(k: usize) -> (Terrain, Apex) {
+    let t = Terrain::builtin("rough-10m").expect("built-in course");
+    let (a, b) = t.span();
+    let regions = (0..k)
+        .flat_map(|i| {
+            let shift = i as f64 * (b - a);
+            t.regions().iter().map(move |r| Region {
+                from: r.from + shift,
+                to: r.to + shift,
+                height: r.height,
+            })
+        })
+        .collect();
+    let g = goal();
+    (
+        Terrain::new(regions).expect("tiled course"),
+        Apex::new(g.y + (k - 1) as f64 * (b - a), g.z, g.ydot),
+    )
+}
+
+/// Build time against course length: linear with the index, quadratic without.
+fn scaling(c: &mut Criterion) {
+    let mut g = c.benchmark_group("scaling");
+    g.sample_size(10);
+    for k in [1, 2, 4] {
+        let (terrain, goal) = tiled(k);
+        let metres = (terrain.span().1 - terrain.span().0).round() as u64;
+        for (name, bp) in [
+            ("indexed", BroadPhase::Indexed),
+            ("all_pairs", BroadPhase::AllPairs),
+        ] {
+            if bp == BroadPhase::AllPairs && k > 2 {
+                continue; // quadratic: 16x the 1-copy time, too slow to sample
+            }
+            let cfg = PlanConfig {
+                broad_phase: bp,
+                ..PlanConfig::default()
+            };
+            g.bench_function(BenchmarkId::new(name, format!("{metres}m")), |b| {
+                b.iter(|| Plan::build(cfg.clone(), terrain.clone(), goal).expect("plan"))
+            });
+        }
     }
     g.finish();
 }
@@ -62,5 +117,5 @@ fn lookup(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, build, lookup);
+criterion_group!(benches, build, scaling, lookup);
 criterion_main!(benches);

@@ -30,7 +30,10 @@ pub struct BallisticArc {
 impl BallisticArc {
     /// Position at time `t`.
     pub fn at(&self, t: f64) -> (f64, f64) {
-        (self.y0 + self.vy * t, self.z0 + self.vz * t - 0.5 * self.g * t * t)
+        (
+            self.y0 + self.vy * t,
+            self.z0 + self.vz * t - 0.5 * self.g * t * t,
+        )
     }
 
     /// The later time at which the arc is at height `z` (its descending crossing),
@@ -94,7 +97,9 @@ pub fn first_contact(terrain: &Terrain, rho0: f64, arc: &BallisticArc, t0: f64) 
     };
     if arc.vy == 0.0 {
         return match terrain.height_at(y_start) {
-            Some(h) => touchdown_in(arc, rho0, h, t0, f64::INFINITY).unwrap_or_else(|| fall_off(t0)),
+            Some(h) => {
+                touchdown_in(arc, rho0, h, t0, f64::INFINITY).unwrap_or_else(|| fall_off(t0))
+            }
             None => fall_off(t0),
         };
     }
@@ -124,7 +129,8 @@ pub fn first_contact(terrain: &Terrain, rho0: f64, arc: &BallisticArc, t0: f64) 
         if tb >= ta {
             let vg = r.height + rho0;
             // Entering sideways below the virtual ground: a wall.
-            let gap_before = (ta - t_last) > 0.0 && terrain.height_at(arc.at((ta + t_last) / 2.0).0).is_none();
+            let gap_before =
+                (ta - t_last) > 0.0 && terrain.height_at(arc.at((ta + t_last) / 2.0).0).is_none();
             if ta > t0 {
                 let (y, z) = arc.at(ta);
                 if z < vg - HEIGHT_TOL {
@@ -166,15 +172,33 @@ mod tests {
 
     fn steps() -> Terrain {
         Terrain::new(vec![
-            Region { from: 0.0, to: 1.0, height: 0.0 },
-            Region { from: 1.0, to: 2.0, height: 0.5 },
-            Region { from: 2.5, to: 4.0, height: 0.0 },
+            Region {
+                from: 0.0,
+                to: 1.0,
+                height: 0.0,
+            },
+            Region {
+                from: 1.0,
+                to: 2.0,
+                height: 0.5,
+            },
+            Region {
+                from: 2.5,
+                to: 4.0,
+                height: 0.0,
+            },
         ])
         .unwrap()
     }
 
     fn arc(y0: f64, z0: f64, vy: f64, vz: f64) -> BallisticArc {
-        BallisticArc { y0, z0, vy, vz, g: 9.81 }
+        BallisticArc {
+            y0,
+            z0,
+            vy,
+            vz,
+            g: 9.81,
+        }
     }
 
     #[test]
@@ -195,13 +219,19 @@ mod tests {
     fn low_arc_into_a_riser_collides() {
         // Starts at y = 0.9, height 1.1, moving right into the 0.5 m step at y = 1.
         let c = first_contact(&steps(), 1.0, &arc(0.9, 1.1, 2.0, 0.0), 0.0);
-        assert!(matches!(c, Contact::Collision { y, .. } if (y - 1.0).abs() < 1e-12), "{c:?}");
+        assert!(
+            matches!(c, Contact::Collision { y, .. } if (y - 1.0).abs() < 1e-12),
+            "{c:?}"
+        );
     }
 
     #[test]
     fn high_arc_lands_on_the_step() {
         let c = first_contact(&steps(), 1.0, &arc(0.9, 2.0, 1.0, 0.0), 0.0);
-        assert!(matches!(c, Contact::Touchdown { height, .. } if height == 0.5), "{c:?}");
+        assert!(
+            matches!(c, Contact::Touchdown { height, .. } if height == 0.5),
+            "{c:?}"
+        );
     }
 
     #[test]
@@ -228,6 +258,9 @@ mod tests {
     fn backward_flight_walks_regions_leftwards() {
         let c = first_contact(&steps(), 1.0, &arc(2.7, 1.2, -2.0, 0.0), 0.0);
         // Crosses the gap leftwards and hits the step's wall at y = 2 from the hole.
-        assert!(matches!(c, Contact::Hole { y, .. } if (y - 2.0).abs() < 1e-12), "{c:?}");
+        assert!(
+            matches!(c, Contact::Hole { y, .. } if (y - 2.0).abs() < 1e-12),
+            "{c:?}"
+        );
     }
 }

@@ -122,7 +122,9 @@ mod tests {
     #[test]
     fn box_query_reports_each_overlap_once_and_matches_brute_force() {
         let mut idx = BoxIndex::new(0.3);
-        let boxes: Vec<Box3> = (0..200).map(|i| bx(i as f64 * 0.07, i as f64 * 0.07 + 0.9)).collect();
+        let boxes: Vec<Box3> = (0..200)
+            .map(|i| bx(i as f64 * 0.07, i as f64 * 0.07 + 0.9))
+            .collect();
         for (i, b) in boxes.iter().enumerate() {
             idx.insert(i, *b);
         }

@@ -73,7 +73,10 @@ impl Pair<'_> {
         }
         let d = self.ri.template.controls.dy;
         let up = vy * vz / p.g;
-        let (a1, b1) = (self.si.segment.center + l + d.lo + up, self.si.segment.center - l + d.hi + up);
+        let (a1, b1) = (
+            self.si.segment.center + l + d.lo + up,
+            self.si.segment.center - l + d.hi + up,
+        );
         let cj = self.sj.segment.center - vy * (2.0 * zeta_j / p.g).sqrt();
         // Keep a nanometre off both ends, so the goal passes the exact region
         // tests after rounding.
@@ -81,7 +84,11 @@ impl Pair<'_> {
         if lo > hi {
             return None;
         }
-        let goal = Apex::new(cj.clamp(lo, hi), self.si.segment.height + p.rho0 + zeta_i, vy);
+        let goal = Apex::new(
+            cj.clamp(lo, hi),
+            self.si.segment.height + p.rho0 + zeta_i,
+            vy,
+        );
         let margin = self.sj.domain_margin(self.rj, goal);
         (margin > 0.0).then_some(GoalChoice { goal, margin })
     }
@@ -89,7 +96,9 @@ impl Pair<'_> {
     /// Whether the nominal flight from liftoff on `i` through `goal` lands on `j` first.
     fn flight_is_clear(&self, terrain: &Terrain, goal: Apex) -> bool {
         let p = &self.ri.params;
-        let vz = (2.0 * p.g * (goal.z - self.si.segment.height - p.rho0)).max(0.0).sqrt();
+        let vz = (2.0 * p.g * (goal.z - self.si.segment.height - p.rho0))
+            .max(0.0)
+            .sqrt();
         let arc = BallisticArc {
             y0: goal.y - goal.ydot * vz / p.g,
             z0: self.si.segment.height + p.rho0,
@@ -164,5 +173,6 @@ pub fn choose_goal(
     work.blocked = true;
     let mut all: Vec<GoalChoice> = cands.iter().filter_map(|&v| pair.goal_for(v)).collect();
     all.sort_by(|a, b| b.margin.total_cmp(&a.margin));
-    all.into_iter().find(|c| pair.flight_is_clear(terrain, c.goal))
+    all.into_iter()
+        .find(|c| pair.flight_is_clear(terrain, c.goal))
 }

@@ -13,7 +13,7 @@ use crate::safety::{safety, SafetyWeights};
 use crate::template::{paper_templates, PolicyTemplate};
 use crate::terrain::Terrain;
 use serde::Serialize;
-use slotmap::{SecondaryMap, SlotMap};
+use slotmap::SlotMap;
 use thiserror::Error;
 
 /// What the planner is built from.
@@ -187,7 +187,6 @@ impl Plan {
         stats.situated = situated.len();
 
         let mut instantiated: SlotMap<PolicyId, InstantiatedPolicy> = SlotMap::with_key();
-        let mut by_situated: SecondaryMap<SituatedId, Vec<PolicyId>> = SecondaryMap::new();
         let w = config.weights;
 
         // findGoalPolicies: situated policies whose goal region contains Z_g and
@@ -204,7 +203,6 @@ impl Plan {
                     safety: safety(&w, s.segment.edge_distance, 0.0),
                 });
                 goal_policies.push(id);
-                by_situated.entry(sid).map(|e| e.or_default().push(id));
             }
         }
         if goal_policies.is_empty() {
@@ -220,7 +218,9 @@ impl Plan {
             let ri = &regions[si.template];
             let mut cands = Vec::new();
             match config.broad_phase {
-                BroadPhase::Indexed => domains.for_each_intersecting(&si.goal_box, |j, _| cands.push(j)),
+                BroadPhase::Indexed => {
+                    domains.for_each_intersecting(&si.goal_box, |j, _| cands.push(j))
+                }
                 BroadPhase::AllPairs => cands.extend(ids.iter().copied()),
             }
             stats.comparisons_max = stats.comparisons_max.max(cands.len());
@@ -230,14 +230,13 @@ impl Plan {
                 let rj = &regions[sj.template];
                 let mut wk = ChoiceWork::default();
                 if let Some(c) = choose_goal(ri, &si, rj, &sj, &terrain, &mut wk) {
-                    let id = instantiated.insert(InstantiatedPolicy {
+                    instantiated.insert(InstantiatedPolicy {
                         situated: i,
                         goal: c.goal,
                         target: Some(j),
                         goal_margin: c.margin,
                         safety: safety(&w, si.segment.edge_distance, c.margin),
                     });
-                    by_situated.entry(i).map(|e| e.or_default().push(id));
                 }
                 work.candidates += wk.candidates;
                 stats.blocked_choices += usize::from(wk.blocked);
@@ -258,7 +257,9 @@ impl Plan {
             let mut add = |s: SituatedId| {
                 let sp = &situated[s];
                 let r = &regions[sp.template];
-                if r.domain_contains(sp.to_local(inst.goal)) && sp.descent_is_clear(&config.params, &terrain, inst.goal) {
+                if r.domain_contains(sp.to_local(inst.goal))
+                    && sp.descent_is_clear(&config.params, &terrain, inst.goal)
+                {
                     graph.add_prepares(a, s);
                 }
             };
@@ -270,7 +271,13 @@ impl Plan {
         stats.edges = graph.prepares_pairs();
         stats.stored_edges = graph.edge_count();
 
-        let deployment = Deployment::build(config.pick_best, &goal_policies, &situated, &instantiated, &graph);
+        let deployment = Deployment::build(
+            config.pick_best,
+            &goal_policies,
+            &situated,
+            &instantiated,
+            &graph,
+        );
         stats.deployed = deployment.len();
         stats.deployed_situated = deployment.first_instance.len();
         stats.build_seconds = start.elapsed().as_secs_f64();

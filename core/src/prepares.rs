@@ -145,7 +145,11 @@ impl PreparesGraph {
     pub fn goal_in_domain_count(&self) -> usize {
         self.instantiated
             .values()
-            .map(|&n| self.graph.neighbors_directed(n, Direction::Outgoing).count())
+            .map(|&n| {
+                self.graph
+                    .neighbors_directed(n, Direction::Outgoing)
+                    .count()
+            })
             .sum()
     }
 
@@ -157,8 +161,14 @@ impl PreparesGraph {
         self.situated
             .values()
             .map(|&n| {
-                let instances = self.graph.neighbors_directed(n, Direction::Outgoing).count();
-                let preparers = self.graph.neighbors_directed(n, Direction::Incoming).count();
+                let instances = self
+                    .graph
+                    .neighbors_directed(n, Direction::Outgoing)
+                    .count();
+                let preparers = self
+                    .graph
+                    .neighbors_directed(n, Direction::Incoming)
+                    .count();
                 instances * preparers
             })
             .sum()

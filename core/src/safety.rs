@@ -13,7 +13,10 @@ pub struct SafetyWeights {
 
 impl Default for SafetyWeights {
     fn default() -> Self {
-        SafetyWeights { edge: 0.5, goal: 1.0 }
+        SafetyWeights {
+            edge: 0.5,
+            goal: 1.0,
+        }
     }
 }
 

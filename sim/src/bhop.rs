@@ -64,17 +64,30 @@ pub fn run_bhop(plan: &Plan, start: Apex, cfg: &SimConfig) -> RunResult {
             return res;
         }
         if res.steps >= cfg.max_steps {
-            fail(&mut res, Failure::StepLimit, [z.y, z.z], format!("{} strides without reaching the goal", cfg.max_steps));
+            fail(
+                &mut res,
+                Failure::StepLimit,
+                [z.y, z.z],
+                format!("{} strides without reaching the goal", cfg.max_steps),
+            );
             return res;
         }
         let (sel, u) = match ctl.bhop_control(z) {
             None => {
-                let why = format!("apex [{:.3}, {:.3}, {:.3}] is outside every deployed policy's domain", z.y, z.z, z.ydot);
+                let why = format!(
+                    "apex [{:.3}, {:.3}, {:.3}] is outside every deployed policy's domain",
+                    z.y, z.z, z.ydot
+                );
                 fail(&mut res, Failure::NoPolicy, [z.y, z.z], why);
                 return res;
             }
             Some(Err(e)) => {
-                fail(&mut res, Failure::NoPolicy, [z.y, z.z], format!("deadbeat control failed: {e}"));
+                fail(
+                    &mut res,
+                    Failure::NoPolicy,
+                    [z.y, z.z],
+                    format!("deadbeat control failed: {e}"),
+                );
                 return res;
             }
             Some(Ok(x)) => x,
@@ -83,32 +96,73 @@ pub fn run_bhop(plan: &Plan, start: Apex, cfg: &SimConfig) -> RunResult {
         res.policies.push(sel.policy.to_bits());
         res.steps += 1;
         // Descent from the apex over the real terrain.
-        let down = BallisticArc { y0: z.y, z0: z.z, vy: z.ydot, vz: 0.0, g: p.g };
+        let down = BallisticArc {
+            y0: z.y,
+            z0: z.z,
+            vy: z.ydot,
+            vz: 0.0,
+            g: p.g,
+        };
         let (t_td, y_td, h_td) = match first_contact(&plan.terrain, p.rho0, &down, 0.0) {
             Contact::Touchdown { t, y, height } => (t, y, height),
             c => {
-                sample(&mut res.path, &down, 0.0, contact_time(&c), cfg.path_samples);
+                sample(
+                    &mut res.path,
+                    &down,
+                    0.0,
+                    contact_time(&c),
+                    cfg.path_samples,
+                );
                 let (f, at, what) = classify(&c);
-                fail(&mut res, f, at, format!("{what} while descending towards segment {}", sel.segment.index));
+                fail(
+                    &mut res,
+                    f,
+                    at,
+                    format!(
+                        "{what} while descending towards segment {}",
+                        sel.segment.index
+                    ),
+                );
                 return res;
             }
         };
         sample(&mut res.path, &down, 0.0, t_td, cfg.path_samples);
         res.footholds.push([y_td, h_td]);
-        let td = FlightState { y: y_td, z: h_td + p.rho0, ydot: z.ydot, zdot: -p.g * t_td };
+        let td = FlightState {
+            y: y_td,
+            z: h_td + p.rho0,
+            ydot: z.ydot,
+            zdot: -p.g * t_td,
+        };
         let lo = stance(td, u);
         if lo.zdot <= 0.0 {
-            fail(&mut res, Failure::Collision, [lo.y, lo.z], format!("no liftoff: vertical liftoff velocity {:.3} m/s", lo.zdot));
+            fail(
+                &mut res,
+                Failure::Collision,
+                [lo.y, lo.z],
+                format!("no liftoff: vertical liftoff velocity {:.3} m/s", lo.zdot),
+            );
             return res;
         }
         // Ascent to the next apex: nothing may be struck before it.
-        let up = BallisticArc { y0: lo.y, z0: lo.z, vy: lo.ydot, vz: lo.zdot, g: p.g };
+        let up = BallisticArc {
+            y0: lo.y,
+            z0: lo.z,
+            vy: lo.ydot,
+            vz: lo.zdot,
+            g: p.g,
+        };
         let t_apex = lo.zdot / p.g;
         let c = first_contact(&plan.terrain, p.rho0, &up, 0.0);
         if contact_time(&c) < t_apex {
             sample(&mut res.path, &up, 0.0, contact_time(&c), cfg.path_samples);
             let (f, at, what) = classify(&c);
-            fail(&mut res, f, at, format!("{what} while rising from segment {}", sel.segment.index));
+            fail(
+                &mut res,
+                f,
+                at,
+                format!("{what} while rising from segment {}", sel.segment.index),
+            );
             return res;
         }
         sample(&mut res.path, &up, 0.0, t_apex, cfg.path_samples);
@@ -128,7 +182,9 @@ fn classify(c: &Contact) -> (Failure, [f64; 2], &'static str) {
     match *c {
         Contact::Collision { y, z, .. } => (Failure::Collision, [y, z], "the leg struck a riser"),
         Contact::Hole { y, z, .. } => (Failure::Hole, [y, z], "fell into a hole"),
-        Contact::Touchdown { y, height, .. } => (Failure::Collision, [y, height], "touched down early"),
+        Contact::Touchdown { y, height, .. } => {
+            (Failure::Collision, [y, height], "touched down early")
+        }
     }
 }
 

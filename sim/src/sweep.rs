@@ -35,7 +35,11 @@ impl StartGrid {
         let mut out = Vec::with_capacity(self.n.0 * self.n.1);
         for i in 0..self.n.0 {
             for j in 0..self.n.1 {
-                out.push(Apex::new(lin(self.y, self.n.0, i), lin(self.z, self.n.1, j), self.ydot));
+                out.push(Apex::new(
+                    lin(self.y, self.n.0, i),
+                    lin(self.z, self.n.1, j),
+                    self.ydot,
+                ));
             }
         }
         out
@@ -43,7 +47,13 @@ impl StartGrid {
 
     /// Cell size `(dy, dz)` for figures.
     pub fn cell(&self) -> (f64, f64) {
-        let step = |(a, b): (f64, f64), n: usize| if n <= 1 { 0.05 } else { (b - a) / (n - 1) as f64 };
+        let step = |(a, b): (f64, f64), n: usize| {
+            if n <= 1 {
+                0.05
+            } else {
+                (b - a) / (n - 1) as f64
+            }
+        };
         (step(self.y, self.n.0), step(self.z, self.n.1))
     }
 }
@@ -90,7 +100,13 @@ pub fn sweep(plan: &Plan, grid: &StartGrid, cfg: &SimConfig) -> SweepReport {
     let (mut in_domain, mut reached) = (0, 0);
     for z in grid.points() {
         let inside = ctl.select(z).is_some();
-        let mut o = StartOutcome { start: z.to_array(), in_domain: inside, reached: false, steps: 0, failure: None };
+        let mut o = StartOutcome {
+            start: z.to_array(),
+            in_domain: inside,
+            reached: false,
+            steps: 0,
+            failure: None,
+        };
         if inside {
             in_domain += 1;
             let r = run_bhop(plan, z, cfg);
@@ -110,8 +126,16 @@ pub fn sweep(plan: &Plan, grid: &StartGrid, cfg: &SimConfig) -> SweepReport {
         initial_conditions: total,
         in_domain,
         reached,
-        success_rate: if in_domain > 0 { reached as f64 / in_domain as f64 } else { 0.0 },
-        coverage: if total > 0 { in_domain as f64 / total as f64 } else { 0.0 },
+        success_rate: if in_domain > 0 {
+            reached as f64 / in_domain as f64
+        } else {
+            0.0
+        },
+        coverage: if total > 0 {
+            in_domain as f64 / total as f64
+        } else {
+            0.0
+        },
         failures,
         outcomes,
     }

@@ -45,6 +45,9 @@ pub struct GoalVelocitySet {
     k_hi: f64,
     /// Bounding box `[ẏ range, ż range]`, padded by one sampling cell.
     pub bbox: (Interval, Interval),
+    /// Range of `ẏ·ż` over the set (the apex's horizontal offset from liftoff
+    /// times `g`), padded likewise.
+    pub product_range: Interval,
     /// Points of `W` on a regular grid over the bounding box (each passes
     /// [`GoalVelocitySet::contains`]); the planner's candidate intermediate goals.
     pub samples: Vec<[f64; 2]>,
@@ -79,6 +82,7 @@ impl GoalVelocitySet {
             k_lo: c.k.lo,
             k_hi: c.k.hi,
             bbox: (Interval::new(0.0, 0.0), Interval::new(0.0, 0.0)),
+            product_range: Interval::new(0.0, 0.0),
             samples: Vec::new(),
             sample_step: [0.0, 0.0],
         };
@@ -91,6 +95,7 @@ impl GoalVelocitySet {
         let n = BBOX_SAMPLES;
         let (dr, dphi) = ((r1 - r0) / n as f64, std::f64::consts::PI / n as f64);
         let (mut ylo, mut yhi, mut zlo, mut zhi) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        let (mut prod_lo, mut prod_hi) = (f64::MAX, f64::MIN);
         for i in 0..=n {
             let r = r0 + dr * i as f64;
             for j in 0..=n {
@@ -101,6 +106,8 @@ impl GoalVelocitySet {
                     yhi = yhi.max(v[0]);
                     zlo = zlo.min(v[1]);
                     zhi = zhi.max(v[1]);
+                    prod_lo = prod_lo.min(v[0] * v[1]);
+                    prod_hi = prod_hi.max(v[0] * v[1]);
                 }
             }
         }
@@ -108,6 +115,10 @@ impl GoalVelocitySet {
             return None;
         }
         let pad = dr.max(r1 * dphi);
+        // A point of W lies within `pad` of a sample in each component, so its
+        // product lies within `pad·(|ẏ| + |ż|) + pad²` of the sample's.
+        let pp = pad * (ylo.abs().max(yhi.abs()) + zhi.abs()) + 2.0 * pad * pad;
+        w.product_range = Interval::new(prod_lo - pp, prod_hi + pp);
         w.bbox = (
             Interval::new((ylo - pad).max(-r1), (yhi + pad).min(r1)),
             Interval::new((zlo - pad).max(0.0), (zhi + pad).min(r1)),
@@ -190,13 +201,11 @@ pub fn contains(r: &TemplateRegions, z: Apex) -> bool {
     a <= y_lo && y_lo <= b
 }
 
-/// Bounding box of the goal region from the (padded) box of `W`: the apex
-/// position is `y_lo + ẏ v_z/g`, whose extremes over a box are at its corners.
+/// Bounding box of the goal region from the (padded) ranges of `W`: the apex
+/// position is `y_lo + ẏ v_z/g`.
 pub fn bounding_box(w: &GoalVelocitySet, t: &PolicyTemplate, p: &Params, l: f64) -> Box3 {
     let (vy, vz) = w.bbox;
-    let corners = [vy.lo * vz.lo, vy.lo * vz.hi, vy.hi * vz.lo, vy.hi * vz.hi];
-    let fmin = corners.iter().copied().fold(f64::INFINITY, f64::min) / p.g;
-    let fmax = corners.iter().copied().fold(f64::NEG_INFINITY, f64::max) / p.g;
+    let (fmin, fmax) = (w.product_range.lo / p.g, w.product_range.hi / p.g);
     let d = t.controls.dy;
     Box3 {
         y: Interval::new(l + d.lo + fmin, -l + d.hi + fmax),

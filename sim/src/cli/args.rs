@@ -1,0 +1,129 @@
+//! Argument types shared by the subcommands.
+
+use clap::{Args, ValueEnum};
+use stride_core::model::Apex;
+use stride_core::terrain::Terrain;
+
+/// Parses `a,b,c` into three finite numbers.
+pub fn triple(s: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        return Err(format!(
+            "expected three comma-separated numbers, got {} in '{s}'",
+            parts.len()
+        ));
+    }
+    let mut out = [0.0; 3];
+    for (o, p) in out.iter_mut().zip(&parts) {
+        let v: f64 = p
+            .parse()
+            .map_err(|_| format!("'{p}' is not a number (in '{s}')"))?;
+        if !v.is_finite() {
+            return Err(format!(
+                "'{p}' is not a finite number (in '{s}'): NaN and infinities are refused"
+            ));
+        }
+        *o = v;
+    }
+    Ok(out)
+}
+
+/// Parses an apex `y,z,ydot`.
+pub fn apex(s: &str) -> Result<Apex, String> {
+    triple(s).map(Apex::from_array)
+}
+
+/// Parses one finite number.
+pub fn finite(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!(
+            "'{s}' is not a finite number: NaN and infinities are refused"
+        ))
+    }
+}
+
+/// Parses `a,b` into an increasing pair of finite numbers.
+pub fn range(s: &str) -> Result<(f64, f64), String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    if parts.len() != 2 {
+        return Err(format!("expected 'lo,hi', got '{s}'"));
+    }
+    let (a, b) = (finite(parts[0])?, finite(parts[1])?);
+    if a > b {
+        return Err(format!("expected lo <= hi, got '{s}'"));
+    }
+    Ok((a, b))
+}
+
+/// Parses `n,m` into two positive counts.
+pub fn counts(s: &str) -> Result<(usize, usize), String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    let one = |p: &str| -> Result<usize, String> {
+        let n: usize = p
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{p}' is not a positive whole number"))?;
+        if n == 0 || n > 2000 {
+            return Err(format!("'{p}': expected 1..=2000 points"));
+        }
+        Ok(n)
+    };
+    match parts.as_slice() {
+        [a, b] => Ok((one(a)?, one(b)?)),
+        _ => Err(format!("expected 'ny,nz', got '{s}'")),
+    }
+}
+
+/// The running model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelKind {
+    /// The ball-hopper of Section IV-B.
+    Bhop,
+}
+
+/// Where and towards what to plan.
+#[derive(Debug, Clone, Args)]
+pub struct PlanArgs {
+    /// Terrain: a built-in course (flat-10m, rough-10m, well-14m) or a JSON file.
+    #[arg(long, default_value = "rough-10m")]
+    pub terrain: String,
+    /// Global goal apex `y,z,ydot` (m, m, m/s; z is world height).
+    #[arg(long, value_parser = apex, allow_hyphen_values = true, default_value = "9.5,1.3,0")]
+    pub goal: Apex,
+    /// Plan without the bounding-box broad phase (quadratic; for comparison).
+    #[arg(long)]
+    pub all_pairs: bool,
+    /// How the deployment orders policies (Fig. 7's pickbest).
+    #[arg(long, value_enum, default_value = "safety")]
+    pub pick_best: PickBestArg,
+}
+
+/// `pickbest` of Fig. 7.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PickBestArg {
+    /// Safest first, by (34): the paper's choice.
+    Safety,
+    /// Fewest strides to the goal first, then safest.
+    Depth,
+}
+
+impl PlanArgs {
+    /// Loads the terrain.
+    pub fn load_terrain(&self) -> anyhow::Result<Terrain> {
+        Ok(Terrain::load(&self.terrain)?)
+    }
+}
+
+/// Output options.
+#[derive(Debug, Clone, Args)]
+pub struct OutputArgs {
+    /// Print one JSON object on stdout instead of a summary.
+    #[arg(long, global = true)]
+    pub json: bool,
+}

@@ -1,0 +1,52 @@
+//! The `stride` command line.
+
+mod args;
+mod model_cmd;
+mod plan_cmd;
+mod run_cmd;
+mod sweep_cmd;
+
+use clap::{Parser, Subcommand};
+
+/// Reactive footstep planning and control of a planar spring–mass hopper on rough terrain.
+#[derive(Debug, Parser)]
+#[command(name = "stride", version, about, long_about = None)]
+pub struct Cli {
+    #[command(flatten)]
+    out: args::OutputArgs,
+    #[command(subcommand)]
+    cmd: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Build the prepares graph and deployment and report their sizes.
+    Plan(plan_cmd::PlanCmd),
+    /// Plan, then run the hopper from a start apex under the stride controller.
+    Run(run_cmd::RunCmd),
+    /// Run every start of a grid and report how many reach the goal.
+    Sweep(sweep_cmd::SweepCmd),
+    /// The one-stride deadbeat control from one apex to another (25)–(29).
+    Deadbeat(model_cmd::DeadbeatCmd),
+    /// The apex return map (22) for one stride with a given control.
+    ReturnMap(model_cmd::ReturnMapCmd),
+}
+
+/// Parses the command line and runs the command.
+pub fn run() -> anyhow::Result<()> {
+    let cli = Cli::parse();
+    let json = cli.out.json;
+    match cli.cmd {
+        Command::Plan(c) => c.run(json),
+        Command::Run(c) => c.run(json),
+        Command::Sweep(c) => c.run(json),
+        Command::Deadbeat(c) => c.run(json),
+        Command::ReturnMap(c) => c.run(json),
+    }
+}
+
+/// Prints `v` as one JSON object on stdout.
+fn print_json(v: &impl serde::Serialize) -> anyhow::Result<()> {
+    println!("{}", serde_json::to_string(v)?);
+    Ok(())
+}

@@ -1,0 +1,76 @@
+//! `stride plan`.
+
+use super::args::{PickBestArg, PlanArgs};
+use clap::Args;
+use serde::Serialize;
+use stride_core::deploy::PickBest;
+use stride_core::plan::{BroadPhase, Plan, PlanConfig, PlanStats};
+
+/// Arguments of `stride plan`.
+#[derive(Debug, Args)]
+pub struct PlanCmd {
+    #[command(flatten)]
+    plan: PlanArgs,
+}
+
+#[derive(Serialize)]
+struct PlanOut<'a> {
+    terrain: &'a str,
+    goal: [f64; 3],
+    #[serde(flatten)]
+    stats: &'a PlanStats,
+}
+
+/// Builds the plan for `a`.
+pub fn build(a: &PlanArgs) -> anyhow::Result<Plan> {
+    let terrain = a.load_terrain()?;
+    let config = PlanConfig {
+        broad_phase: if a.all_pairs {
+            BroadPhase::AllPairs
+        } else {
+            BroadPhase::Indexed
+        },
+        pick_best: match a.pick_best {
+            PickBestArg::Safety => PickBest::Safety,
+            PickBestArg::Depth => PickBest::DepthThenSafety,
+        },
+        ..PlanConfig::default()
+    };
+    Ok(Plan::build(config, terrain, a.goal)?)
+}
+
+impl PlanCmd {
+    pub fn run(self, json: bool) -> anyhow::Result<()> {
+        let plan = build(&self.plan)?;
+        let s = &plan.stats;
+        if json {
+            return super::print_json(&PlanOut {
+                terrain: &self.plan.terrain,
+                goal: plan.goal.to_array(),
+                stats: s,
+            });
+        }
+        println!(
+            "terrain {}  goal [{}, {}, {}]",
+            self.plan.terrain, plan.goal.y, plan.goal.z, plan.goal.ydot
+        );
+        println!("  segments        {:>9}", s.segments);
+        println!("  situated        {:>9}", s.situated);
+        println!("  instantiated    {:>9}", s.instantiated);
+        println!("  goal policies   {:>9}", s.goal_policies);
+        println!(
+            "  prepares pairs  {:>9}   (Def. 2, expanded; {} edges stored)",
+            s.edges, s.stored_edges
+        );
+        println!(
+            "  comparisons     {:>9.1}   per situated policy after the box check (max {})",
+            s.comparisons_mean, s.comparisons_max
+        );
+        println!(
+            "  deployed        {:>9}   ({} situated policies)",
+            s.deployed, s.deployed_situated
+        );
+        println!("  build           {:>9.3} s", s.build_seconds);
+        Ok(())
+    }
+}
