@@ -14,3 +14,26 @@ pub fn plan(course: &str, goal: Apex) -> Plan {
     let t = Terrain::builtin(course).expect("built-in course");
     Plan::build(PlanConfig::default(), t, goal).expect("plan")
 }
+
+use stride_sim::bhop::Bhop;
+use stride_sim::noise::{run_rng, Noise};
+use stride_sim::outcome::RunResult;
+use stride_sim::runner::{run, Setup, SimConfig};
+
+/// Runs the BHop model without disturbances from `start`.
+pub fn run_bhop(plan: &Plan, start: Apex) -> RunResult {
+    let setup = Setup {
+        plan,
+        terrain: &plan.terrain,
+        noise: Noise::default(),
+        config: SimConfig::default(),
+    };
+    run(
+        &Bhop {
+            params: plan.config.params,
+        },
+        &setup,
+        start,
+        &mut run_rng(0, 0),
+    )
+}

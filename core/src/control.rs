@@ -11,6 +11,8 @@ use crate::model::bhop::{self, BhopControl};
 use crate::model::{Apex, ModelError};
 use crate::plan::Plan;
 use crate::policy::PolicyId;
+use crate::region::Box3;
+use crate::template::Interval;
 use crate::terrain::Segment;
 
 /// The policy the controller selected for an apex.
@@ -78,6 +80,44 @@ impl<'a> StrideController<'a> {
             }
         });
         best.map(|(_, id)| self.selection(id))
+    }
+
+    /// [`StrideController::select`], and when no deployed domain contains `z`, the
+    /// deployed policy whose domain `z` is nearest to, if within `eps` (by the
+    /// domain margin `d_g` of (34)) and the fall from `z` lands on that policy's
+    /// flat ground (perhaps beside its segment).
+    ///
+    /// A measured apex slightly outside every domain is usually a true state inside
+    /// one, seen through sensor noise; this recovers it instead of stopping. Outside
+    /// the paper's guarantee: the deadbeat control may then leave the template's
+    /// limits slightly. `eps = 0` is [`StrideController::select`].
+    pub fn select_with_recovery(&self, z: Apex, eps: f64) -> Option<Selection> {
+        if let Some(s) = self.select(z) {
+            return Some(s);
+        }
+        if eps.is_nan() || eps <= 0.0 {
+            return None;
+        }
+        let p = self.plan;
+        let d = &p.deployment;
+        let q = Box3 {
+            y: Interval::new(z.y - eps, z.y + eps),
+            z: Interval::new(z.z - eps, z.z + eps),
+            ydot: Interval::new(z.ydot - eps, z.ydot + eps),
+        };
+        let mut best: Option<(f64, u32, PolicyId)> = None;
+        d.index.for_each_intersecting(&q, |s, _| {
+            let sp = &p.situated[s];
+            let m = sp.domain_margin(&p.regions[sp.template], z);
+            let id = d.first_instance[s];
+            let rank = d.rank[id];
+            let better = best.is_none_or(|(bm, br, _)| m > bm || (m == bm && rank < br));
+            if m > -eps && better && sp.descent_reaches_its_ground(&p.config.params, &p.terrain, z)
+            {
+                best = Some((m, rank, id));
+            }
+        });
+        best.map(|(_, _, id)| self.selection(id))
     }
 
     /// STRIDECONTROL of Fig. 8 as written: scan the whole list in order.

@@ -17,7 +17,10 @@
 //!    `d_g` ([`crate::region::TemplateRegions::domain_margin`]);
 //! 3. refine the best by a compass search in `v` (step halved 4 times from half a
 //!    grid cell), keeping every step inside the exact goal-velocity test;
-//! 4. accept the best candidate whose nominal flight, from liftoff on segment `i`
+//! 4. the score is `d_g`, capped by the nominal flight's vertical clearance over the
+//!    ground edges it passes ([`crate::flight::edge_clearance`]), so a goal whose
+//!    flight skims a riser ranks low (a small disturbance would make it strike);
+//! 5. accept the best candidate whose nominal flight, from liftoff on segment `i`
 //!    through the goal apex down to segment `j`, meets no other ground first
 //!    ([`crate::flight::first_contact`]); if the refined best does not clear, the
 //!    remaining grid candidates are tried in order of score.
@@ -28,7 +31,7 @@
 //! A coarse grid can miss an intersection thinner than a grid cell: such pairs are
 //! simply not instantiated, which only loses some edges, never correctness.
 
-use crate::flight::{first_contact, BallisticArc, Contact};
+use crate::flight::{edge_clearance, first_contact, BallisticArc, Contact};
 use crate::model::Apex;
 use crate::policy::SituatedPolicy;
 use crate::region::TemplateRegions;
@@ -93,20 +96,39 @@ impl Pair<'_> {
         (margin > 0.0).then_some(GoalChoice { goal, margin })
     }
 
-    /// Whether the nominal flight from liftoff on `i` through `goal` lands on `j` first.
-    fn flight_is_clear(&self, terrain: &Terrain, goal: Apex) -> bool {
+    /// The nominal flight (liftoff on `i`, through the goal, down to `j`) of the virtual foot.
+    fn nominal_flight(&self, goal: Apex) -> (BallisticArc, f64) {
         let p = &self.ri.params;
         let vz = (2.0 * p.g * (goal.z - self.si.segment.height - p.rho0))
             .max(0.0)
             .sqrt();
-        let arc = BallisticArc {
-            y0: goal.y - goal.ydot * vz / p.g,
-            z0: self.si.segment.height + p.rho0,
-            vy: goal.ydot,
+        let arc = BallisticArc::new(
+            goal.y - goal.ydot * vz / p.g,
+            self.si.segment.height,
+            goal.ydot,
             vz,
-            g: p.g,
-        };
-        matches!(first_contact(terrain, p.rho0, &arc, 0.0),
+            p.g,
+        );
+        let t_td = arc
+            .descending_time_at(self.sj.segment.height)
+            .unwrap_or(0.0);
+        (arc, t_td)
+    }
+
+    /// `c` with its margin reduced to the nominal flight's clearance over ground edges.
+    fn with_clearance(&self, terrain: &Terrain, c: GoalChoice) -> GoalChoice {
+        let (arc, t_td) = self.nominal_flight(c.goal);
+        let clear = edge_clearance(terrain, &arc, 0.0, t_td);
+        GoalChoice {
+            margin: c.margin.min(clear),
+            ..c
+        }
+    }
+
+    /// Whether the nominal flight from liftoff on `i` through `goal` lands on `j` first.
+    fn flight_is_clear(&self, terrain: &Terrain, goal: Apex) -> bool {
+        let (arc, _) = self.nominal_flight(goal);
+        matches!(first_contact(terrain, &arc, 0.0),
             Contact::Touchdown { y, height, .. }
                 if (height - self.sj.segment.height).abs() < 1e-12 && self.sj.segment.contains(y))
     }
@@ -138,8 +160,12 @@ pub fn choose_goal(
     let mut best: Option<(GoalChoice, [f64; 2])> = None;
     for &v in cands {
         if let Some(c) = pair.goal_for(v) {
+            // The clearance walk costs more than the score: only for contenders.
             if best.is_none_or(|(b, _)| c.margin > b.margin) {
-                best = Some((c, v));
+                let c = pair.with_clearance(terrain, c);
+                if best.is_none_or(|(b, _)| c.margin > b.margin) {
+                    best = Some((c, v));
+                }
             }
         }
     }
@@ -156,7 +182,7 @@ pub fn choose_goal(
                 if !w.contains(cand) {
                     continue;
                 }
-                if let Some(c) = pair.goal_for(cand) {
+                if let Some(c) = pair.goal_for(cand).map(|c| pair.with_clearance(terrain, c)) {
                     if c.margin > choice.margin {
                         choice = c;
                         v = cand;
@@ -171,7 +197,11 @@ pub fn choose_goal(
         return Some(choice);
     }
     work.blocked = true;
-    let mut all: Vec<GoalChoice> = cands.iter().filter_map(|&v| pair.goal_for(v)).collect();
+    let all: Vec<GoalChoice> = cands.iter().filter_map(|&v| pair.goal_for(v)).collect();
+    let mut all: Vec<GoalChoice> = all
+        .into_iter()
+        .map(|c| pair.with_clearance(terrain, c))
+        .collect();
     all.sort_by(|a, b| b.margin.total_cmp(&a.margin));
     all.into_iter()
         .find(|c| pair.flight_is_clear(terrain, c.goal))

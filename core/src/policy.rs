@@ -79,16 +79,21 @@ impl SituatedPolicy {
 
     /// Whether the fall from apex `z` touches down on this segment first.
     pub fn descent_is_clear(&self, p: &Params, terrain: &Terrain, z: Apex) -> bool {
-        let arc = BallisticArc {
-            y0: z.y,
-            z0: z.z,
-            vy: z.ydot,
-            vz: 0.0,
-            g: p.g,
-        };
-        matches!(first_contact(terrain, p.rho0, &arc, 0.0),
+        let arc = BallisticArc::new(z.y, z.z, z.ydot, 0.0, p.g);
+        matches!(first_contact(terrain, &arc.shifted(0.0, -p.rho0), 0.0),
             Contact::Touchdown { y, height, .. }
                 if (height - self.segment.height).abs() < 1e-12 && self.segment.contains(y))
+    }
+
+    /// Whether the fall from apex `z` touches down first on the flat ground this
+    /// segment lies on (anywhere on it, not necessarily on the segment).
+    pub fn descent_reaches_its_ground(&self, p: &Params, terrain: &Terrain, z: Apex) -> bool {
+        let arc = BallisticArc::new(z.y, z.z, z.ydot, 0.0, p.g);
+        let extent = terrain.flat_extent(self.segment.center);
+        matches!(first_contact(terrain, &arc.shifted(0.0, -p.rho0), 0.0),
+            Contact::Touchdown { y, height, .. }
+                if (height - self.segment.height).abs() < 1e-12
+                    && extent.is_some_and(|(a, b)| a <= y && y <= b))
     }
 
     /// Feasible-goal membership (6), world apex.

@@ -3,6 +3,8 @@
 //! Simulators, experiments, figures and the `stride` command-line tool.
 
 pub mod bhop;
+pub mod noise;
 pub mod outcome;
+pub mod runner;
 pub mod svg;
 pub mod sweep;

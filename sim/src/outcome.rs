@@ -1,9 +1,9 @@
 //! What a simulated run produced.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Why a run stopped short of the goal.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Failure {
     /// The apex lay outside every deployed policy's domain (or the policy's deadbeat
@@ -32,8 +32,12 @@ impl Failure {
 /// One simulated run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunResult {
-    /// Whether an apex came within the goal tolerance of the goal.
+    /// Whether the run reached the goal: an apex within the goal tolerance, or the
+    /// completion of a stride of a goal policy (the plan's last policy).
     pub reached_goal: bool,
+    /// Max-norm distance of the last apex to the goal, when the goal was reached
+    /// (0 without disturbances; the last stride's error with them).
+    pub final_error: f64,
     /// Strides taken.
     pub steps: usize,
     /// Why the run stopped, if not at the goal.

@@ -249,3 +249,58 @@ fn malformed_terrain_files_are_refused_with_the_reason() {
     }
     refused(&["plan", "--terrain", "no-such-course"], "rough-10m");
 }
+
+#[test]
+fn bad_noise_arguments_are_refused() {
+    refused(&["run", "--wind", "nan"], "finite");
+    refused(&["run", "--sensor-noise", "0.05"], "position,velocity");
+    refused(&["run", "--sensor-noise", "-0.05,0.05"], "≥ 0");
+    refused(&["sweep", "--ground-noise", "-1"], "≥ 0");
+    refused(&["sweep", "--shard", "3/3"], "0 <= K < N");
+    refused(&["sweep", "--shard", "x"], "K/N");
+}
+
+#[test]
+fn sweep_reports_outcomes_and_merge_recombines_shards() {
+    let base = [
+        "sweep",
+        "--y",
+        "0,1",
+        "--z",
+        "1.2,1.8",
+        "--n",
+        "5,4",
+        "--sensor-noise",
+        "0.05,0.05",
+        "--seed",
+        "3",
+        "--json",
+    ];
+    let whole = json(&base);
+    for k in [
+        "initial_conditions",
+        "reached",
+        "success_rate",
+        "failures",
+        "outcomes",
+        "seconds",
+    ] {
+        assert!(!whole[k].is_null(), "missing {k}");
+    }
+    let mut files = vec![];
+    for k in 0..2 {
+        let shard = format!("{k}/2");
+        let mut args = base.to_vec();
+        args.extend(["--shard", &shard]);
+        let v = json(&args);
+        files.push(temp_file(&format!("shard{k}.json"), &v.to_string()));
+    }
+    let mut margs = vec!["merge", "--json"];
+    margs.extend(files.iter().map(String::as_str));
+    let merged = json(&margs);
+    assert_eq!(merged["outcomes"], whole["outcomes"]);
+    assert_eq!(merged["reached"], whole["reached"]);
+    for f in files {
+        let _ = std::fs::remove_file(f);
+    }
+}

@@ -1,6 +1,7 @@
 //! The `stride` command line.
 
 mod args;
+mod experiment;
 mod model_cmd;
 mod plan_cmd;
 mod run_cmd;
@@ -24,8 +25,10 @@ enum Command {
     Plan(plan_cmd::PlanCmd),
     /// Plan, then run the hopper from a start apex under the stride controller.
     Run(run_cmd::RunCmd),
-    /// Run every start of a grid and report how many reach the goal.
+    /// Run every start of a grid that lies in the deployed domain; report how many reach the goal.
     Sweep(sweep_cmd::SweepCmd),
+    /// Combine the JSON outputs of `sweep --shard K/N` into the result of one sweep.
+    Merge(sweep_cmd::MergeCmd),
     /// The one-stride deadbeat control from one apex to another (25)–(29).
     Deadbeat(model_cmd::DeadbeatCmd),
     /// The apex return map (22) for one stride with a given control.
@@ -40,6 +43,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Plan(c) => c.run(json),
         Command::Run(c) => c.run(json),
         Command::Sweep(c) => c.run(json),
+        Command::Merge(c) => c.run(json),
         Command::Deadbeat(c) => c.run(json),
         Command::ReturnMap(c) => c.run(json),
     }

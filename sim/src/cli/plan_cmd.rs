@@ -23,7 +23,11 @@ struct PlanOut<'a> {
 
 /// Builds the plan for `a`.
 pub fn build(a: &PlanArgs) -> anyhow::Result<Plan> {
-    let terrain = a.load_terrain()?;
+    build_on(a, a.load_terrain()?)
+}
+
+/// Builds the plan for `a` on `terrain`.
+pub fn build_on(a: &PlanArgs, terrain: stride_core::terrain::Terrain) -> anyhow::Result<Plan> {
     let config = PlanConfig {
         broad_phase: if a.all_pairs {
             BroadPhase::AllPairs

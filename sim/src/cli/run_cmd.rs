@@ -1,12 +1,13 @@
 //! `stride run`.
 
 use super::args::{apex, PlanArgs};
-use super::plan_cmd::build;
+use super::experiment::ExperimentArgs;
 use clap::Args;
 use serde::Serialize;
 use stride_core::model::Apex;
-use stride_sim::bhop::{run_bhop, SimConfig};
+use stride_sim::noise::run_rng;
 use stride_sim::outcome::RunResult;
+use stride_sim::runner::{run, Setup};
 use stride_sim::svg::{run_svg, RunPicture};
 
 /// Arguments of `stride run`.
@@ -14,15 +15,11 @@ use stride_sim::svg::{run_svg, RunPicture};
 pub struct RunCmd {
     #[command(flatten)]
     plan: PlanArgs,
+    #[command(flatten)]
+    exp: ExperimentArgs,
     /// Start apex `y,z,ydot` (world).
     #[arg(long, value_parser = apex, allow_hyphen_values = true, default_value = "0.3,1.5,0.5")]
     start: Apex,
-    /// Most strides before the run counts as failed.
-    #[arg(long, default_value_t = 200)]
-    max_steps: usize,
-    /// Max-norm distance to the goal apex that counts as reaching it.
-    #[arg(long, value_parser = super::args::finite, default_value = "0.05")]
-    goal_tolerance: f64,
     /// Write a picture of the run to this SVG file.
     #[arg(long)]
     svg: Option<std::path::PathBuf>,
@@ -31,8 +28,10 @@ pub struct RunCmd {
 #[derive(Serialize)]
 struct RunOut<'a> {
     terrain: &'a str,
+    model: &'a str,
     goal: [f64; 3],
     start: [f64; 3],
+    seed: u64,
     #[serde(flatten)]
     run: &'a RunResult,
     deployed: usize,
@@ -42,56 +41,69 @@ struct RunOut<'a> {
 
 impl RunCmd {
     pub fn run(self, json: bool) -> anyhow::Result<()> {
-        anyhow::ensure!(
-            self.goal_tolerance > 0.0,
-            "--goal-tolerance must be positive"
-        );
-        let plan = build(&self.plan)?;
-        let cfg = SimConfig {
-            max_steps: self.max_steps,
-            goal_tolerance: self.goal_tolerance,
-            ..SimConfig::default()
+        let e = self.exp.prepare(&self.plan, 16)?;
+        let setup = Setup {
+            plan: &e.plan,
+            terrain: &e.truth,
+            noise: e.noise,
+            config: e.config,
         };
-        let r = run_bhop(&plan, self.start, &cfg);
+        let r = run(
+            e.model.as_ref(),
+            &setup,
+            self.start,
+            &mut run_rng(self.exp.seed, 0),
+        );
         let summary = match r.failure {
             None => format!("reached the goal in {} strides", r.steps),
             Some(f) => format!("failed after {} strides: {}", r.steps, f.as_str()),
         };
         if let Some(path) = &self.svg {
+            let g = e.plan.goal;
             let title = format!(
-                "BHop on {} towards [{}, {}, {}]",
-                self.plan.terrain, plan.goal.y, plan.goal.z, plan.goal.ydot
+                "{} on {} towards [{}, {}, {}]",
+                self.exp.model_name(),
+                self.plan.terrain,
+                g.y,
+                g.z,
+                g.ydot
             );
             let failure = r.failure.zip(r.failure_at).map(|(f, at)| (f.as_str(), at));
             let pic = RunPicture {
-                terrain: &plan.terrain,
-                rho0: plan.config.params.rho0,
+                terrain: &e.truth,
+                rho0: e.plan.config.params.rho0,
                 path: &r.path,
                 apexes: &r.apexes,
                 footholds: &r.footholds,
-                goal: plan.goal.to_array(),
+                goal: g.to_array(),
                 failure,
                 title: &title,
                 subtitle: &summary,
                 boxes: &[],
             };
-            std::fs::write(path, run_svg(&pic))
-                .map_err(|e| anyhow::anyhow!("cannot write the SVG to {}: {e}", path.display()))?;
+            std::fs::write(path, run_svg(&pic)).map_err(|err| {
+                anyhow::anyhow!("cannot write the SVG to {}: {err}", path.display())
+            })?;
         }
         if json {
             return super::print_json(&RunOut {
                 terrain: &self.plan.terrain,
-                goal: plan.goal.to_array(),
+                model: self.exp.model_name(),
+                goal: e.plan.goal.to_array(),
                 start: self.start.to_array(),
+                seed: self.exp.seed,
                 run: &r,
-                deployed: plan.stats.deployed,
-                build_seconds: plan.stats.build_seconds,
+                deployed: e.plan.stats.deployed,
+                build_seconds: e.plan.stats.build_seconds,
                 svg: self.svg.as_ref().map(|p| p.display().to_string()),
             });
         }
         println!(
             "planned {} policies on {} ({} segments) in {:.3} s",
-            plan.stats.deployed, self.plan.terrain, plan.stats.segments, plan.stats.build_seconds
+            e.plan.stats.deployed,
+            self.plan.terrain,
+            e.plan.stats.segments,
+            e.plan.stats.build_seconds
         );
         println!(
             "from [{}, {}, {}]: {summary}",

@@ -1,46 +1,88 @@
-//! `stride sweep`: a grid of start states.
+//! `stride sweep` and `stride merge`: domain-of-attraction sweeps.
 
 use super::args::{counts, finite, range, PlanArgs};
-use super::plan_cmd::build;
+use super::experiment::ExperimentArgs;
 use clap::Args;
 use serde::Serialize;
-use stride_sim::bhop::SimConfig;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use stride_core::terrain::Terrain;
+use stride_sim::runner::Setup;
 use stride_sim::svg::{coverage_svg, CellOutcome, CoverageCell, CoveragePicture};
-use stride_sim::sweep::{sweep, StartGrid, SweepReport};
+use stride_sim::sweep::{merge, sweep, Grid, SweepReport, SweepSpec};
+
+fn shard(s: &str) -> Result<(usize, usize), String> {
+    let (k, n) = s
+        .split_once('/')
+        .ok_or_else(|| format!("expected K/N (e.g. 0/4), got '{s}'"))?;
+    let k: usize = k
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{k}' is not a shard index"))?;
+    let n: usize = n
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{n}' is not a shard count"))?;
+    if n == 0 || k >= n {
+        return Err(format!("shard K/N needs 0 <= K < N, got '{s}'"));
+    }
+    Ok((k, n))
+}
+
+fn spacing(s: &str) -> Result<(f64, f64), String> {
+    let (a, b) = s
+        .split_once(',')
+        .ok_or_else(|| format!("expected 'dy,dz', got '{s}'"))?;
+    let (a, b) = (finite(a)?, finite(b)?);
+    if a < 0.005 || b < 0.005 {
+        return Err(format!("grid spacing must be at least 0.005 m, got '{s}'"));
+    }
+    Ok((a, b))
+}
 
 /// Arguments of `stride sweep`.
 #[derive(Debug, Args)]
 pub struct SweepCmd {
     #[command(flatten)]
     plan: PlanArgs,
+    #[command(flatten)]
+    exp: ExperimentArgs,
     /// Horizontal speed of every start, m/s.
     #[arg(long, value_parser = finite, allow_hyphen_values = true, default_value = "0.5")]
     ydot0: f64,
-    /// Range of start positions `lo,hi`, m.
-    #[arg(long, value_parser = range, allow_hyphen_values = true, default_value = "0,1")]
-    y: (f64, f64),
-    /// Range of start apex heights `lo,hi` (world), m.
-    #[arg(long, value_parser = range, allow_hyphen_values = true, default_value = "1.1,1.9")]
-    z: (f64, f64),
-    /// Grid points `ny,nz`.
-    #[arg(long, value_parser = counts, default_value = "21,17")]
-    n: (usize, usize),
-    /// Most strides per run.
-    #[arg(long, default_value_t = 200)]
-    max_steps: usize,
-    /// Include every start's outcome in the JSON output.
-    #[arg(long)]
-    outcomes: bool,
+    /// Spacing `dy,dz` of the grid over the whole course (the global domain), m.
+    #[arg(long, value_parser = spacing, default_value = "0.05,0.05", conflicts_with_all = ["y", "z", "n"])]
+    spacing: (f64, f64),
+    /// Instead of the whole course, a box: range of start positions `lo,hi`, m.
+    #[arg(long, value_parser = range, allow_hyphen_values = true, requires_all = ["z", "n"])]
+    y: Option<(f64, f64)>,
+    /// Box: range of start apex heights `lo,hi` (world), m.
+    #[arg(long, value_parser = range, allow_hyphen_values = true, requires_all = ["y", "n"])]
+    z: Option<(f64, f64)>,
+    /// Box: grid points `ny,nz`.
+    #[arg(long, value_parser = counts, requires_all = ["y", "z"])]
+    n: Option<(usize, usize)>,
+    /// Run only the K-th of N disjoint parts (`K/N`, 0-based); combine with `stride merge`.
+    #[arg(long, value_parser = shard)]
+    shard: Option<(usize, usize)>,
     /// Write a domain-of-attraction map to this SVG file.
     #[arg(long)]
-    svg: Option<std::path::PathBuf>,
+    svg: Option<PathBuf>,
+}
+
+/// Arguments of `stride merge`.
+#[derive(Debug, Args)]
+pub struct MergeCmd {
+    /// The shards' `stride sweep --json` outputs.
+    #[arg(required = true)]
+    parts: Vec<PathBuf>,
+    /// The terrain, to draw the map (as given to `sweep`).
+    #[arg(long)]
+    svg: Option<PathBuf>,
 }
 
 #[derive(Serialize)]
 struct SweepOut<'a> {
-    terrain: &'a str,
-    goal: [f64; 3],
-    ydot0: f64,
     #[serde(flatten)]
     report: &'a SweepReport,
     seconds: f64,
@@ -49,78 +91,139 @@ struct SweepOut<'a> {
 impl SweepCmd {
     pub fn run(self, json: bool) -> anyhow::Result<()> {
         let t0 = std::time::Instant::now();
-        let plan = build(&self.plan)?;
-        let grid = StartGrid {
-            y: self.y,
-            z: self.z,
-            n: self.n,
-            ydot: self.ydot0,
+        let e = self.exp.prepare(&self.plan, 0)?;
+        let grid = match (self.y, self.z, self.n) {
+            (Some(y), Some(z), Some(n)) => Grid::Box { y, z, n },
+            _ => Grid::Global {
+                dy: self.spacing.0,
+                dz: self.spacing.1,
+            },
         };
-        let cfg = SimConfig {
-            max_steps: self.max_steps,
-            ..SimConfig::default()
+        let spec = SweepSpec {
+            terrain: self.plan.terrain.clone(),
+            goal: e.plan.goal.to_array(),
+            model: self.exp.model_name().to_string(),
+            ydot0: self.ydot0,
+            grid,
+            noise: e.noise,
+            seed: self.exp.seed,
+            max_steps: e.config.max_steps,
+            goal_tolerance: e.config.goal_tolerance,
         };
-        let mut report = sweep(&plan, &grid, &cfg);
+        let setup = Setup {
+            plan: &e.plan,
+            terrain: &e.truth,
+            noise: e.noise,
+            config: e.config,
+        };
+        let progress = std::io::stderr().is_terminal();
+        let report = sweep(
+            e.model.as_ref(),
+            &e.ideal,
+            &setup,
+            spec,
+            self.shard,
+            progress,
+        );
         let seconds = t0.elapsed().as_secs_f64();
         if let Some(path) = &self.svg {
-            let cells: Vec<CoverageCell> = report
-                .outcomes
-                .iter()
-                .map(|o| CoverageCell {
-                    y: o.start[0],
-                    z: o.start[1],
-                    outcome: match (o.in_domain, o.reached, o.failure) {
-                        (false, _, _) => CellOutcome::OutsideDomain,
-                        (true, true, _) => CellOutcome::Reached { steps: o.steps },
-                        (true, false, f) => CellOutcome::Failed {
-                            kind: f.map_or("unknown", |f| f.as_str()).to_string(),
-                        },
-                    },
-                })
-                .collect();
-            let title = format!(
-                "Domain of attraction on {}, ẏ0 = {} m/s",
-                self.plan.terrain, self.ydot0
-            );
-            let sub = format!(
-                "{} of {} starts in the domain; {} reached the goal",
-                report.in_domain, report.initial_conditions, report.reached
-            );
-            let pic = CoveragePicture {
-                terrain: &plan.terrain,
-                cells: &cells,
-                cell: grid.cell(),
-                goal: plan.goal.to_array(),
-                title: &title,
-                subtitle: &sub,
-            };
-            std::fs::write(path, coverage_svg(&pic))
-                .map_err(|e| anyhow::anyhow!("cannot write the SVG to {}: {e}", path.display()))?;
-        }
-        if !self.outcomes {
-            report.outcomes.clear();
+            write_map(path, &e.truth, &report)?;
         }
         if json {
             return super::print_json(&SweepOut {
-                terrain: &self.plan.terrain,
-                goal: plan.goal.to_array(),
-                ydot0: self.ydot0,
                 report: &report,
                 seconds,
             });
         }
-        println!(
-            "{} starts, {} in the deployment's domain ({:.1} %), {} reached the goal ({:.1} % of those) in {:.2} s",
-            report.initial_conditions,
-            report.in_domain,
-            100.0 * report.coverage,
-            report.reached,
-            100.0 * report.success_rate,
-            seconds
-        );
-        for (k, n) in &report.failures {
-            println!("  {k}: {n}");
-        }
+        print_summary(&report, seconds);
         Ok(())
     }
+}
+
+impl MergeCmd {
+    pub fn run(self, json: bool) -> anyhow::Result<()> {
+        let mut parts = Vec::new();
+        for p in &self.parts {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", p.display()))?;
+            let r: SweepReport = serde_json::from_str(&text).map_err(|e| {
+                anyhow::anyhow!("{} is not a `stride sweep --json` output: {e}", p.display())
+            })?;
+            parts.push(r);
+        }
+        let report = merge(parts)?;
+        if let Some(path) = &self.svg {
+            let terrain = Terrain::load(&report.spec.terrain)?;
+            write_map(path, &terrain, &report)?;
+        }
+        if json {
+            return super::print_json(&report);
+        }
+        print_summary(&report, f64::NAN);
+        Ok(())
+    }
+}
+
+fn print_summary(r: &SweepReport, seconds: f64) {
+    let part = r
+        .shard
+        .map(|(k, n)| format!(" (shard {k}/{n}: {} runs)", r.runs))
+        .unwrap_or_default();
+    println!(
+        "{} of {} grid points lie in the deployment's domain{part}; {} of {} runs reached the goal ({:.2} %), mean {:.1} strides, final error ≤ {:.3}",
+        r.initial_conditions,
+        r.grid_points,
+        r.reached,
+        r.runs,
+        100.0 * r.success_rate,
+        r.mean_steps,
+        r.max_final_error
+    );
+    for (k, n) in &r.failures {
+        println!("  {}: {n}", k.as_str());
+    }
+    if seconds.is_finite() {
+        println!("  {seconds:.2} s");
+    }
+}
+
+fn write_map(path: &PathBuf, terrain: &Terrain, r: &SweepReport) -> anyhow::Result<()> {
+    let cells: Vec<CoverageCell> = r
+        .outcomes
+        .iter()
+        .map(|o| CoverageCell {
+            y: o.start[0],
+            z: o.start[1],
+            outcome: match (o.reached, o.failure) {
+                (true, _) => CellOutcome::Reached { steps: o.steps },
+                (false, f) => CellOutcome::Failed {
+                    kind: f.map_or("unknown", |f| f.as_str()).to_string(),
+                },
+            },
+        })
+        .collect();
+    let s = &r.spec;
+    let title = format!(
+        "Domain of attraction: {} on {}, ẏ0 = {} m/s",
+        s.model, s.terrain, s.ydot0
+    );
+    let sub = format!(
+        "{} of {} starts reached the goal [{}, {}, {}] ({:.1} %)",
+        r.reached,
+        r.runs,
+        s.goal[0],
+        s.goal[1],
+        s.goal[2],
+        100.0 * r.success_rate
+    );
+    let pic = CoveragePicture {
+        terrain,
+        cells: &cells,
+        cell: r.cell,
+        goal: s.goal,
+        title: &title,
+        subtitle: &sub,
+    };
+    std::fs::write(path, coverage_svg(&pic))
+        .map_err(|e| anyhow::anyhow!("cannot write the SVG to {}: {e}", path.display()))
 }

@@ -1,0 +1,134 @@
+//! Arguments shared by `run` and `sweep`: the model, the disturbances, the seed.
+
+use super::args::{finite, ModelKind, PlanArgs};
+use super::plan_cmd::build_on;
+use clap::Args;
+use stride_core::plan::Plan;
+use stride_core::terrain::Terrain;
+use stride_sim::bhop::Bhop;
+use stride_sim::noise::Noise;
+use stride_sim::runner::{Hopper, SimConfig};
+
+/// Parses `P,V` sensor-noise magnitudes.
+fn sensor(s: &str) -> Result<(f64, f64), String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    match parts.as_slice() {
+        [p, v] => {
+            let (p, v) = (finite(p)?, finite(v)?);
+            if p < 0.0 || v < 0.0 {
+                return Err(format!("sensor noise magnitudes must be ≥ 0, got '{s}'"));
+            }
+            Ok((p, v))
+        }
+        _ => Err(format!("expected 'position,velocity' (m, m/s), got '{s}'")),
+    }
+}
+
+fn nonnegative(s: &str) -> Result<f64, String> {
+    let v = finite(s)?;
+    if v < 0.0 {
+        return Err(format!("expected a magnitude ≥ 0, got '{s}'"));
+    }
+    Ok(v)
+}
+
+/// Model, disturbances and limits of an experiment.
+#[derive(Debug, Clone, Args)]
+pub struct ExperimentArgs {
+    /// Running model simulated.
+    #[arg(long, value_enum, default_value = "bhop")]
+    pub model: ModelKind,
+    /// Wind: constant horizontal acceleration during flight, m/s² (the paper: -0.2).
+    #[arg(long, value_parser = finite, allow_hyphen_values = true, default_value = "0")]
+    pub wind: f64,
+    /// Apex sensor noise `P,V`: uniform ±P m on y and z, ±V m/s on ẏ (the paper: 0.05,0.05).
+    #[arg(long, value_parser = sensor, allow_hyphen_values = true)]
+    pub sensor_noise: Option<(f64, f64)>,
+    /// Ground-map noise: the planner sees each region's height off by up to ±H m (the paper: 0.15).
+    #[arg(long, value_parser = nonnegative, allow_hyphen_values = true, default_value = "0")]
+    pub ground_noise: f64,
+    /// Seed of every random draw.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Most strides per run.
+    #[arg(long, default_value_t = 200)]
+    pub max_steps: usize,
+    /// Steer a measured apex that is outside every domain by less than this (by the
+    /// domain margin of (34)) with the nearest domain's policy; 0 stops, as the paper.
+    #[arg(long, value_parser = nonnegative, default_value = "0")]
+    pub recovery: f64,
+    /// Disturbance compensation gain in [0, 1]: aim past each goal by the running
+    /// average of past strides' apex errors; 0 is off, as the paper.
+    #[arg(long, value_parser = nonnegative, default_value = "0")]
+    pub compensation: f64,
+    /// Max-norm distance to the goal apex that counts as reaching it.
+    #[arg(long, value_parser = nonnegative, default_value = "0.05")]
+    pub goal_tolerance: f64,
+}
+
+/// An experiment ready to run.
+pub struct Experiment {
+    /// The plan on the true terrain: its domain defines the starts of a sweep.
+    pub ideal: Plan,
+    /// The plan the controller uses (on the planner's noisy map, if any).
+    pub plan: Plan,
+    /// The true terrain.
+    pub truth: Terrain,
+    /// Disturbances.
+    pub noise: Noise,
+    /// Simulation settings.
+    pub config: SimConfig,
+    /// The model.
+    pub model: Box<dyn Hopper + Sync>,
+}
+
+impl ExperimentArgs {
+    /// The disturbances.
+    pub fn noise(&self) -> Noise {
+        Noise {
+            wind: self.wind,
+            sensor: self.sensor_noise,
+            ground: self.ground_noise,
+        }
+    }
+
+    /// Builds the plans and the model.
+    pub fn prepare(&self, p: &PlanArgs, path_samples: usize) -> anyhow::Result<Experiment> {
+        let noise = self.noise();
+        noise.validate()?;
+        let truth = p.load_terrain()?;
+        let ideal = build_on(p, truth.clone())?;
+        let plan = if noise.ground > 0.0 {
+            build_on(p, noise.planner_terrain(&truth, self.seed)?)?
+        } else {
+            ideal.clone()
+        };
+        let model: Box<dyn Hopper + Sync> = match self.model {
+            ModelKind::Bhop => Box::new(Bhop {
+                params: ideal.config.params,
+            }),
+        };
+        let config = SimConfig {
+            max_steps: self.max_steps,
+            goal_tolerance: self.goal_tolerance,
+            path_samples,
+            recovery: self.recovery,
+            compensation: self.compensation.min(1.0),
+        };
+        Ok(Experiment {
+            ideal,
+            plan,
+            truth,
+            noise,
+            config,
+            model,
+        })
+    }
+
+    /// The model's name.
+    pub fn model_name(&self) -> &'static str {
+        match self.model {
+            ModelKind::Bhop => "bhop",
+        }
+    }
+}

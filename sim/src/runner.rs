@@ -1,0 +1,273 @@
+//! The closed loop: at each apex the stride controller (Fig. 8) picks a policy from
+//! the (possibly noisy) measured state, the model's deadbeat controller computes the
+//! control, and the model flies and bounces over the **true** terrain.
+//!
+//! Flight is ballistic with optional wind; the hopper's contact point (the BHop
+//! virtual foot, the SLIP toe) touches down on whatever ground is under it, or strikes
+//! a riser, or falls into a hole (`stride_core::flight::first_contact`).
+
+use crate::noise::Noise;
+use crate::outcome::{Failure, RunResult};
+use rand_chacha::ChaCha8Rng;
+use stride_core::control::{Selection, StrideController};
+use stride_core::flight::{first_contact, BallisticArc, Contact};
+use stride_core::model::{Apex, FlightState, Params};
+use stride_core::plan::Plan;
+use stride_core::terrain::Terrain;
+
+/// Simulation settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimConfig {
+    /// Most strides before giving up.
+    pub max_steps: usize,
+    /// An apex within this distance (max-norm over `[y, z, ẏ]`) of the goal counts as
+    /// reaching it. So does completing a stride of a goal policy, the last policy of
+    /// the plan (see [`RunResult::final_error`]).
+    pub goal_tolerance: f64,
+    /// Points sampled per flight phase in the recorded path (0: record no path).
+    pub path_samples: usize,
+    /// How far outside every domain a measured apex may be and still be steered by
+    /// the nearest one ([`StrideController::select_with_recovery`]); 0: off, as in
+    /// the paper.
+    pub recovery: f64,
+    /// Gain of the disturbance compensation: after each stride the controller
+    /// estimates the systematic part of the apex error (goal − measured apex, an
+    /// exponential average with this weight on the newest stride) and aims that much
+    /// beyond the next goal. 0: off, as in the paper.
+    pub compensation: f64,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            max_steps: 200,
+            goal_tolerance: 0.05,
+            path_samples: 16,
+            recovery: 0.0,
+            compensation: 0.0,
+        }
+    }
+}
+
+/// Why a stance phase did not end in a liftoff.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StanceFailure {
+    /// The failure kind.
+    pub kind: Failure,
+    /// Where the body was, `[y, z]`.
+    pub at: [f64; 2],
+    /// What happened.
+    pub detail: String,
+}
+
+/// What the closed loop needs of a running model.
+pub trait Hopper {
+    /// Model parameters.
+    fn params(&self) -> &Params;
+    /// The control for the stride from (measured) apex `from` to the policy's goal `to`,
+    /// planned on flat ground of height `h`.
+    fn control(&self, from: Apex, to: Apex, h: f64) -> Result<[f64; 3], String>;
+    /// Offset `(dy, dz)` of the contact point from the body while descending with `u`.
+    fn touchdown_offset(&self, u: &[f64; 3]) -> (f64, f64);
+    /// The stance phase from touchdown of the body (`td`) with its contact point on
+    /// ground of height `h`: the liftoff state and the contact point's offset from the
+    /// body while rising.
+    fn stance(
+        &self,
+        td: FlightState,
+        u: &[f64; 3],
+        h: f64,
+    ) -> Result<(FlightState, (f64, f64)), StanceFailure>;
+}
+
+/// Everything one run needs besides the start.
+#[derive(Debug, Clone, Copy)]
+pub struct Setup<'a> {
+    /// The deployment (built on the planner's picture of the terrain).
+    pub plan: &'a Plan,
+    /// The true terrain the hopper runs on.
+    pub terrain: &'a Terrain,
+    /// Disturbances.
+    pub noise: Noise,
+    /// Settings.
+    pub config: SimConfig,
+}
+
+/// Runs `model` from the true apex `start` under the plan's controller.
+pub fn run(model: &dyn Hopper, setup: &Setup, start: Apex, rng: &mut ChaCha8Rng) -> RunResult {
+    let cfg = setup.config;
+    let ctl = StrideController::new(setup.plan);
+    let mut res = RunResult {
+        reached_goal: false,
+        steps: 0,
+        failure: None,
+        failure_at: None,
+        failure_detail: None,
+        apexes: vec![start.to_array()],
+        controls: Vec::new(),
+        policies: Vec::new(),
+        footholds: Vec::new(),
+        path: vec![[start.y, start.z]],
+        final_error: f64::NAN,
+    };
+    let mut z = start;
+    // Estimated systematic apex error of a stride, and the goal aimed at last.
+    let mut bias = [0.0; 3];
+    let mut last_goal: Option<Apex> = None;
+    let fail = |res: &mut RunResult, f: Failure, at: [f64; 2], why: String| {
+        res.failure = Some(f);
+        res.failure_at = Some(at);
+        res.failure_detail = Some(why);
+    };
+    loop {
+        if z.max_abs_diff(setup.plan.goal) <= cfg.goal_tolerance {
+            res.reached_goal = true;
+            res.final_error = z.max_abs_diff(setup.plan.goal);
+            return res;
+        }
+        if res.steps >= cfg.max_steps {
+            fail(
+                &mut res,
+                Failure::StepLimit,
+                [z.y, z.z],
+                format!("{} strides without reaching the goal", cfg.max_steps),
+            );
+            return res;
+        }
+        let measured = setup.noise.measure(z, rng);
+        if let (Some(g), true) = (last_goal, cfg.compensation > 0.0) {
+            let e = [g.y - measured.y, g.z - measured.z, g.ydot - measured.ydot];
+            for (b, e) in bias.iter_mut().zip(e) {
+                *b += cfg.compensation * (e - *b);
+            }
+        }
+        let Some(sel) = ctl.select_with_recovery(measured, cfg.recovery) else {
+            let why = format!(
+                "measured apex [{:.3}, {:.3}, {:.3}] is outside every deployed policy's domain",
+                measured.y, measured.z, measured.ydot
+            );
+            fail(&mut res, Failure::NoPolicy, [z.y, z.z], why);
+            return res;
+        };
+        let aim = Apex::new(
+            sel.goal.y + bias[0],
+            sel.goal.z + bias[1],
+            sel.goal.ydot + bias[2],
+        );
+        last_goal = Some(sel.goal);
+        let u = match model.control(measured, aim, sel.segment.height) {
+            Ok(u) => u,
+            Err(e) => {
+                fail(
+                    &mut res,
+                    Failure::NoPolicy,
+                    [z.y, z.z],
+                    format!("deadbeat control failed: {e}"),
+                );
+                return res;
+            }
+        };
+        res.controls.push(u);
+        res.policies.push(sel.policy.to_bits());
+        res.steps += 1;
+        match stride(model, setup, &mut res, z, &u, &sel) {
+            Ok(next) => {
+                z = next;
+                res.apexes.push(z.to_array());
+                if sel.is_goal_policy {
+                    // The plan's last policy has been executed: with no disturbance
+                    // this apex is the goal itself; otherwise it is off by what the
+                    // last stride's disturbance did (reported as `final_error`).
+                    res.reached_goal = true;
+                    res.final_error = z.max_abs_diff(setup.plan.goal);
+                    return res;
+                }
+            }
+            Err(f) => {
+                fail(&mut res, f.kind, f.at, f.detail);
+                return res;
+            }
+        }
+    }
+}
+
+/// One stride from the true apex `z`: descent, stance, ascent.
+fn stride(
+    model: &dyn Hopper,
+    setup: &Setup,
+    res: &mut RunResult,
+    z: Apex,
+    u: &[f64; 3],
+    sel: &Selection,
+) -> Result<Apex, StanceFailure> {
+    let p = model.params();
+    let n = setup.config.path_samples;
+    let body = BallisticArc {
+        ay: setup.noise.wind,
+        ..BallisticArc::new(z.y, z.z, z.ydot, 0.0, p.g)
+    };
+    let (dy, dz) = model.touchdown_offset(u);
+    let c = first_contact(setup.terrain, &body.shifted(dy, dz), 0.0);
+    sample(&mut res.path, &body, 0.0, c.time(), n);
+    let (t_td, h_td) = match c {
+        Contact::Touchdown { t, height, .. } => (t, height),
+        c => return Err(flight_failure(&c, (dy, dz), "descending towards", sel)),
+    };
+    let (y, zb) = body.at(t_td);
+    let (vy, vz) = body.velocity(t_td);
+    res.footholds.push([y + dy, h_td]);
+    let (lo, (uy, uz)) = model.stance(
+        FlightState {
+            y,
+            z: zb,
+            ydot: vy,
+            zdot: vz,
+        },
+        u,
+        h_td,
+    )?;
+    res.path.push([lo.y, lo.z]);
+    // Ascent: nothing may be struck before the apex.
+    let up = BallisticArc {
+        ay: setup.noise.wind,
+        ..BallisticArc::new(lo.y, lo.z, lo.ydot, lo.zdot, p.g)
+    };
+    let t_apex = lo.zdot / p.g;
+    let c = first_contact(setup.terrain, &up.shifted(uy, uz), 0.0);
+    if c.time() < t_apex {
+        sample(&mut res.path, &up, 0.0, c.time(), n);
+        return Err(flight_failure(&c, (uy, uz), "rising from", sel));
+    }
+    sample(&mut res.path, &up, 0.0, t_apex, n);
+    let (ya, za) = up.at(t_apex);
+    let (va, _) = up.velocity(t_apex);
+    Ok(Apex::new(ya, za, va))
+}
+
+fn flight_failure(c: &Contact, offset: (f64, f64), phase: &str, sel: &Selection) -> StanceFailure {
+    let (kind, y, z, what) = match *c {
+        Contact::Collision { y, z, .. } => (Failure::Collision, y, z, "the leg struck a riser"),
+        Contact::Hole { y, z, .. } => (Failure::Hole, y, z, "fell into a hole"),
+        Contact::Touchdown { y, height, .. } => (
+            Failure::Collision,
+            y,
+            height,
+            "touched down before the apex",
+        ),
+    };
+    StanceFailure {
+        kind,
+        at: [y - offset.0, z - offset.1],
+        detail: format!(
+            "{what} while {phase} segment {} (contact at y = {y:.3} m)",
+            sel.segment.index
+        ),
+    }
+}
+
+fn sample(path: &mut Vec<[f64; 2]>, arc: &BallisticArc, t0: f64, t1: f64, n: usize) {
+    for i in 1..=n {
+        let (y, z) = arc.at(t0 + (t1 - t0) * i as f64 / n as f64);
+        path.push([y, z]);
+    }
+}
