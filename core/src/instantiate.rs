@@ -74,13 +74,13 @@ impl Pair<'_> {
         if !tj.energy.contains(e_j) {
             return None;
         }
-        let d = self.ri.template.controls.dy;
+        let (lo_a, lo_b) = self.ri.liftoff_interval(vy);
         let up = vy * vz / p.g;
         let (a1, b1) = (
-            self.si.segment.center + l + d.lo + up,
-            self.si.segment.center - l + d.hi + up,
+            self.si.segment.center + lo_a + up,
+            self.si.segment.center + lo_b + up,
         );
-        let cj = self.sj.segment.center - vy * (2.0 * zeta_j / p.g).sqrt();
+        let cj = self.sj.segment.center - vy * (2.0 * zeta_j / p.g).sqrt() - self.rj.toe_offset(vy);
         // Keep a nanometre off both ends, so the goal passes the exact region
         // tests after rounding.
         let (lo, hi) = (a1.max(cj - l) + 1e-9, b1.min(cj + l) - 1e-9);

@@ -8,7 +8,7 @@ use crate::instantiate::{choose_goal, ChoiceWork};
 use crate::model::{Apex, ModelError, Params};
 use crate::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use crate::prepares::PreparesGraph;
-use crate::region::{RegionError, TemplateRegions};
+use crate::region::{RegionError, SlipAdjust, TemplateRegions};
 use crate::safety::{safety, SafetyWeights};
 use crate::template::{paper_templates, PolicyTemplate};
 use crate::terrain::Terrain;
@@ -31,6 +31,8 @@ pub struct PlanConfig {
     pub broad_phase: BroadPhase,
     /// How the deployment orders policies.
     pub pick_best: PickBest,
+    /// Plan BHop policies for a SLIP runner, with the adjustments of Section VII-A.
+    pub slip: Option<SlipAdjust>,
 }
 
 /// How the planner finds the pairs of regions to compare.
@@ -54,6 +56,7 @@ impl Default for PlanConfig {
             weights: SafetyWeights::default(),
             broad_phase: BroadPhase::default(),
             pick_best: PickBest::default(),
+            slip: None,
         }
     }
 }
@@ -161,7 +164,15 @@ impl Plan {
             .templates
             .iter()
             .enumerate()
-            .map(|(i, t)| TemplateRegions::new(i, *t, config.params, config.half_length))
+            .map(|(i, t)| {
+                TemplateRegions::with_adjustment(
+                    i,
+                    *t,
+                    config.params,
+                    config.half_length,
+                    config.slip,
+                )
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let segments = terrain.segments(config.half_length);
         if segments.is_empty() {

@@ -32,6 +32,11 @@ impl Interval {
     pub fn width(&self) -> f64 {
         self.hi - self.lo
     }
+
+    /// `x` clamped into the interval.
+    pub fn clamp(&self, x: f64) -> f64 {
+        x.max(self.lo).min(self.hi)
+    }
 }
 
 /// Admissible BHop controls `U` (42): interval limits on `Δy` (m), `θ` (rad), `k`.

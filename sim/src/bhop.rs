@@ -3,7 +3,7 @@
 //! straight below the body.
 
 use crate::outcome::Failure;
-use crate::runner::{Hopper, StanceFailure};
+use crate::runner::{Foothold, Hopper, StanceFailure};
 use stride_core::model::bhop::{deadbeat, stance, BhopControl};
 use stride_core::model::{Apex, FlightState, Params};
 
@@ -19,8 +19,8 @@ impl Hopper for Bhop {
         &self.params
     }
 
-    fn control(&self, from: Apex, to: Apex, h: f64) -> Result<[f64; 3], String> {
-        deadbeat(&self.params, from, to, h)
+    fn control(&self, from: Apex, to: Apex, foothold: &Foothold) -> Result<[f64; 3], String> {
+        deadbeat(&self.params, from, to, foothold.height)
             .map(|u| u.to_array())
             .map_err(|e| e.to_string())
     }

@@ -6,5 +6,6 @@ pub mod bhop;
 pub mod noise;
 pub mod outcome;
 pub mod runner;
+pub mod slip;
 pub mod svg;
 pub mod sweep;

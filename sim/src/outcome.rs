@@ -52,6 +52,8 @@ pub struct RunResult {
     pub controls: Vec<[f64; 3]>,
     /// Stable id (bits) of the policy selected at each stride.
     pub policies: Vec<u64>,
+    /// The goal apex of the policy selected at each stride.
+    pub goals: Vec<[f64; 3]>,
     /// `(y, ground height)` of each touchdown.
     pub footholds: Vec<[f64; 2]>,
     /// Dense body path `(y, z)` for figures.

@@ -60,13 +60,26 @@ pub struct StanceFailure {
     pub detail: String,
 }
 
+/// Where the planner means the foot to land: the selected policy's ground.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Foothold {
+    /// Ground height as the planner sees it, m.
+    pub height: f64,
+    /// Where on that ground the foot may land, `(y_lo, y_hi)`, m: the flat stretch
+    /// holding the policy's segment, 5 cm in from its edges.
+    pub window: (f64, f64),
+}
+
+/// Margin kept from the edges of the flat ground a foot is meant to land on, m.
+pub const FOOTHOLD_MARGIN: f64 = 0.05;
+
 /// What the closed loop needs of a running model.
 pub trait Hopper {
     /// Model parameters.
     fn params(&self) -> &Params;
     /// The control for the stride from (measured) apex `from` to the policy's goal `to`,
-    /// planned on flat ground of height `h`.
-    fn control(&self, from: Apex, to: Apex, h: f64) -> Result<[f64; 3], String>;
+    /// landing on the planned foothold.
+    fn control(&self, from: Apex, to: Apex, foothold: &Foothold) -> Result<[f64; 3], String>;
     /// Offset `(dy, dz)` of the contact point from the body while descending with `u`.
     fn touchdown_offset(&self, u: &[f64; 3]) -> (f64, f64);
     /// The stance phase from touchdown of the body (`td`) with its contact point on
@@ -106,6 +119,7 @@ pub fn run(model: &dyn Hopper, setup: &Setup, start: Apex, rng: &mut ChaCha8Rng)
         apexes: vec![start.to_array()],
         controls: Vec::new(),
         policies: Vec::new(),
+        goals: Vec::new(),
         footholds: Vec::new(),
         path: vec![[start.y, start.z]],
         final_error: f64::NAN,
@@ -155,7 +169,19 @@ pub fn run(model: &dyn Hopper, setup: &Setup, start: Apex, rng: &mut ChaCha8Rng)
             sel.goal.ydot + bias[2],
         );
         last_goal = Some(sel.goal);
-        let u = match model.control(measured, aim, sel.segment.height) {
+        let seg = sel.segment;
+        let window = setup
+            .plan
+            .terrain
+            .flat_extent(seg.center)
+            .map(|(a, b)| (a + FOOTHOLD_MARGIN, b - FOOTHOLD_MARGIN))
+            .filter(|(a, b)| a <= &seg.left() && &seg.right() <= b)
+            .unwrap_or((seg.left(), seg.right()));
+        let foothold = Foothold {
+            height: seg.height,
+            window,
+        };
+        let u = match model.control(measured, aim, &foothold) {
             Ok(u) => u,
             Err(e) => {
                 fail(
@@ -169,6 +195,7 @@ pub fn run(model: &dyn Hopper, setup: &Setup, start: Apex, rng: &mut ChaCha8Rng)
         };
         res.controls.push(u);
         res.policies.push(sel.policy.to_bits());
+        res.goals.push(sel.goal.to_array());
         res.steps += 1;
         match stride(model, setup, &mut res, z, &u, &sel) {
             Ok(next) => {

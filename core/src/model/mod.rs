@@ -6,6 +6,7 @@
 //! the centre of mass.
 
 pub mod bhop;
+pub mod slip;
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;

@@ -10,7 +10,9 @@ use crate::model::{Apex, Params};
 use crate::template::{Interval, PolicyTemplate};
 
 /// Membership test (41) for a template-local apex.
-pub fn contains(t: &PolicyTemplate, p: &Params, l: f64, z: Apex) -> bool {
+/// `toe` is how far ahead of the BHop touchdown point the foot lands (0 for BHop,
+/// `Y` of (36)–(37) for SLIP).
+pub fn contains(t: &PolicyTemplate, p: &Params, l: f64, toe: f64, z: Apex) -> bool {
     let zeta = z.z - p.rho0;
     if zeta < 0.0 || !t.velocity.contains(z.ydot) {
         return false;
@@ -19,7 +21,7 @@ pub fn contains(t: &PolicyTemplate, p: &Params, l: f64, z: Apex) -> bool {
     if !t.energy.contains(e) {
         return false;
     }
-    let y_td = z.y + z.ydot * (2.0 * zeta / p.g).sqrt();
+    let y_td = z.y + z.ydot * (2.0 * zeta / p.g).sqrt() + toe;
     (-l..=l).contains(&y_td)
 }
 
@@ -35,7 +37,13 @@ pub fn contains(t: &PolicyTemplate, p: &Params, l: f64, z: Apex) -> bool {
 /// surfaces its error is second order in the distance, below a millimetre for the
 /// margins that occur here. Taking the minimum over surfaces (rather than the
 /// nearest point on the boundary) can only under-estimate the distance.
-pub fn margin(t: &PolicyTemplate, p: &Params, l: f64, z: Apex) -> f64 {
+pub fn margin(
+    t: &PolicyTemplate,
+    p: &Params,
+    l: f64,
+    slip: Option<&super::SlipAdjust>,
+    z: Apex,
+) -> f64 {
     let zeta = z.z - p.rho0;
     let v = z.ydot;
     let mut m = t.velocity.margin(v).min(zeta);
@@ -44,14 +52,17 @@ pub fn margin(t: &PolicyTemplate, p: &Params, l: f64, z: Apex) -> f64 {
     m = m.min(t.energy.margin(e) / grad_e);
     let zeta_c = zeta.max(0.0);
     let t_fall = (2.0 * zeta_c / p.g).sqrt();
-    let y_td = z.y + v * t_fall;
+    let toe = slip.map_or(0.0, |s| s.toe_offset(v));
+    let dtoe = slip.map_or(0.0, |s| s.toe_offset(1.0));
+    let y_td = z.y + v * t_fall + toe;
     // ∂y_td/∂ζ = ẏ/√(2gζ) diverges at ζ = 0, where the margin is zero anyway.
     let d_zeta = if zeta_c > 1e-12 {
         v / (2.0 * p.g * zeta_c).sqrt()
     } else {
         f64::INFINITY
     };
-    let grad_y = (1.0 + d_zeta * d_zeta + t_fall * t_fall).sqrt();
+    let d_v = t_fall + dtoe;
+    let grad_y = (1.0 + d_zeta * d_zeta + d_v * d_v).sqrt();
     let my = Interval::new(-l, l).margin(y_td) / grad_y;
     m.min(if my.is_nan() { 0.0 } else { my })
 }

@@ -197,18 +197,17 @@ pub fn contains(r: &TemplateRegions, z: Apex) -> bool {
         return false;
     }
     let y_lo = z.y - z.ydot * vz / p.g;
-    let (a, b) = r.liftoff_interval();
+    let (a, b) = r.liftoff_interval(z.ydot);
     a <= y_lo && y_lo <= b
 }
 
-/// Bounding box of the goal region from the (padded) ranges of `W`: the apex
-/// position is `y_lo + ẏ v_z/g`.
-pub fn bounding_box(w: &GoalVelocitySet, t: &PolicyTemplate, p: &Params, l: f64) -> Box3 {
+/// Bounding box of the goal region from the (padded) ranges of `W` and the hull of
+/// the liftoff interval: the apex position is `y_lo + ẏ v_z/g`.
+pub fn bounding_box(w: &GoalVelocitySet, liftoff: (f64, f64), p: &Params) -> Box3 {
     let (vy, vz) = w.bbox;
     let (fmin, fmax) = (w.product_range.lo / p.g, w.product_range.hi / p.g);
-    let d = t.controls.dy;
     Box3 {
-        y: Interval::new(l + d.lo + fmin, -l + d.hi + fmax),
+        y: Interval::new(liftoff.0 + fmin, liftoff.1 + fmax),
         z: Interval::new(
             p.rho0 + vz.lo * vz.lo / (2.0 * p.g),
             p.rho0 + vz.hi * vz.hi / (2.0 * p.g),

@@ -9,10 +9,12 @@
 mod bbox;
 mod domain;
 mod goal;
+pub mod slip;
 mod touchdown;
 
 pub use bbox::Box3;
 pub use goal::GoalVelocitySet;
+pub use slip::{ShiftLimits, SlipAdjust};
 pub use touchdown::TouchdownVelocitySet;
 
 use crate::model::{Apex, Params};
@@ -64,6 +66,8 @@ pub struct TemplateRegions {
     pub domain_box: Box3,
     /// Bounding box of the feasible goal region, template-local.
     pub goal_box: Box3,
+    /// The SLIP adjustments (35)–(37), when planning BHop policies for a SLIP runner.
+    pub slip: Option<SlipAdjust>,
 }
 
 impl TemplateRegions {
@@ -78,6 +82,17 @@ impl TemplateRegions {
         template: PolicyTemplate,
         params: Params,
         half_length: f64,
+    ) -> Result<Self, RegionError> {
+        Self::with_adjustment(index, template, params, half_length, None)
+    }
+
+    /// As [`TemplateRegions::new`], with the SLIP adjustments of Section VII-A.
+    pub fn with_adjustment(
+        index: usize,
+        template: PolicyTemplate,
+        params: Params,
+        half_length: f64,
+        slip: Option<SlipAdjust>,
     ) -> Result<Self, RegionError> {
         let bad = |what: &str| RegionError::Invalid {
             index,
@@ -123,8 +138,28 @@ impl TemplateRegions {
             .ok_or(RegionError::EmptyDomain { index })?;
         let goal_velocities =
             GoalVelocitySet::new(&template, &touchdown).ok_or(RegionError::EmptyGoal { index })?;
-        let domain_box = domain::bounding_box(&template, &params, half_length);
-        let goal_box = goal::bounding_box(&goal_velocities, &template, &params, half_length);
+        let liftoff_hull = match &slip {
+            Some(s) => s.liftoff_hull(&template, half_length, goal_velocities.bbox.0),
+            None => (
+                half_length + template.controls.dy.lo,
+                -half_length + template.controls.dy.hi,
+            ),
+        };
+        if liftoff_hull.0 > liftoff_hull.1 {
+            return Err(RegionError::EmptyGoal { index });
+        }
+        let mut domain_box = domain::bounding_box(&template, &params, half_length);
+        if let Some(s) = &slip {
+            let (a, b) = (
+                s.toe_offset(domain_box.ydot.lo),
+                s.toe_offset(domain_box.ydot.hi),
+            );
+            domain_box.y = crate::template::Interval::new(
+                domain_box.y.lo - a.max(b),
+                domain_box.y.hi - a.min(b),
+            );
+        }
+        let goal_box = goal::bounding_box(&goal_velocities, liftoff_hull, &params);
         Ok(TemplateRegions {
             index,
             template,
@@ -134,18 +169,37 @@ impl TemplateRegions {
             goal_velocities,
             domain_box,
             goal_box,
+            slip,
         })
     }
 
     /// Domain membership (5)/(41), template-local apex.
     pub fn domain_contains(&self, z: Apex) -> bool {
-        domain::contains(&self.template, &self.params, self.half_length, z)
+        domain::contains(
+            &self.template,
+            &self.params,
+            self.half_length,
+            self.toe_offset(z.ydot),
+            z,
+        )
+    }
+
+    /// How far ahead of the BHop touchdown point the foot lands: 0 for BHop, `Y` of
+    /// (37) for SLIP.
+    pub fn toe_offset(&self, ydot: f64) -> f64 {
+        self.slip.map_or(0.0, |s| s.toe_offset(ydot))
     }
 
     /// Distance-to-boundary measure `d_g` of (34) for a template-local apex inside
     /// the domain (negative outside). See [`domain::margin`] for how it is computed.
     pub fn domain_margin(&self, z: Apex) -> f64 {
-        domain::margin(&self.template, &self.params, self.half_length, z)
+        domain::margin(
+            &self.template,
+            &self.params,
+            self.half_length,
+            self.slip.as_ref(),
+            z,
+        )
     }
 
     /// Feasible goal membership (6)/Appendix B, template-local apex.
@@ -153,10 +207,66 @@ impl TemplateRegions {
         goal::contains(self, z)
     }
 
-    /// The liftoff-position interval of feasible goals, template-local:
-    /// `y_lo ∈ [l + d_l, −l + d_u]` (49)–(50).
-    pub fn liftoff_interval(&self) -> (f64, f64) {
-        let d = self.template.controls.dy;
-        (self.half_length + d.lo, -self.half_length + d.hi)
+    /// The bounding rectangle `((y_lo, y_hi), (z_lo, z_hi))` of the domain's cross
+    /// section at speed `ydot`, template-local; `None` if the section is empty. For
+    /// figures (like the paper's Fig. 13).
+    pub fn domain_section(&self, ydot: f64) -> Option<((f64, f64), (f64, f64))> {
+        let (t, p, l) = (&self.template, &self.params, self.half_length);
+        if !t.velocity.contains(ydot) {
+            return None;
+        }
+        let ke = 0.5 * p.mass * ydot * ydot;
+        let z0 = ((t.energy.lo - ke) / (p.mass * p.g)).max(0.0);
+        let z1 = (t.energy.hi - ke) / (p.mass * p.g);
+        if z1 < z0 {
+            return None;
+        }
+        let fall = |zeta: f64| ydot * (2.0 * zeta / p.g).sqrt() + self.toe_offset(ydot);
+        let (f0, f1) = (fall(z0), fall(z1));
+        Some((
+            (-l - f0.max(f1), l - f0.min(f1)),
+            (p.rho0 + z0, p.rho0 + z1),
+        ))
+    }
+
+    /// The bounding rectangle of the feasible goal region's cross section at speed
+    /// `ydot`, template-local, by scanning the goal-velocity set; `None` if empty.
+    pub fn goal_section(&self, ydot: f64) -> Option<((f64, f64), (f64, f64))> {
+        let p = &self.params;
+        let (_, vz) = self.goal_velocities.bbox;
+        let (a, b) = self.liftoff_interval(ydot);
+        let n = 200;
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for i in 0..=n {
+            let w = vz.lo + vz.width() * i as f64 / n as f64;
+            if self.goal_velocities.contains([ydot, w]) {
+                lo = lo.min(w);
+                hi = hi.max(w);
+            }
+        }
+        if lo > hi || a > b {
+            return None;
+        }
+        let (u0, u1) = (ydot * lo / p.g, ydot * hi / p.g);
+        Some((
+            (a + u0.min(u1), b + u0.max(u1)),
+            (
+                p.rho0 + lo * lo / (2.0 * p.g),
+                p.rho0 + hi * hi / (2.0 * p.g),
+            ),
+        ))
+    }
+
+    /// The liftoff-position interval of feasible goals with speed `ydot`,
+    /// template-local: `y_lo ∈ [l + d_l, −l + d_u]` (49)–(50) for BHop; the adjusted,
+    /// speed-dependent interval of [`slip`] for SLIP.
+    pub fn liftoff_interval(&self, ydot: f64) -> (f64, f64) {
+        match &self.slip {
+            Some(s) => s.liftoff_interval(&self.template, self.half_length, ydot),
+            None => {
+                let d = self.template.controls.dy;
+                (self.half_length + d.lo, -self.half_length + d.hi)
+            }
+        }
     }
 }

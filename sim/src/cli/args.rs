@@ -85,6 +85,8 @@ pub fn counts(s: &str) -> Result<(usize, usize), String> {
 pub enum ModelKind {
     /// The ball-hopper of Section IV-B.
     Bhop,
+    /// The spring-loaded inverted pendulum of Section IV-A, on BHop plans adjusted as in Section VII-A.
+    Slip,
 }
 
 /// Where and towards what to plan.

@@ -3,11 +3,14 @@
 use super::args::{finite, ModelKind, PlanArgs};
 use super::plan_cmd::build_on;
 use clap::Args;
+use stride_core::model::slip::SlipLimits;
 use stride_core::plan::Plan;
+use stride_core::region::{ShiftLimits, SlipAdjust};
 use stride_core::terrain::Terrain;
 use stride_sim::bhop::Bhop;
 use stride_sim::noise::Noise;
 use stride_sim::runner::{Hopper, SimConfig};
+use stride_sim::slip::Slip;
 
 /// Parses `P,V` sensor-noise magnitudes.
 fn sensor(s: &str) -> Result<(f64, f64), String> {
@@ -21,6 +24,21 @@ fn sensor(s: &str) -> Result<(f64, f64), String> {
             Ok((p, v))
         }
         _ => Err(format!("expected 'position,velocity' (m, m/s), got '{s}'")),
+    }
+}
+
+fn shift_limits(s: &str) -> Result<ShiftLimits, String> {
+    let v: Vec<f64> = s.split(',').map(finite).collect::<Result<_, _>>()?;
+    match v.as_slice() {
+        [m, a, b, w] if *m > 0.0 && *a > 0.0 && *b > 0.0 => Ok(ShiftLimits {
+            magnitude: *m,
+            slope_a: *a,
+            slope_b: *b,
+            w0: *w,
+        }),
+        _ => Err(format!(
+            "expected four numbers M,C_a,C_b,w0 with M, C_a, C_b > 0, got '{s}'"
+        )),
     }
 }
 
@@ -47,6 +65,9 @@ pub struct ExperimentArgs {
     /// Ground-map noise: the planner sees each region's height off by up to ±H m (the paper: 0.15).
     #[arg(long, value_parser = nonnegative, allow_hyphen_values = true, default_value = "0")]
     pub ground_noise: f64,
+    /// SLIP only: the shift limits (35) as `M,C_a,C_b,w0` (see `stride_core::region::slip`).
+    #[arg(long, value_parser = shift_limits, allow_hyphen_values = true)]
+    pub slip_limits: Option<ShiftLimits>,
     /// Seed of every random draw.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -54,8 +75,9 @@ pub struct ExperimentArgs {
     #[arg(long, default_value_t = 200)]
     pub max_steps: usize,
     /// Steer a measured apex that is outside every domain by less than this (by the
-    /// domain margin of (34)) with the nearest domain's policy; 0 stops, as the paper.
-    #[arg(long, value_parser = nonnegative, default_value = "0")]
+    /// domain margin of (34)) with the nearest domain's policy; 0 stops there, as the
+    /// paper's controller does.
+    #[arg(long, value_parser = nonnegative, default_value = "0.05")]
     pub recovery: f64,
     /// Disturbance compensation gain in [0, 1]: aim past each goal by the running
     /// average of past strides' apex errors; 0 is off, as the paper.
@@ -97,15 +119,22 @@ impl ExperimentArgs {
         let noise = self.noise();
         noise.validate()?;
         let truth = p.load_terrain()?;
-        let ideal = build_on(p, truth.clone())?;
+        let mut slip = (self.model == ModelKind::Slip).then(SlipAdjust::default);
+        if let (Some(s), Some(l)) = (slip.as_mut(), self.slip_limits) {
+            s.limits = l;
+        }
+        let ideal = build_on(p, truth.clone(), slip)?;
         let plan = if noise.ground > 0.0 {
-            build_on(p, noise.planner_terrain(&truth, self.seed)?)?
+            build_on(p, noise.planner_terrain(&truth, self.seed)?, slip)?
         } else {
             ideal.clone()
         };
+        let params = ideal.config.params;
         let model: Box<dyn Hopper + Sync> = match self.model {
-            ModelKind::Bhop => Box::new(Bhop {
-                params: ideal.config.params,
+            ModelKind::Bhop => Box::new(Bhop { params }),
+            ModelKind::Slip => Box::new(Slip {
+                params,
+                limits: SlipLimits::default(),
             }),
         };
         let config = SimConfig {
@@ -129,6 +158,7 @@ impl ExperimentArgs {
     pub fn model_name(&self) -> &'static str {
         match self.model {
             ModelKind::Bhop => "bhop",
+            ModelKind::Slip => "slip",
         }
     }
 }

@@ -4,6 +4,7 @@ use super::args::{apex, finite, triple, ModelKind};
 use clap::Args;
 use serde::Serialize;
 use stride_core::model::bhop::{self, BhopControl};
+use stride_core::model::slip::{self, SlipControl, SlipLimits};
 use stride_core::model::{Apex, Params};
 
 /// Arguments of `stride deadbeat`.
@@ -32,7 +33,7 @@ pub struct ReturnMapCmd {
     /// Initial apex `y,z,ydot` (world).
     #[arg(long, value_parser = apex, allow_hyphen_values = true)]
     from: Apex,
-    /// Control `dy,theta,k` for BHop (m, rad, -).
+    /// Control: `dy,theta,k` for BHop (m, rad, -); `theta_td,k_c,k_d` for SLIP (rad, N/m, N/m).
     #[arg(long, value_parser = triple, allow_hyphen_values = true)]
     u: [f64; 3],
     /// Ground height, m.
@@ -45,6 +46,9 @@ struct DeadbeatOut {
     model: &'static str,
     u: [f64; 3],
     reached: [f64; 3],
+    /// Max-norm distance from `reached` to the target (0 for BHop; the residual of
+    /// the numerical solve for SLIP).
+    error: f64,
 }
 
 #[derive(Serialize)]
@@ -55,24 +59,44 @@ struct ReturnMapOut {
 
 impl DeadbeatCmd {
     pub fn run(self, json: bool) -> anyhow::Result<()> {
-        let ModelKind::Bhop = self.model;
         let p = Params::default();
-        let u = bhop::deadbeat(&p, self.from, self.to, self.ground)?;
-        let reached = bhop::apex_return_map(&p, self.from, u, self.ground)?;
+        let (name, u, reached) = match self.model {
+            ModelKind::Bhop => {
+                let u = bhop::deadbeat(&p, self.from, self.to, self.ground)?;
+                (
+                    "bhop",
+                    u.to_array(),
+                    bhop::apex_return_map(&p, self.from, u, self.ground)?,
+                )
+            }
+            ModelKind::Slip => {
+                let d =
+                    slip::deadbeat(&p, self.from, self.to, self.ground, &SlipLimits::default())?;
+                ("slip", d.u.to_array(), d.reached)
+            }
+        };
+        let error = reached.max_abs_diff(self.to);
         if json {
             return super::print_json(&DeadbeatOut {
-                model: "bhop",
-                u: u.to_array(),
+                model: name,
+                u,
                 reached: reached.to_array(),
+                error,
             });
         }
+        match self.model {
+            ModelKind::Bhop => println!(
+                "u = [dy {:.6} m, theta {:.6} rad, k {:.6}]",
+                u[0], u[1], u[2]
+            ),
+            ModelKind::Slip => println!(
+                "u = [theta_td {:.6} rad, k_c {:.1} N/m, k_d {:.1} N/m]",
+                u[0], u[1], u[2]
+            ),
+        }
         println!(
-            "u = [dy {:.6} m, theta {:.6} rad, k {:.6}]",
-            u.dy, u.theta, u.k
-        );
-        println!(
-            "reached apex [{:.6}, {:.6}, {:.6}]",
-            reached.y, reached.z, reached.ydot
+            "reached apex [{:.6}, {:.6}, {:.6}] (error {:.2e})",
+            reached.y, reached.z, reached.ydot, error
         );
         Ok(())
     }
@@ -80,13 +104,20 @@ impl DeadbeatCmd {
 
 impl ReturnMapCmd {
     pub fn run(self, json: bool) -> anyhow::Result<()> {
-        let ModelKind::Bhop = self.model;
         let p = Params::default();
-        let next =
-            bhop::apex_return_map(&p, self.from, BhopControl::from_array(self.u), self.ground)?;
+        let (name, next) = match self.model {
+            ModelKind::Bhop => (
+                "bhop",
+                bhop::apex_return_map(&p, self.from, BhopControl::from_array(self.u), self.ground)?,
+            ),
+            ModelKind::Slip => (
+                "slip",
+                slip::apex_return_map(&p, self.from, SlipControl::from_array(self.u), self.ground)?,
+            ),
+        };
         if json {
             return super::print_json(&ReturnMapOut {
-                model: "bhop",
+                model: name,
                 apex: next.to_array(),
             });
         }

@@ -23,11 +23,15 @@ struct PlanOut<'a> {
 
 /// Builds the plan for `a`.
 pub fn build(a: &PlanArgs) -> anyhow::Result<Plan> {
-    build_on(a, a.load_terrain()?)
+    build_on(a, a.load_terrain()?, None)
 }
 
 /// Builds the plan for `a` on `terrain`.
-pub fn build_on(a: &PlanArgs, terrain: stride_core::terrain::Terrain) -> anyhow::Result<Plan> {
+pub fn build_on(
+    a: &PlanArgs,
+    terrain: stride_core::terrain::Terrain,
+    slip: Option<stride_core::region::SlipAdjust>,
+) -> anyhow::Result<Plan> {
     let config = PlanConfig {
         broad_phase: if a.all_pairs {
             BroadPhase::AllPairs
@@ -38,6 +42,7 @@ pub fn build_on(a: &PlanArgs, terrain: stride_core::terrain::Terrain) -> anyhow:
             PickBestArg::Safety => PickBest::Safety,
             PickBestArg::Depth => PickBest::DepthThenSafety,
         },
+        slip,
         ..PlanConfig::default()
     };
     Ok(Plan::build(config, terrain, a.goal)?)

@@ -5,10 +5,38 @@ use super::experiment::ExperimentArgs;
 use clap::Args;
 use serde::Serialize;
 use stride_core::model::Apex;
+use stride_core::plan::Plan;
+use stride_core::policy::PolicyId;
 use stride_sim::noise::run_rng;
 use stride_sim::outcome::RunResult;
 use stride_sim::runner::{run, Setup};
-use stride_sim::svg::{run_svg, RunPicture};
+use stride_sim::svg::{run_svg, ApexBox, BoxKind, RunPicture};
+
+/// Cross sections of the chosen policies' regions at each stride (like Fig. 13):
+/// the domain at the apex's speed, the goal region at the goal's speed.
+fn policy_boxes(plan: &Plan, r: &RunResult) -> Vec<ApexBox> {
+    let mut out = Vec::new();
+    for (k, bits) in r.policies.iter().enumerate() {
+        let Some(a) = plan.instantiated.get(PolicyId::from_bits(*bits)) else {
+            continue;
+        };
+        let s = &plan.situated[a.situated];
+        let reg = &plan.regions[s.template];
+        let (dy, dz) = (s.segment.center, s.segment.height);
+        let shift = |((y0, y1), (z0, z1)): ((f64, f64), (f64, f64)), kind| ApexBox {
+            y: (y0 + dy, y1 + dy),
+            z: (z0 + dz, z1 + dz),
+            kind,
+        };
+        if let Some(sec) = reg.domain_section(r.apexes[k][2]) {
+            out.push(shift(sec, BoxKind::Domain));
+        }
+        if let Some(sec) = reg.goal_section(a.goal.ydot) {
+            out.push(shift(sec, BoxKind::Goal));
+        }
+    }
+    out
+}
 
 /// Arguments of `stride run`.
 #[derive(Debug, Args)]
@@ -69,6 +97,7 @@ impl RunCmd {
                 g.ydot
             );
             let failure = r.failure.zip(r.failure_at).map(|(f, at)| (f.as_str(), at));
+            let boxes = policy_boxes(&e.plan, &r);
             let pic = RunPicture {
                 terrain: &e.truth,
                 rho0: e.plan.config.params.rho0,
@@ -79,7 +108,7 @@ impl RunCmd {
                 failure,
                 title: &title,
                 subtitle: &summary,
-                boxes: &[],
+                boxes: &boxes,
             };
             std::fs::write(path, run_svg(&pic)).map_err(|err| {
                 anyhow::anyhow!("cannot write the SVG to {}: {err}", path.display())

@@ -1,0 +1,298 @@
+//! The position-aware SLIP deadbeat controller (12)–(16): the control
+//! `u = [θ_td, k_c, k_d]` whose stride from apex `Z0` ends at apex `Z*`.
+//!
+//! As in the paper, `k_d` is never searched: given `θ_td` and `k_c`, the
+//! compression to the bottom `ρ_b` is integrated and the energy balance (12)
+//! `k_d = k_c + 2(E* − E0)/(ρ0 − ρ_b)²` makes the apex energy exactly `E*`. What is
+//! left are the two monotone relations the paper exploits (Fig. 5): the touchdown
+//! angle sets the liftoff direction, hence the apex speed (the inner problem
+//! (13)–(14)), and the compression stiffness sets the stance time, hence the apex
+//! position (the outer problem (15)–(16)). Instead of two nested 1-D searches we
+//! solve both at once by a damped Gauss–Newton (Levenberg–Marquardt) iteration on
+//! `(θ_td, ln k_c)` over the **true** numerical return map, minimising
+//! `|y − y*|² + |z − z*|² + |ẏ − ẏ*|²` — the zero of `C1` and `C2` when it exists,
+//! their least-squares compromise when the target is out of the SLIP's reach. Each
+//! iteration costs three strides of two stances each (a stance is ~6 µs), and the
+//! BHop deadbeat (25)–(29) gives the starting angle; no approximate analytic stance
+//! map is needed at this cost.
+
+use super::{stride, SlipControl, SlipError, DEFAULT_STIFFNESS};
+use crate::model::bhop;
+use crate::model::{Apex, Params};
+use crate::template::Interval;
+use nalgebra::{Matrix2, Vector2};
+use serde::{Deserialize, Serialize};
+
+/// Admissible SLIP controls.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SlipLimits {
+    /// Touchdown angle range, rad.
+    pub theta_td: Interval,
+    /// Compression stiffness range, N/m.
+    pub k_c: Interval,
+    /// Range of `k_d/k_c`: the BHop gain `k ∈ [0.7, 1.4]` is `√(k_d/k_c)`, so
+    /// `[0.5, 2]` (Section VII-A).
+    pub ratio: Interval,
+}
+
+impl Default for SlipLimits {
+    fn default() -> Self {
+        SlipLimits {
+            theta_td: Interval::new(-1.2, 1.2),
+            k_c: Interval::new(0.25 * DEFAULT_STIFFNESS, 4.0 * DEFAULT_STIFFNESS),
+            ratio: Interval::new(0.5, 2.0),
+        }
+    }
+}
+
+/// The touchdown angles (within `limits`) that put the toe, falling from `apex`
+/// onto flat ground of height `h`, inside `[window.0, window.1]`: the leg angle
+/// decides the foothold, so a controller that must land on a planned foothold
+/// searches only these. Scanned at 0.01 rad; `None` if no angle does.
+pub fn theta_range_for_toe(
+    p: &Params,
+    apex: Apex,
+    h: f64,
+    window: (f64, f64),
+    limits: Interval,
+) -> Option<Interval> {
+    let n = ((limits.width() / 0.01).ceil() as usize).max(2);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for i in 0..=n {
+        let th = limits.lo + limits.width() * i as f64 / n as f64;
+        let fall = apex.z - h - p.rho0 * th.cos();
+        if fall < 0.0 {
+            continue;
+        }
+        let toe = apex.y + apex.ydot * (2.0 * fall / p.g).sqrt() + p.rho0 * th.sin();
+        if window.0 <= toe && toe <= window.1 {
+            lo = lo.min(th);
+            hi = hi.max(th);
+        }
+    }
+    (lo <= hi).then(|| Interval::new(lo, hi))
+}
+
+/// The BHop velocity gain `k` that corresponds to a SLIP stiffness ratio: for a
+/// radial bounce the stored energy `½ k_c x²` is returned as `½ k_d x²`, so the
+/// radial speed scales by `√(k_d/k_c)` (Section VII-A's `k ↔ k_d/k_c`).
+pub fn bhop_gain_of_ratio(ratio: f64) -> f64 {
+    ratio.sqrt()
+}
+
+/// A solved (or best-effort) deadbeat control.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SlipDeadbeat {
+    /// The control.
+    pub u: SlipControl,
+    /// The apex the true return map reaches with it.
+    pub reached: Apex,
+    /// `max(|Δy|, |Δz|, |Δẏ|)` between `reached` and the target.
+    pub error: f64,
+    /// Strides evaluated.
+    pub strides: usize,
+}
+
+/// Iteration settings.
+const MAX_ITERATIONS: usize = 14;
+const TOLERANCE: f64 = 1e-7;
+const FD_STEP: f64 = 1e-5;
+/// Touchdown angles of the starting grid.
+const GRID_THETA: usize = 9;
+
+struct Problem<'a> {
+    p: &'a Params,
+    from: Apex,
+    to: Apex,
+    h: f64,
+    lim: &'a SlipLimits,
+    de: f64,
+    strides: usize,
+}
+
+impl Problem<'_> {
+    fn control(&self, x: Vector2<f64>, rho_b: f64) -> SlipControl {
+        let k_c = self.lim.k_c.clamp(DEFAULT_STIFFNESS * x[1].exp());
+        let theta = self.lim.theta_td.clamp(x[0]);
+        let dx = self.p.rho0 - rho_b;
+        let k_d = if dx > 1e-9 {
+            k_c + 2.0 * self.de / (dx * dx)
+        } else {
+            k_c
+        };
+        SlipControl::new(theta, k_c, self.lim.ratio.clamp(k_d / k_c) * k_c)
+    }
+
+    /// The stride for `x = (θ_td, ln(k_c/k0))` with `k_d` from (12).
+    fn eval(&mut self, x: Vector2<f64>) -> Option<(SlipControl, Apex, [f64; 3])> {
+        let u0 = self.control(x, self.p.rho0);
+        self.strides += 1;
+        let (a0, st) = stride(self.p, self.from, u0, self.h).ok()?;
+        let u = self.control(x, st.rho_bottom);
+        let apex = if u.k_d == u0.k_d {
+            a0
+        } else {
+            self.strides += 1;
+            stride(self.p, self.from, u, self.h).ok()?.0
+        };
+        let r = [
+            apex.y - self.to.y,
+            apex.z - self.to.z,
+            apex.ydot - self.to.ydot,
+        ];
+        Some((u, apex, r))
+    }
+}
+
+fn cost(r: &[f64; 3]) -> f64 {
+    r.iter().map(|x| x * x).sum()
+}
+
+/// The position-aware deadbeat control (12)–(16) from apex `from` to apex `to`,
+/// touching down and lifting off on flat ground of height `h`.
+///
+/// Returns the best control found and the apex the true return map reaches with
+/// it; `error` is zero (to ~1e-7) when the target is reachable within `limits`.
+/// Fails only when no stride from `from` can be evaluated at all (e.g. an apex too
+/// low for any touchdown).
+pub fn deadbeat(
+    p: &Params,
+    from: Apex,
+    to: Apex,
+    h: f64,
+    limits: &SlipLimits,
+) -> Result<SlipDeadbeat, SlipError> {
+    for (what, v) in [
+        ("from y", from.y),
+        ("from z", from.z),
+        ("from ydot", from.ydot),
+        ("to y", to.y),
+        ("to z", to.z),
+        ("to ydot", to.ydot),
+        ("ground h", h),
+    ] {
+        if !v.is_finite() {
+            return Err(SlipError::NonFinite { what, value: v });
+        }
+    }
+    let energy = |a: Apex| p.mass * p.g * a.z + 0.5 * p.mass * a.ydot * a.ydot;
+    let mut pb = Problem {
+        p,
+        from,
+        to,
+        h,
+        lim: limits,
+        de: energy(to) - energy(from),
+        strides: 0,
+    };
+    // Starting point: the BHop deadbeat's angle (the same leg-angle meaning), then,
+    // unless that is already close, a coarse grid over (θ_td, k_c).
+    let theta0 = bhop::deadbeat(p, from, to, h)
+        .map(|u| u.theta)
+        .unwrap_or(0.0);
+    let mut best: Option<(Vector2<f64>, SlipControl, Apex, [f64; 3])> = None;
+    let consider = |pb: &mut Problem,
+                    best: &mut Option<(Vector2<f64>, SlipControl, Apex, [f64; 3])>,
+                    x: Vector2<f64>| {
+        if let Some((u, a, r)) = pb.eval(x) {
+            if best.as_ref().is_none_or(|b| cost(&r) < cost(&b.3)) {
+                *best = Some((x, u, a, r));
+            }
+        }
+    };
+    consider(
+        &mut pb,
+        &mut best,
+        Vector2::new(limits.theta_td.clamp(theta0), 0.0),
+    );
+    if best.as_ref().is_none_or(|b| cost(&b.3) > 1e-4) {
+        for i in 0..GRID_THETA {
+            let th = -0.6 + 1.2 * i as f64 / (GRID_THETA - 1) as f64;
+            for s0 in [-0.7, 0.0, 0.7] {
+                consider(
+                    &mut pb,
+                    &mut best,
+                    Vector2::new(limits.theta_td.clamp(th), s0),
+                );
+            }
+        }
+    }
+    let Some((mut x, mut u, mut apex, mut r)) = best else {
+        // Nothing evaluates: report why, from the plain stride at the start.
+        let u = SlipControl::new(
+            limits.theta_td.clamp(theta0),
+            DEFAULT_STIFFNESS,
+            DEFAULT_STIFFNESS,
+        );
+        return Err(stride(p, from, u, h)
+            .err()
+            .unwrap_or(SlipError::NoApex { zdot: 0.0 }));
+    };
+    let mut lambda: f64 = 1e-3;
+    for _ in 0..MAX_ITERATIONS {
+        if r.iter().all(|e| e.abs() < TOLERANCE) {
+            break;
+        }
+        // Forward-difference Jacobian of the three residuals in (θ, ln k_c).
+        let mut jac = [[0.0; 2]; 3];
+        let mut ok = true;
+        for j in 0..2 {
+            // Forward difference, or backward where the forward stride fails.
+            let mut got = false;
+            for h_fd in [FD_STEP, -FD_STEP] {
+                let mut xp = x;
+                xp[j] += h_fd;
+                if let Some((_, _, rp)) = pb.eval(xp) {
+                    for i in 0..3 {
+                        jac[i][j] = (rp[i] - r[i]) / h_fd;
+                    }
+                    got = true;
+                    break;
+                }
+            }
+            ok &= got;
+        }
+        if !ok {
+            break;
+        }
+        let mut jtj = Matrix2::<f64>::zeros();
+        let mut jtr = Vector2::<f64>::zeros();
+        for i in 0..3 {
+            for a in 0..2 {
+                jtr[a] += jac[i][a] * r[i];
+                for b in 0..2 {
+                    jtj[(a, b)] += jac[i][a] * jac[i][b];
+                }
+            }
+        }
+        let mut improved = false;
+        for _ in 0..6 {
+            let mut m = jtj;
+            m[(0, 0)] += lambda * jtj[(0, 0)].max(1e-12);
+            m[(1, 1)] += lambda * jtj[(1, 1)].max(1e-12);
+            let Some(step) = m.lu().solve(&(-jtr)) else {
+                break;
+            };
+            let xn = x + step;
+            if let Some((un, an, rn)) = pb.eval(xn) {
+                if cost(&rn) < cost(&r) {
+                    (x, u, apex, r) = (xn, un, an, rn);
+                    lambda = (lambda / 3.0).max(1e-9);
+                    improved = true;
+                    break;
+                }
+            }
+            lambda *= 4.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    let error = r.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
+    Ok(SlipDeadbeat {
+        u,
+        reached: apex,
+        error,
+        strides: pb.strides,
+    })
+}
