@@ -24,7 +24,7 @@ pub struct Deployment {
 }
 
 /// How `pickbest` of Fig. 7 orders the queue.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum PickBest {
     /// The safest policy first, by (34), as in the paper's experiments.
     #[default]
@@ -32,13 +32,16 @@ pub enum PickBest {
     /// The policy fewest strides from the goal first (its depth in the backchaining
     /// tree), then the safest: shorter runs, still any order Fig. 7 allows.
     DepthThenSafety,
+    /// The largest `h − λ·depth`: the safety measure (34) less `λ` per stride to the
+    /// goal, so long chains of safe hops in place rank below progress.
+    SafetyLessDepth(f64),
 }
 
 /// Queue entry: ordered by (negated depth when it counts) and safety, ties broken
 /// by content so the order does not depend on id allocation.
 struct Queued {
     depth_key: i64,
-    safety: f64,
+    score: f64,
     tie: (i64, usize, i64, usize),
     depth: u32,
     id: PolicyId,
@@ -59,7 +62,7 @@ impl Ord for Queued {
     fn cmp(&self, o: &Self) -> Ordering {
         self.depth_key
             .cmp(&o.depth_key)
-            .then_with(|| self.safety.total_cmp(&o.safety))
+            .then_with(|| self.score.total_cmp(&o.score))
             .then_with(|| o.tie.cmp(&self.tie))
     }
 }
@@ -92,11 +95,14 @@ impl Deployment {
                 .unwrap_or((i64::MIN, usize::MAX));
             Queued {
                 depth_key: match pick {
-                    PickBest::Safety => 0,
                     PickBest::DepthThenSafety => -i64::from(depth),
+                    _ => 0,
                 },
                 depth,
-                safety: a.safety,
+                score: match pick {
+                    PickBest::SafetyLessDepth(l) => a.safety - l * f64::from(depth),
+                    _ => a.safety,
+                },
                 tie: (s.segment.index, s.template, ts, tt),
                 id,
             }

@@ -304,3 +304,158 @@ fn sweep_reports_outcomes_and_merge_recombines_shards() {
         let _ = std::fs::remove_file(f);
     }
 }
+
+/// The three numbers of a JSON array, for passing back on the command line.
+fn triple_arg(v: &Value) -> String {
+    let a = v.as_array().expect("an array");
+    assert_eq!(a.len(), 3, "three numbers: {v}");
+    a.iter()
+        .map(|x| x.as_f64().expect("a number").to_string())
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+#[test]
+fn slip_return_map_and_deadbeat_round_trip() {
+    // (0.45, 1.45, 0.6) is within one SLIP stride of (0, 1.5, 0.5); 0.9 m is not
+    // (the longest stride there, at k_c = 5 kN/m, reaches y ≈ 0.62): that target is
+    // answered with the best effort and its residual.
+    let target = [0.45, 1.45, 0.6];
+    let v = json(&[
+        "deadbeat",
+        "--model",
+        "slip",
+        "--from",
+        "0,1.5,0.5",
+        "--to",
+        "0.45,1.45,0.6",
+        "--ground",
+        "0",
+        "--json",
+    ]);
+    assert_eq!(v["model"], Value::String("slip".into()), "{v}");
+    let u = triple_arg(&v["u"]);
+    let error = v["error"].as_f64().expect("error");
+    assert!(error < 1e-6, "{v}");
+    let back = json(&[
+        "return-map",
+        "--model",
+        "slip",
+        "--from",
+        "0,1.5,0.5",
+        "--u",
+        &u,
+        "--ground",
+        "0",
+        "--json",
+    ]);
+    for (i, want) in target.iter().enumerate() {
+        let got = back["apex"][i].as_f64().expect("apex component");
+        assert!((got - want).abs() < 1e-6, "{back} vs {target:?}");
+        let reached = v["reached"][i].as_f64().expect("reached component");
+        assert!((reached - got).abs() < 1e-9, "{v} vs {back}");
+    }
+    let far = json(&[
+        "deadbeat",
+        "--model",
+        "slip",
+        "--from",
+        "0,1.5,0.5",
+        "--to",
+        "0.9,1.45,0.6",
+        "--ground",
+        "0",
+        "--json",
+    ]);
+    let far_error = far["error"].as_f64().expect("error");
+    assert!(far_error > 0.1, "0.9 m is out of reach: {far}");
+    let far_back = json(&[
+        "return-map",
+        "--model",
+        "slip",
+        "--from",
+        "0,1.5,0.5",
+        "--u",
+        &triple_arg(&far["u"]),
+        "--json",
+    ]);
+    let dist = [0.9, 1.45, 0.6]
+        .iter()
+        .enumerate()
+        .map(|(i, w)| (far_back["apex"][i].as_f64().unwrap() - w).abs())
+        .fold(0.0_f64, f64::max);
+    assert!(
+        (dist - far_error).abs() < 1e-9,
+        "`error` is the true residual: {far} vs {far_back}"
+    );
+}
+
+#[test]
+fn degenerate_slip_controls_are_refused_with_a_reason() {
+    let slip = |from: &str, u: &str, needle: &str| {
+        refused(
+            &[
+                "return-map",
+                "--model",
+                "slip",
+                "--from",
+                from,
+                "--u",
+                u,
+                "--ground",
+                "0",
+                "--json",
+            ],
+            needle,
+        );
+    };
+    slip(
+        "0,1.5,0.5",
+        "0.1,0,20000",
+        "spring stiffness k_c = 0 N/m is not positive",
+    );
+    slip("0,1.5,0.5", "0.1,20000,-5", "spring stiffness k_d = -5 N/m");
+    slip("0,1.5,0.5", "1.6,20000,20000", "at or above the horizontal");
+    slip("0,1.5,0.5", "-1.6,20000,20000", "|θ_td| ≥ π/2");
+    // A decompression spring far too weak to carry the body (500 N/m against
+    // m g = 785 N): the body sinks to the ground before the leg regains ρ0.
+    slip("0,1.5,0.5", "0.1,20000,500", "the body reaches the ground");
+    // Strong enough to hold the body up but not to push it back out to ρ0 (a
+    // vertical bounce: 3 kN/m < 2 m g / (ρ0 − ρ_b) ≈ 6.5 kN/m): no liftoff.
+    slip(
+        "0,1.5,0",
+        "0,20000,3000",
+        "the leg does not return to its rest length",
+    );
+    slip("0,1.5,0.5", "0.1,20000,3000", "liftoff velocity");
+    // Below the touchdown height h + ρ0 cos θ_td.
+    slip("0,0.9,0.5", "0.1,20000,20000", "below the touchdown height");
+}
+
+#[test]
+fn slip_sweep_runs_a_small_grid() {
+    let v = json(&[
+        "sweep", "--model", "slip", "--y", "0,1", "--z", "1.3,1.7", "--n", "3,3", "--json",
+    ]);
+    assert_eq!(v["spec"]["model"], Value::String("slip".into()), "{v}");
+    assert_eq!(v["grid_points"].as_u64(), Some(9), "{v}");
+    let runs = v["runs"].as_u64().expect("runs");
+    let reached = v["reached"].as_u64().expect("reached");
+    assert!(
+        runs > 0,
+        "some starts of the box lie in the SLIP plan's domain: {v}"
+    );
+    assert!(reached <= runs, "{v}");
+    assert_eq!(
+        v["outcomes"].as_array().expect("outcomes").len() as u64,
+        runs,
+        "{v}"
+    );
+    let failed: u64 = v["failures"]
+        .as_object()
+        .expect("failures")
+        .values()
+        .map(|n| n.as_u64().expect("a count"))
+        .sum();
+    assert_eq!(reached + failed, runs, "{v}");
+}

@@ -17,9 +17,10 @@
 //! the origin, about `Δy ∈ [0.10 v, 0.39 v]` at average speed `v > 0` and mirrored
 //! for `v < 0`: a stance lasts a spring's half period whatever the control, so the
 //! body moves about `v` times it (Fig. 18's "much smaller range for low
-//! velocities"). The defaults (`M = 1`, `C_a = 0.565`, `C_b = 0.19`, `w0 = 0`) give
-//! `[0.12 v, 0.36 v]` near zero, saturating gently, inside that band
-//! (`tests/slip.rs` checks it against the controller). The limits replace the BHop
+//! velocities"). The band narrows for high apexes (at 2.2 m, `v = 0.5`, it ends
+//! near `0.15`). The defaults (`M = 1`, `C_a = 0.45`, `C_b = 0.19`, `w0 = 0`) give
+//! `[0.12 v, 0.29 v]` near zero, saturating gently, inside that band for apex
+//! heights up to 2.2 m (`tests/slip.rs` checks it against the controller). The limits replace the BHop
 //! templates' `[d_l, d_u]`.
 //!
 //! # The domain adjustment (36)–(37)
@@ -63,7 +64,7 @@ impl Default for ShiftLimits {
     fn default() -> Self {
         ShiftLimits {
             magnitude: 1.0,
-            slope_a: 0.565,
+            slope_a: 0.45,
             slope_b: 0.19,
             w0: 0.0,
         }

@@ -104,6 +104,9 @@ pub struct PlanArgs {
     /// How the deployment orders policies (Fig. 7's pickbest).
     #[arg(long, value_enum, default_value = "safety")]
     pub pick_best: PickBestArg,
+    /// With `--pick-best blend`: safety (34) lost per stride to the goal.
+    #[arg(long, value_parser = finite, default_value = "0.02")]
+    pub depth_weight: f64,
 }
 
 /// `pickbest` of Fig. 7.
@@ -113,6 +116,8 @@ pub enum PickBestArg {
     Safety,
     /// Fewest strides to the goal first, then safest.
     Depth,
+    /// Safest first after subtracting `--depth-weight` per stride to the goal.
+    Blend,
 }
 
 impl PlanArgs {

@@ -41,6 +41,7 @@ pub fn build_on(
         pick_best: match a.pick_best {
             PickBestArg::Safety => PickBest::Safety,
             PickBestArg::Depth => PickBest::DepthThenSafety,
+            PickBestArg::Blend => PickBest::SafetyLessDepth(a.depth_weight),
         },
         slip,
         ..PlanConfig::default()

@@ -48,7 +48,8 @@ impl Default for SlipLimits {
 /// The touchdown angles (within `limits`) that put the toe, falling from `apex`
 /// onto flat ground of height `h`, inside `[window.0, window.1]`: the leg angle
 /// decides the foothold, so a controller that must land on a planned foothold
-/// searches only these. Scanned at 0.01 rad; `None` if no angle does.
+/// searches only these: one contiguous range (the one nearest the upright leg, if
+/// several fit). Scanned at 0.01 rad; `None` if no angle does.
 pub fn theta_range_for_toe(
     p: &Params,
     apex: Apex,
@@ -57,20 +58,44 @@ pub fn theta_range_for_toe(
     limits: Interval,
 ) -> Option<Interval> {
     let n = ((limits.width() / 0.01).ceil() as usize).max(2);
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let inside = |th: f64| {
+        let fall = apex.z - h - p.rho0 * th.cos();
+        fall >= 0.0 && {
+            let toe = apex.y + apex.ydot * (2.0 * fall / p.g).sqrt() + p.rho0 * th.sin();
+            window.0 <= toe && toe <= window.1
+        }
+    };
+    // The toe need not move monotonically with the angle (at speed, a steeper leg
+    // also falls longer), so the angles that fit can form several runs: take the
+    // run nearest the upright leg.
+    let mut runs: Vec<Interval> = Vec::new();
+    let mut open: Option<f64> = None;
+    let mut last = limits.lo;
     for i in 0..=n {
         let th = limits.lo + limits.width() * i as f64 / n as f64;
-        let fall = apex.z - h - p.rho0 * th.cos();
-        if fall < 0.0 {
-            continue;
+        match (inside(th), open) {
+            (true, None) => open = Some(th),
+            (false, Some(a)) => {
+                runs.push(Interval::new(a, last));
+                open = None;
+            }
+            _ => {}
         }
-        let toe = apex.y + apex.ydot * (2.0 * fall / p.g).sqrt() + p.rho0 * th.sin();
-        if window.0 <= toe && toe <= window.1 {
-            lo = lo.min(th);
-            hi = hi.max(th);
-        }
+        last = th;
     }
-    (lo <= hi).then(|| Interval::new(lo, hi))
+    if let Some(a) = open {
+        runs.push(Interval::new(a, last));
+    }
+    runs.into_iter().min_by(|a, b| {
+        let d = |r: &Interval| {
+            if r.contains(0.0) {
+                0.0
+            } else {
+                r.lo.abs().min(r.hi.abs())
+            }
+        };
+        d(a).total_cmp(&d(b))
+    })
 }
 
 /// The BHop velocity gain `k` that corresponds to a SLIP stiffness ratio: for a
@@ -125,11 +150,24 @@ impl Problem<'_> {
 
     /// The stride for `x = (θ_td, ln(k_c/k0))` with `k_d` from (12).
     fn eval(&mut self, x: Vector2<f64>) -> Option<(SlipControl, Apex, [f64; 3])> {
+        // The compression (and so ρ_b) does not depend on k_d: probe with k_d = k_c,
+        // and if that stride has no apex, with the stiffest admissible k_d.
         let u0 = self.control(x, self.p.rho0);
-        self.strides += 1;
-        let (a0, st) = stride(self.p, self.from, u0, self.h).ok()?;
-        let u = self.control(x, st.rho_bottom);
-        let apex = if u.k_d == u0.k_d {
+        let mut probe = None;
+        for ratio in [1.0, self.lim.ratio.hi] {
+            let up = SlipControl {
+                k_d: u0.k_c * ratio,
+                ..u0
+            };
+            self.strides += 1;
+            if let Ok((a, st)) = stride(self.p, self.from, up, self.h) {
+                probe = Some((up, a, st.rho_bottom));
+                break;
+            }
+        }
+        let (up, a0, rho_b) = probe?;
+        let u = self.control(x, rho_b);
+        let apex = if u.k_d == up.k_d {
             a0
         } else {
             self.strides += 1;
