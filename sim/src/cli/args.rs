@@ -104,6 +104,10 @@ pub struct PlanArgs {
     /// How the deployment orders policies (Fig. 7's pickbest).
     #[arg(long, value_enum, default_value = "safety")]
     pub pick_best: PickBestArg,
+    /// Do not instantiate pairs whose best goal is nearer than this to the prepared
+    /// domain's boundary (`d_g` of (34), in apex coordinates); 0 keeps all, as the paper.
+    #[arg(long, value_parser = finite, default_value = "0.01")]
+    pub min_goal_margin: f64,
     /// With `--pick-best blend`: safety (34) lost per stride to the goal.
     #[arg(long, value_parser = finite, default_value = "0.02")]
     pub depth_weight: f64,

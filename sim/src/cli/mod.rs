@@ -1,5 +1,13 @@
 //! The `stride` command line.
 
+/// `println!` that ignores a closed stdout (e.g. piped into `head`) instead of panicking.
+macro_rules! outln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
 mod args;
 mod experiment;
 mod model_cmd;
@@ -51,6 +59,6 @@ pub fn run() -> anyhow::Result<()> {
 
 /// Prints `v` as one JSON object on stdout.
 fn print_json(v: &impl serde::Serialize) -> anyhow::Result<()> {
-    println!("{}", serde_json::to_string(v)?);
+    outln!("{}", serde_json::to_string(v)?);
     Ok(())
 }

@@ -85,16 +85,16 @@ impl DeadbeatCmd {
             });
         }
         match self.model {
-            ModelKind::Bhop => println!(
+            ModelKind::Bhop => outln!(
                 "u = [dy {:.6} m, theta {:.6} rad, k {:.6}]",
                 u[0], u[1], u[2]
             ),
-            ModelKind::Slip => println!(
+            ModelKind::Slip => outln!(
                 "u = [theta_td {:.6} rad, k_c {:.1} N/m, k_d {:.1} N/m]",
                 u[0], u[1], u[2]
             ),
         }
-        println!(
+        outln!(
             "reached apex [{:.6}, {:.6}, {:.6}] (error {:.2e})",
             reached.y, reached.z, reached.ydot, error
         );
@@ -121,7 +121,7 @@ impl ReturnMapCmd {
                 apex: next.to_array(),
             });
         }
-        println!("apex [{:.6}, {:.6}, {:.6}]", next.y, next.z, next.ydot);
+        outln!("apex [{:.6}, {:.6}, {:.6}]", next.y, next.z, next.ydot);
         Ok(())
     }
 }

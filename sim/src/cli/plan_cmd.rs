@@ -44,6 +44,7 @@ pub fn build_on(
             PickBestArg::Blend => PickBest::SafetyLessDepth(a.depth_weight),
         },
         slip,
+        min_goal_margin: a.min_goal_margin,
         ..PlanConfig::default()
     };
     Ok(Plan::build(config, terrain, a.goal)?)
@@ -60,27 +61,27 @@ impl PlanCmd {
                 stats: s,
             });
         }
-        println!(
+        outln!(
             "terrain {}  goal [{}, {}, {}]",
             self.plan.terrain, plan.goal.y, plan.goal.z, plan.goal.ydot
         );
-        println!("  segments        {:>9}", s.segments);
-        println!("  situated        {:>9}", s.situated);
-        println!("  instantiated    {:>9}", s.instantiated);
-        println!("  goal policies   {:>9}", s.goal_policies);
-        println!(
+        outln!("  segments        {:>9}", s.segments);
+        outln!("  situated        {:>9}", s.situated);
+        outln!("  instantiated    {:>9}", s.instantiated);
+        outln!("  goal policies   {:>9}", s.goal_policies);
+        outln!(
             "  prepares pairs  {:>9}   (Def. 2, expanded; {} edges stored)",
             s.edges, s.stored_edges
         );
-        println!(
+        outln!(
             "  comparisons     {:>9.1}   per situated policy after the box check (max {})",
             s.comparisons_mean, s.comparisons_max
         );
-        println!(
+        outln!(
             "  deployed        {:>9}   ({} situated policies)",
             s.deployed, s.deployed_situated
         );
-        println!("  build           {:>9.3} s", s.build_seconds);
+        outln!("  build           {:>9.3} s", s.build_seconds);
         Ok(())
     }
 }

@@ -127,25 +127,25 @@ impl RunCmd {
                 svg: self.svg.as_ref().map(|p| p.display().to_string()),
             });
         }
-        println!(
+        outln!(
             "planned {} policies on {} ({} segments) in {:.3} s",
             e.plan.stats.deployed,
             self.plan.terrain,
             e.plan.stats.segments,
             e.plan.stats.build_seconds
         );
-        println!(
+        outln!(
             "from [{}, {}, {}]: {summary}",
             self.start.y, self.start.z, self.start.ydot
         );
         if let Some(d) = &r.failure_detail {
-            println!("  {d}");
+            outln!("  {d}");
         }
         if let Some(a) = r.apexes.last() {
-            println!("  last apex [{:.3}, {:.3}, {:.3}]", a[0], a[1], a[2]);
+            outln!("  last apex [{:.3}, {:.3}, {:.3}]", a[0], a[1], a[2]);
         }
         if let Some(p) = &self.svg {
-            println!("  picture: {}", p.display());
+            outln!("  picture: {}", p.display());
         }
         Ok(())
     }

@@ -169,7 +169,7 @@ fn print_summary(r: &SweepReport, seconds: f64) {
         .shard
         .map(|(k, n)| format!(" (shard {k}/{n}: {} runs)", r.runs))
         .unwrap_or_default();
-    println!(
+    outln!(
         "{} of {} grid points lie in the deployment's domain{part}; {} of {} runs reached the goal ({:.2} %), mean {:.1} strides, final error ≤ {:.3}",
         r.initial_conditions,
         r.grid_points,
@@ -180,10 +180,10 @@ fn print_summary(r: &SweepReport, seconds: f64) {
         r.max_final_error
     );
     for (k, n) in &r.failures {
-        println!("  {}: {n}", k.as_str());
+        outln!("  {}: {n}", k.as_str());
     }
     if seconds.is_finite() {
-        println!("  {seconds:.2} s");
+        outln!("  {seconds:.2} s");
     }
 }
 
