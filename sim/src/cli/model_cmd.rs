@@ -87,16 +87,23 @@ impl DeadbeatCmd {
         match self.model {
             ModelKind::Bhop => outln!(
                 "u = [dy {:.6} m, theta {:.6} rad, k {:.6}]",
-                u[0], u[1], u[2]
+                u[0],
+                u[1],
+                u[2]
             ),
             ModelKind::Slip => outln!(
                 "u = [theta_td {:.6} rad, k_c {:.1} N/m, k_d {:.1} N/m]",
-                u[0], u[1], u[2]
+                u[0],
+                u[1],
+                u[2]
             ),
         }
         outln!(
             "reached apex [{:.6}, {:.6}, {:.6}] (error {:.2e})",
-            reached.y, reached.z, reached.ydot, error
+            reached.y,
+            reached.z,
+            reached.ydot,
+            error
         );
         Ok(())
     }

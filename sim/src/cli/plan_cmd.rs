@@ -63,7 +63,10 @@ impl PlanCmd {
         }
         outln!(
             "terrain {}  goal [{}, {}, {}]",
-            self.plan.terrain, plan.goal.y, plan.goal.z, plan.goal.ydot
+            self.plan.terrain,
+            plan.goal.y,
+            plan.goal.z,
+            plan.goal.ydot
         );
         outln!("  segments        {:>9}", s.segments);
         outln!("  situated        {:>9}", s.situated);
@@ -71,15 +74,18 @@ impl PlanCmd {
         outln!("  goal policies   {:>9}", s.goal_policies);
         outln!(
             "  prepares pairs  {:>9}   (Def. 2, expanded; {} edges stored)",
-            s.edges, s.stored_edges
+            s.edges,
+            s.stored_edges
         );
         outln!(
             "  comparisons     {:>9.1}   per situated policy after the box check (max {})",
-            s.comparisons_mean, s.comparisons_max
+            s.comparisons_mean,
+            s.comparisons_max
         );
         outln!(
             "  deployed        {:>9}   ({} situated policies)",
-            s.deployed, s.deployed_situated
+            s.deployed,
+            s.deployed_situated
         );
         outln!("  build           {:>9.3} s", s.build_seconds);
         Ok(())

@@ -136,7 +136,9 @@ impl RunCmd {
         );
         outln!(
             "from [{}, {}, {}]: {summary}",
-            self.start.y, self.start.z, self.start.ydot
+            self.start.y,
+            self.start.z,
+            self.start.ydot
         );
         if let Some(d) = &r.failure_detail {
             outln!("  {d}");
