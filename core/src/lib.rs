@@ -23,6 +23,7 @@
 //! | the whole static pipeline | [`plan`] |
 //! | ballistic flight over real terrain | [`flight`] |
 //! | the bounding-box index (Section V-A's locality) | [`index`] |
+//! | body–ground and leg–ground collision (parry2d) | [`collision`] |
 //!
 //! ## Example
 //!
@@ -48,6 +49,7 @@
 //! # }
 //! ```
 
+pub mod collision;
 pub mod control;
 pub mod deploy;
 pub mod flight;
