@@ -15,6 +15,7 @@ pub fn plan(course: &str, goal: Apex) -> Plan {
     Plan::build(PlanConfig::default(), t, goal).expect("plan")
 }
 
+use stride_core::collision::{CollisionParams, TerrainGeometry};
 use stride_sim::bhop::Bhop;
 use stride_sim::noise::{run_rng, Noise};
 use stride_sim::outcome::RunResult;
@@ -22,7 +23,10 @@ use stride_sim::runner::{run, Setup, SimConfig};
 
 /// Runs the BHop model without disturbances from `start`.
 pub fn run_bhop(plan: &Plan, start: Apex) -> RunResult {
+    let geometry =
+        TerrainGeometry::new(&plan.terrain, CollisionParams::default()).expect("geometry");
     let setup = Setup {
+        geometry: &geometry,
         plan,
         terrain: &plan.terrain,
         noise: Noise::default(),

@@ -6,7 +6,8 @@
 //! * `lookup/indexed` vs `lookup/scan`: one stride-controller selection at the full
 //!   deployment, through the domain index, against Fig. 8's in-order scan.
 //!
-//! * `scaling/*`: build time for `rough-10m` repeated 1, 2 and 4 times.
+//! * `scaling/*`: build time for `rough-10m` repeated 1, 2 and 4 times;
+//! * `pruning/with` vs `pruning/without`: the build with and without collision pruning.
 //!
 //! Run with `cargo bench -p stride-core --bench planning`.
 
@@ -117,5 +118,28 @@ fn lookup(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, build, scaling, lookup);
+/// Collision pruning's cost: the same build with and without it.
+fn pruning(c: &mut Criterion) {
+    let terrain = Terrain::builtin("rough-10m").expect("built-in course");
+    let mut g = c.benchmark_group("pruning");
+    g.sample_size(10);
+    for (name, collision) in [
+        (
+            "with",
+            Some(stride_core::collision::CollisionParams::default()),
+        ),
+        ("without", None),
+    ] {
+        let cfg = PlanConfig {
+            collision,
+            ..PlanConfig::default()
+        };
+        g.bench_function(BenchmarkId::new(name, "rough-10m"), |b| {
+            b.iter(|| Plan::build(cfg.clone(), terrain.clone(), goal()).expect("plan"))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, build, pruning, scaling, lookup);
 criterion_main!(benches);

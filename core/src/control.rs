@@ -75,7 +75,7 @@ impl<'a> StrideController<'a> {
                 return;
             }
             let sp = &p.situated[s];
-            if sp.domain_contains_on(&p.regions[sp.template], &p.terrain, z) {
+            if p.domain_holds(sp, z) {
                 best = Some((rank, id));
             }
         });
@@ -132,7 +132,7 @@ impl<'a> StrideController<'a> {
             .iter()
             .find(|&&id| {
                 let sp = &p.situated[p.instantiated[id].situated];
-                sp.domain_contains_on(&p.regions[sp.template], &p.terrain, z)
+                p.domain_holds(sp, z)
             })
             .map(|&id| self.selection(id))
     }

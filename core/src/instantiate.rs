@@ -31,6 +31,7 @@
 //! A coarse grid can miss an intersection thinner than a grid cell: such pairs are
 //! simply not instantiated, which only loses some edges, never correctness.
 
+use crate::collision::TerrainGeometry;
 use crate::flight::{edge_clearance, first_contact, BallisticArc, Contact};
 use crate::model::Apex;
 use crate::policy::SituatedPolicy;
@@ -126,11 +127,29 @@ impl Pair<'_> {
     }
 
     /// Whether the nominal flight from liftoff on `i` through `goal` lands on `j` first.
-    fn flight_is_clear(&self, terrain: &Terrain, goal: Apex) -> bool {
-        let (arc, _) = self.nominal_flight(goal);
-        matches!(first_contact(terrain, &arc, 0.0),
+    fn flight_is_clear(&self, terrain: &Terrain, geometry: &TerrainGeometry, goal: Apex) -> bool {
+        let (arc, t_td) = self.nominal_flight(goal);
+        let foot_clear = matches!(first_contact(terrain, &arc, 0.0),
             Contact::Touchdown { y, height, .. }
-                if (height - self.sj.segment.height).abs() < 1e-12 && self.sj.segment.contains(y))
+                if (height - self.sj.segment.height).abs() < 1e-12 && self.sj.segment.contains(y));
+        if !foot_clear {
+            return false;
+        }
+        // The body (a ball ρ0 above the virtual foot) and the vertical leg at liftoff
+        // and at touchdown, against the terrain's solid geometry.
+        let rho0 = self.ri.params.rho0;
+        let body = arc.shifted(0.0, rho0);
+        let (y_lo, _) = arc.at(0.0);
+        let (y_td, _) = arc.at(t_td);
+        geometry.body_arc_collides(&body, 0.0, t_td).is_none()
+            && !geometry.leg_collides(
+                (y_lo, self.si.segment.height + rho0),
+                (y_lo, self.si.segment.height),
+            )
+            && !geometry.leg_collides(
+                (y_td, self.sj.segment.height + rho0),
+                (y_td, self.sj.segment.height),
+            )
     }
 }
 
@@ -141,6 +160,9 @@ pub struct ChoiceWork {
     pub candidates: usize,
     /// Whether the best candidate's flight was blocked by terrain.
     pub blocked: bool,
+    /// Whether the regions met but every candidate's flight collided: the pair was
+    /// pruned.
+    pub pruned: bool,
 }
 
 /// Chooses the intermediate goal for `i` preparing `j`, or `None` when the regions
@@ -151,18 +173,24 @@ pub fn choose_goal(
     rj: &TemplateRegions,
     sj: &SituatedPolicy,
     terrain: &Terrain,
+    geometry: Option<&TerrainGeometry>,
     work: &mut ChoiceWork,
 ) -> Option<GoalChoice> {
     let pair = Pair { ri, si, rj, sj };
     let vel = rj.template.velocity;
     let cands = ri.goal_velocities.samples_with_speed_in(vel.lo, vel.hi);
     work.candidates += cands.len();
+    // Without collision pruning the hopper is the paper's point: no terrain checks.
+    let clearance = |c: GoalChoice| match geometry {
+        Some(_) => pair.with_clearance(terrain, c),
+        None => c,
+    };
     let mut best: Option<(GoalChoice, [f64; 2])> = None;
     for &v in cands {
         if let Some(c) = pair.goal_for(v) {
             // The clearance walk costs more than the score: only for contenders.
             if best.is_none_or(|(b, _)| c.margin > b.margin) {
-                let c = pair.with_clearance(terrain, c);
+                let c = clearance(c);
                 if best.is_none_or(|(b, _)| c.margin > b.margin) {
                     best = Some((c, v));
                 }
@@ -182,7 +210,7 @@ pub fn choose_goal(
                 if !w.contains(cand) {
                     continue;
                 }
-                if let Some(c) = pair.goal_for(cand).map(|c| pair.with_clearance(terrain, c)) {
+                if let Some(c) = pair.goal_for(cand).map(clearance) {
                     if c.margin > choice.margin {
                         choice = c;
                         v = cand;
@@ -193,16 +221,22 @@ pub fn choose_goal(
         }
         step = [step[0] / 2.0, step[1] / 2.0];
     }
-    if pair.flight_is_clear(terrain, choice.goal) {
+    let Some(geometry) = geometry else {
+        return Some(choice);
+    };
+    if pair.flight_is_clear(terrain, geometry, choice.goal) {
         return Some(choice);
     }
     work.blocked = true;
-    let all: Vec<GoalChoice> = cands.iter().filter_map(|&v| pair.goal_for(v)).collect();
-    let mut all: Vec<GoalChoice> = all
-        .into_iter()
-        .map(|c| pair.with_clearance(terrain, c))
+    let mut all: Vec<GoalChoice> = cands
+        .iter()
+        .filter_map(|&v| pair.goal_for(v))
+        .map(clearance)
         .collect();
     all.sort_by(|a, b| b.margin.total_cmp(&a.margin));
-    all.into_iter()
-        .find(|c| pair.flight_is_clear(terrain, c.goal))
+    let found = all
+        .into_iter()
+        .find(|c| c.margin > 0.0 && pair.flight_is_clear(terrain, geometry, c.goal));
+    work.pruned = found.is_none();
+    found
 }

@@ -2,6 +2,7 @@
 //! graph → deployment (the data flow of `docs/ARCHITECTURE.md`), for a goal known
 //! in advance and a terrain known in full.
 
+use crate::collision::{CollisionError, CollisionParams, TerrainGeometry};
 use crate::deploy::{Deployment, PickBest};
 use crate::index::BoxIndex;
 use crate::instantiate::{choose_goal, ChoiceWork};
@@ -40,6 +41,11 @@ pub struct PlanConfig {
     /// global-domain starts, and on `well-14m` lifts BHop success under sensor
     /// noise from 5 % to 98 %.
     pub min_goal_margin: f64,
+    /// Body–ground collision pruning (issue 4): the nominal flight of every
+    /// intermediate goal, and the fall from any apex the controller accepts, must
+    /// clear the terrain with the body of this radius and the leg. `None` plans for
+    /// the paper's point hopper that passes through walls.
+    pub collision: Option<CollisionParams>,
 }
 
 /// How the planner finds the pairs of regions to compare.
@@ -65,6 +71,7 @@ impl Default for PlanConfig {
             pick_best: PickBest::default(),
             slip: None,
             min_goal_margin: 0.01,
+            collision: Some(CollisionParams::default()),
         }
     }
 }
@@ -95,6 +102,9 @@ pub enum PlanError {
     /// Bad configuration.
     #[error("invalid planner configuration: {0}")]
     Config(String),
+    /// Bad collision parameters.
+    #[error(transparent)]
+    Collision(#[from] CollisionError),
 }
 
 /// Counters of a build, comparable with Section VI-B.
@@ -124,8 +134,21 @@ pub struct PlanStats {
     pub blocked_choices: usize,
     /// Candidate intermediate goals scored while instantiating.
     pub candidates_scored: usize,
+    /// What collision pruning removed (all zero without it).
+    pub pruned: PrunedStats,
     /// Wall-clock build time, s.
     pub build_seconds: f64,
+}
+
+/// What collision pruning removed from a plan.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct PrunedStats {
+    /// Pairs whose regions met but whose every candidate goal's flight collided.
+    pub pairs: usize,
+    /// Situated policies whose goal region holds the goal but whose ascent to it collides.
+    pub goal_policies: usize,
+    /// Goal-in-domain facts (Def. 2) whose fall from the goal to the domain's segment collides.
+    pub prepares: usize,
 }
 
 /// A complete static plan: policies, prepares graph and deployment.
@@ -151,6 +174,8 @@ pub struct Plan {
     pub deployment: Deployment,
     /// Counters.
     pub stats: PlanStats,
+    /// The terrain's solid geometry, when planning with collision pruning.
+    pub geometry: Option<TerrainGeometry>,
 }
 
 impl Plan {
@@ -182,6 +207,10 @@ impl Plan {
                 )
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let geometry = match config.collision {
+            Some(c) => Some(TerrainGeometry::new(&terrain, c)?),
+            None => None,
+        };
         let segments = terrain.segments(config.half_length);
         if segments.is_empty() {
             return Err(PlanError::NoSegments(2.0 * config.half_length));
@@ -213,16 +242,21 @@ impl Plan {
         let mut goal_policies = Vec::new();
         for (sid, s) in &situated {
             let r = &regions[s.template];
-            if s.goal_contains(r, goal) && ascent_is_clear(&config.params, &terrain, s, goal) {
-                let id = instantiated.insert(InstantiatedPolicy {
-                    situated: sid,
-                    goal,
-                    target: None,
-                    goal_margin: 0.0,
-                    safety: safety(&w, s.segment.edge_distance, 0.0),
-                });
-                goal_policies.push(id);
+            if !s.goal_contains(r, goal) {
+                continue;
             }
+            if geometry.is_some() && !ascent_is_clear(&config.params, &terrain, s, goal) {
+                stats.pruned.goal_policies += 1;
+                continue;
+            }
+            let id = instantiated.insert(InstantiatedPolicy {
+                situated: sid,
+                goal,
+                target: None,
+                goal_margin: 0.0,
+                safety: safety(&w, s.segment.edge_distance, 0.0),
+            });
+            goal_policies.push(id);
         }
         if goal_policies.is_empty() {
             return Err(PlanError::GoalUnreachable { goal });
@@ -248,7 +282,8 @@ impl Plan {
                 let sj = situated[j];
                 let rj = &regions[sj.template];
                 let mut wk = ChoiceWork::default();
-                let choice = choose_goal(ri, &si, rj, &sj, &terrain, &mut wk);
+                let choice = choose_goal(ri, &si, rj, &sj, &terrain, geometry.as_ref(), &mut wk);
+                stats.pruned.pairs += usize::from(wk.pruned);
                 if let Some(c) = choice.filter(|c| c.margin >= config.min_goal_margin) {
                     instantiated.insert(InstantiatedPolicy {
                         situated: i,
@@ -267,6 +302,7 @@ impl Plan {
         stats.instantiated = instantiated.len();
 
         // buildPreparesGraph (Def. 2).
+        let mut pruned_prepares = 0;
         for (a, inst) in &instantiated {
             graph.add_instantiated(a, inst.situated);
         }
@@ -277,10 +313,14 @@ impl Plan {
             let mut add = |s: SituatedId| {
                 let sp = &situated[s];
                 let r = &regions[sp.template];
-                if r.domain_contains(sp.to_local(inst.goal))
-                    && sp.descent_is_clear(&config.params, &terrain, inst.goal)
-                {
-                    graph.add_prepares(a, s);
+                if r.domain_contains(sp.to_local(inst.goal)) {
+                    if geometry.is_none()
+                        || sp.descent_is_clear(&config.params, &terrain, inst.goal)
+                    {
+                        graph.add_prepares(a, s);
+                    } else {
+                        pruned_prepares += 1;
+                    }
                 }
             };
             match config.broad_phase {
@@ -288,6 +328,7 @@ impl Plan {
                 BroadPhase::AllPairs => ids.iter().for_each(|&s| add(s)),
             }
         }
+        stats.pruned.prepares = pruned_prepares;
         stats.edges = graph.prepares_pairs();
         stats.stored_edges = graph.edge_count();
 
@@ -312,7 +353,21 @@ impl Plan {
             graph,
             deployment,
             stats,
+            geometry,
         })
+    }
+}
+
+impl Plan {
+    /// Whether the controller accepts apex `z` in the domain of situated policy `s`:
+    /// the analytic domain (41), and with collision pruning also a fall that reaches
+    /// the segment first.
+    pub fn domain_holds(&self, s: &SituatedPolicy, z: Apex) -> bool {
+        let r = &self.regions[s.template];
+        match self.geometry {
+            Some(_) => s.domain_contains_on(r, &self.terrain, z),
+            None => s.domain_contains(r, z),
+        }
     }
 }
 

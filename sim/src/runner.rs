@@ -9,6 +9,7 @@
 use crate::noise::Noise;
 use crate::outcome::{Failure, RunResult};
 use rand_chacha::ChaCha8Rng;
+use stride_core::collision::TerrainGeometry;
 use stride_core::control::{Selection, StrideController};
 use stride_core::flight::{first_contact, BallisticArc, Contact};
 use stride_core::model::{Apex, FlightState, Params};
@@ -100,6 +101,8 @@ pub struct Setup<'a> {
     pub plan: &'a Plan,
     /// The true terrain the hopper runs on.
     pub terrain: &'a Terrain,
+    /// Its solid geometry: the body (a ball) and the leg must not touch it.
+    pub geometry: &'a TerrainGeometry,
     /// Disturbances.
     pub noise: Noise,
     /// Settings.
@@ -240,8 +243,15 @@ fn stride(
         Contact::Touchdown { t, height, .. } => (t, height),
         c => return Err(flight_failure(&c, (dy, dz), "descending towards", sel)),
     };
+    let g = setup.geometry;
+    if let Some(hit) = g.body_arc_collides(&body, 0.0, t_td) {
+        return Err(body_failure(hit.y, hit.z, "descending towards", sel));
+    }
     let (y, zb) = body.at(t_td);
     let (vy, vz) = body.velocity(t_td);
+    if g.leg_collides((y, zb), (y + dy, zb + dz)) {
+        return Err(leg_failure(y, zb, "touchdown on", sel));
+    }
     res.footholds.push([y + dy, h_td]);
     let (lo, (uy, uz)) = model.stance(
         FlightState {
@@ -254,6 +264,9 @@ fn stride(
         h_td,
     )?;
     res.path.push([lo.y, lo.z]);
+    if g.leg_collides((lo.y, lo.z), (lo.y + uy, lo.z + uz)) {
+        return Err(leg_failure(lo.y, lo.z, "liftoff from", sel));
+    }
     // Ascent: nothing may be struck before the apex.
     let up = BallisticArc {
         ay: setup.noise.wind,
@@ -266,9 +279,34 @@ fn stride(
         return Err(flight_failure(&c, (uy, uz), "rising from", sel));
     }
     sample(&mut res.path, &up, 0.0, t_apex, n);
+    if let Some(hit) = g.body_arc_collides(&up, 0.0, t_apex) {
+        return Err(body_failure(hit.y, hit.z, "rising from", sel));
+    }
     let (ya, za) = up.at(t_apex);
     let (va, _) = up.velocity(t_apex);
     Ok(Apex::new(ya, za, va))
+}
+
+fn body_failure(y: f64, z: f64, phase: &str, sel: &Selection) -> StanceFailure {
+    StanceFailure {
+        kind: Failure::Collision,
+        at: [y, z],
+        detail: format!(
+            "the body struck the ground while {phase} segment {}",
+            sel.segment.index
+        ),
+    }
+}
+
+fn leg_failure(y: f64, z: f64, phase: &str, sel: &Selection) -> StanceFailure {
+    StanceFailure {
+        kind: Failure::Collision,
+        at: [y, z],
+        detail: format!(
+            "the leg struck the ground at {phase} segment {}",
+            sel.segment.index
+        ),
+    }
 }
 
 fn flight_failure(c: &Contact, offset: (f64, f64), phase: &str, sel: &Selection) -> StanceFailure {

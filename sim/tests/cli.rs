@@ -459,3 +459,58 @@ fn slip_sweep_runs_a_small_grid() {
         .sum();
     assert_eq!(reached + failed, runs, "{v}");
 }
+
+#[test]
+fn collision_pruning_is_reported_and_can_be_switched_off() {
+    let with = json(&[
+        "plan",
+        "--terrain",
+        "risers-12m",
+        "--goal",
+        "11,1.5,0",
+        "--json",
+    ]);
+    let without = json(&[
+        "plan",
+        "--terrain",
+        "risers-12m",
+        "--goal",
+        "11,1.5,0",
+        "--no-collision-pruning",
+        "--json",
+    ]);
+    assert!(with["pruned"]["pairs"].as_u64().unwrap() > 0, "{with}");
+    assert_eq!(without["pruned"]["pairs"].as_u64().unwrap(), 0);
+    assert!(with["instantiated"].as_u64().unwrap() < without["instantiated"].as_u64().unwrap());
+    refused(&["plan", "--body-radius", "-1"], "body_radius");
+}
+
+#[test]
+fn on_the_risers_course_pruning_removes_every_collision() {
+    let grid = [
+        "sweep",
+        "--terrain",
+        "risers-12m",
+        "--goal",
+        "11,1.5,0",
+        "--spacing",
+        "0.1,0.1",
+        "--json",
+    ];
+    let with = json(&grid);
+    assert_eq!(
+        with["failures"]["collision"],
+        Value::Null,
+        "{}",
+        with["failures"]
+    );
+    assert_eq!(with["reached"], with["runs"]);
+    let mut off = grid.to_vec();
+    off.push("--no-collision-pruning");
+    let without = json(&off);
+    assert!(
+        without["failures"]["collision"].as_u64().unwrap_or(0) > 0,
+        "{}",
+        without["failures"]
+    );
+}

@@ -1,5 +1,6 @@
 //! Sweeps are deterministic for a seed, and shards merge into the single run.
 
+use stride_core::collision::{CollisionParams, TerrainGeometry};
 use stride_core::model::Apex;
 use stride_core::plan::{Plan, PlanConfig};
 use stride_core::terrain::Terrain;
@@ -32,7 +33,9 @@ fn small_sweep(noise: Noise, seed: u64, shard: Option<(usize, usize)>) -> SweepR
         max_steps: 60,
         goal_tolerance: 0.05,
     };
+    let geometry = TerrainGeometry::new(&terrain, CollisionParams::default()).unwrap();
     let setup = Setup {
+        geometry: &geometry,
         plan: &plan,
         terrain: &terrain,
         noise,

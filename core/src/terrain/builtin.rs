@@ -5,13 +5,14 @@ use std::path::Path;
 
 use super::{Terrain, TerrainError};
 
-const BUILTINS: [(&str, &str); 3] = [
+const BUILTINS: [(&str, &str); 4] = [
     ("flat-10m", include_str!("../../courses/flat-10m.json")),
     ("rough-10m", include_str!("../../courses/rough-10m.json")),
     ("well-14m", include_str!("../../courses/well-14m.json")),
+    ("risers-12m", include_str!("../../courses/risers-12m.json")),
 ];
 
-const NAMES: [&str; 3] = [BUILTINS[0].0, BUILTINS[1].0, BUILTINS[2].0];
+const NAMES: [&str; 4] = [BUILTINS[0].0, BUILTINS[1].0, BUILTINS[2].0, BUILTINS[3].0];
 
 impl Terrain {
     /// The builtin course `name` (one of [`Terrain::builtin_names`]), or `None`.
@@ -20,7 +21,7 @@ impl Terrain {
         Terrain::from_json_str(json).ok()
     }
 
-    /// Names of the builtin courses: `flat-10m`, `rough-10m`, `well-14m`.
+    /// Names of the builtin courses: `flat-10m`, `rough-10m`, `well-14m`, `risers-12m`.
     pub fn builtin_names() -> &'static [&'static str] {
         &NAMES
     }
@@ -51,7 +52,12 @@ mod tests {
 
     #[test]
     fn builtins_load_with_expected_region_counts() {
-        for (name, count) in [("flat-10m", 1), ("rough-10m", 11), ("well-14m", 11)] {
+        for (name, count) in [
+            ("flat-10m", 1),
+            ("rough-10m", 11),
+            ("well-14m", 11),
+            ("risers-12m", 11),
+        ] {
             let t = Terrain::builtin(name).unwrap_or_else(|| panic!("{name} parses"));
             assert_eq!(t.regions().len(), count, "{name}");
             assert_eq!(t.name(), Some(name));
@@ -60,7 +66,7 @@ mod tests {
         }
         assert_eq!(
             Terrain::builtin_names(),
-            ["flat-10m", "rough-10m", "well-14m"]
+            ["flat-10m", "rough-10m", "well-14m", "risers-12m"]
         );
         assert_eq!(Terrain::builtin("rough-10m").unwrap().span(), (-1.0, 10.5));
         assert!(Terrain::builtin("nope").is_none());
@@ -97,7 +103,7 @@ mod tests {
         assert!(
             matches!(&e, TerrainError::UnknownCourse { name, builtins }
                 if name == "no-such-course-or-file-9c2e"
-                    && builtins == "flat-10m, rough-10m, well-14m"),
+                    && builtins == "flat-10m, rough-10m, well-14m, risers-12m"),
             "{e}"
         );
         assert!(e.to_string().contains("rough-10m"), "{e}");

@@ -92,7 +92,7 @@ pub enum ModelKind {
 /// Where and towards what to plan.
 #[derive(Debug, Clone, Args)]
 pub struct PlanArgs {
-    /// Terrain: a built-in course (flat-10m, rough-10m, well-14m) or a JSON file.
+    /// Terrain: a built-in course (flat-10m, rough-10m, well-14m, risers-12m) or a JSON file.
     #[arg(long, default_value = "rough-10m")]
     pub terrain: String,
     /// Global goal apex `y,z,ydot` (m, m, m/s; z is world height).
@@ -104,6 +104,13 @@ pub struct PlanArgs {
     /// How the deployment orders policies (Fig. 7's pickbest).
     #[arg(long, value_enum, default_value = "safety")]
     pub pick_best: PickBestArg,
+    /// Body radius for collision checks, m (the body is a ball; the leg a segment).
+    #[arg(long, value_parser = finite, allow_hyphen_values = true, default_value = "0.1")]
+    pub body_radius: f64,
+    /// Plan for the paper's point hopper that passes through walls: no body–ground
+    /// collision pruning (the simulator still detects collisions).
+    #[arg(long)]
+    pub no_collision_pruning: bool,
     /// Do not instantiate pairs whose best goal is nearer than this to the prepared
     /// domain's boundary (`d_g` of (34), in apex coordinates); 0 keeps all, as the paper.
     #[arg(long, value_parser = finite, default_value = "0.01")]

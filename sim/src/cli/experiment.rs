@@ -3,6 +3,7 @@
 use super::args::{finite, ModelKind, PlanArgs};
 use super::plan_cmd::build_on;
 use clap::Args;
+use stride_core::collision::{CollisionParams, TerrainGeometry};
 use stride_core::model::slip::SlipLimits;
 use stride_core::plan::Plan;
 use stride_core::region::{ShiftLimits, SlipAdjust};
@@ -96,6 +97,8 @@ pub struct Experiment {
     pub plan: Plan,
     /// The true terrain.
     pub truth: Terrain,
+    /// Its solid geometry, for the simulator's collision checks.
+    pub geometry: TerrainGeometry,
     /// Disturbances.
     pub noise: Noise,
     /// Simulation settings.
@@ -144,10 +147,14 @@ impl ExperimentArgs {
             recovery: self.recovery,
             compensation: self.compensation.min(1.0),
         };
+        let radius = p.body_radius;
+        let geometry =
+            TerrainGeometry::new(&truth, CollisionParams::default().with_body_radius(radius))?;
         Ok(Experiment {
             ideal,
             plan,
             truth,
+            geometry,
             noise,
             config,
             model,

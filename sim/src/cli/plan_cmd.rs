@@ -3,6 +3,7 @@
 use super::args::{PickBestArg, PlanArgs};
 use clap::Args;
 use serde::Serialize;
+use stride_core::collision::CollisionParams;
 use stride_core::deploy::PickBest;
 use stride_core::plan::{BroadPhase, Plan, PlanConfig, PlanStats};
 
@@ -45,6 +46,8 @@ pub fn build_on(
         },
         slip,
         min_goal_margin: a.min_goal_margin,
+        collision: (!a.no_collision_pruning)
+            .then(|| CollisionParams::default().with_body_radius(a.body_radius)),
         ..PlanConfig::default()
     };
     Ok(Plan::build(config, terrain, a.goal)?)
@@ -86,6 +89,10 @@ impl PlanCmd {
             "  deployed        {:>9}   ({} situated policies)",
             s.deployed,
             s.deployed_situated
+        );
+        outln!(
+            "  pruned          {:>9}   pairs, {} goal policies, {} goal-in-domain facts (collision pruning)",
+            s.pruned.pairs, s.pruned.goal_policies, s.pruned.prepares
         );
         outln!("  build           {:>9.3} s", s.build_seconds);
         Ok(())

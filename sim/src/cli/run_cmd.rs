@@ -73,6 +73,7 @@ impl RunCmd {
         let setup = Setup {
             plan: &e.plan,
             terrain: &e.truth,
+            geometry: &e.geometry,
             noise: e.noise,
             config: e.config,
         };

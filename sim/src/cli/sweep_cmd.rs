@@ -113,6 +113,7 @@ impl SweepCmd {
         let setup = Setup {
             plan: &e.plan,
             terrain: &e.truth,
+            geometry: &e.geometry,
             noise: e.noise,
             config: e.config,
         };
