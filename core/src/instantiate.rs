@@ -99,17 +99,7 @@ impl Pair<'_> {
 
     /// The nominal flight (liftoff on `i`, through the goal, down to `j`) of the virtual foot.
     fn nominal_flight(&self, goal: Apex) -> (BallisticArc, f64) {
-        let p = &self.ri.params;
-        let vz = (2.0 * p.g * (goal.z - self.si.segment.height - p.rho0))
-            .max(0.0)
-            .sqrt();
-        let arc = BallisticArc::new(
-            goal.y - goal.ydot * vz / p.g,
-            self.si.segment.height,
-            goal.ydot,
-            vz,
-            p.g,
-        );
+        let arc = self.si.liftoff_foot_arc(&self.ri.params, goal);
         let t_td = arc
             .descending_time_at(self.sj.segment.height)
             .unwrap_or(0.0);

@@ -373,19 +373,11 @@ impl Plan {
 
 /// Whether the ascent from liftoff on `s` to apex `goal` meets no ground on the way up.
 fn ascent_is_clear(p: &Params, terrain: &Terrain, s: &SituatedPolicy, goal: Apex) -> bool {
-    use crate::flight::{first_contact, BallisticArc};
-    let zeta = goal.z - s.segment.height - p.rho0;
-    if zeta < 0.0 {
+    use crate::flight::first_contact;
+    if goal.z - s.segment.height - p.rho0 < 0.0 {
         return false;
     }
-    let vz = (2.0 * p.g * zeta).sqrt();
-    let arc = BallisticArc::new(
-        goal.y - goal.ydot * vz / p.g,
-        s.segment.height + p.rho0,
-        goal.ydot,
-        vz,
-        p.g,
-    );
+    let arc = s.liftoff_foot_arc(p, goal);
     // The first contact must come after the apex (at t = vz/g).
-    first_contact(terrain, &arc.shifted(0.0, -p.rho0), 0.0).time() >= vz / p.g - 1e-12
+    first_contact(terrain, &arc, 0.0).time() >= arc.vz / p.g - 1e-12
 }

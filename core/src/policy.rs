@@ -79,21 +79,46 @@ impl SituatedPolicy {
 
     /// Whether the fall from apex `z` touches down on this segment first.
     pub fn descent_is_clear(&self, p: &Params, terrain: &Terrain, z: Apex) -> bool {
-        let arc = BallisticArc::new(z.y, z.z, z.ydot, 0.0, p.g);
-        matches!(first_contact(terrain, &arc.shifted(0.0, -p.rho0), 0.0),
-            Contact::Touchdown { y, height, .. }
-                if (height - self.segment.height).abs() < 1e-12 && self.segment.contains(y))
+        self.descent_touchdown(p, terrain, z)
+            .is_some_and(|y| self.segment.contains(y))
     }
 
     /// Whether the fall from apex `z` touches down first on the flat ground this
     /// segment lies on (anywhere on it, not necessarily on the segment).
     pub fn descent_reaches_its_ground(&self, p: &Params, terrain: &Terrain, z: Apex) -> bool {
-        let arc = BallisticArc::new(z.y, z.z, z.ydot, 0.0, p.g);
         let extent = terrain.flat_extent(self.segment.center);
-        matches!(first_contact(terrain, &arc.shifted(0.0, -p.rho0), 0.0),
+        self.descent_touchdown(p, terrain, z)
+            .is_some_and(|y| extent.is_some_and(|(a, b)| a <= y && y <= b))
+    }
+
+    /// Where the virtual foot falling from apex `z` first touches down, if that is
+    /// on ground of this segment's height.
+    fn descent_touchdown(&self, p: &Params, terrain: &Terrain, z: Apex) -> Option<f64> {
+        let arc = BallisticArc::new(z.y, z.z, z.ydot, 0.0, p.g);
+        match first_contact(terrain, &arc.shifted(0.0, -p.rho0), 0.0) {
             Contact::Touchdown { y, height, .. }
-                if (height - self.segment.height).abs() < 1e-12
-                    && extent.is_some_and(|(a, b)| a <= y && y <= b))
+                if (height - self.segment.height).abs() < 1e-12 =>
+            {
+                Some(y)
+            }
+            _ => None,
+        }
+    }
+
+    /// The flight of the virtual foot that lifts off this segment's ground and peaks
+    /// at the world apex `goal` (`ż` at liftoff `√(2g ζ)`, `ζ` clamped at 0), with
+    /// `t = 0` at liftoff.
+    pub fn liftoff_foot_arc(&self, p: &Params, goal: Apex) -> BallisticArc {
+        let vz = (2.0 * p.g * (goal.z - self.segment.height - p.rho0))
+            .max(0.0)
+            .sqrt();
+        BallisticArc::new(
+            goal.y - goal.ydot * vz / p.g,
+            self.segment.height,
+            goal.ydot,
+            vz,
+            p.g,
+        )
     }
 
     /// Feasible-goal membership (6), world apex.
