@@ -37,6 +37,7 @@ use crate::model::Apex;
 use crate::policy::SituatedPolicy;
 use crate::region::TemplateRegions;
 use crate::terrain::Terrain;
+use std::cell::Cell;
 
 /// A chosen intermediate goal.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,6 +54,8 @@ struct Pair<'a> {
     si: &'a SituatedPolicy,
     rj: &'a TemplateRegions,
     sj: &'a SituatedPolicy,
+    /// The `y`-hull of the terrain read so far, `(lo, hi)`.
+    read: Cell<(f64, f64)>,
 }
 
 impl Pair<'_> {
@@ -106,9 +109,19 @@ impl Pair<'_> {
         (arc, t_td)
     }
 
+    /// Records that terrain along `arc` over `[0, t]`, widened by `pad`, was read.
+    fn reads(&self, arc: &BallisticArc, t: f64, pad: f64) {
+        let (y0, _) = arc.at(0.0);
+        let (y1, _) = arc.at(t);
+        let (lo, hi) = self.read.get();
+        self.read
+            .set((lo.min(y0.min(y1) - pad), hi.max(y0.max(y1) + pad)));
+    }
+
     /// `c` with its margin reduced to the nominal flight's clearance over ground edges.
     fn with_clearance(&self, terrain: &Terrain, c: GoalChoice) -> GoalChoice {
         let (arc, t_td) = self.nominal_flight(c.goal);
+        self.reads(&arc, t_td, READ_PAD);
         let clear = edge_clearance(terrain, &arc, 0.0, t_td);
         GoalChoice {
             margin: c.margin.min(clear),
@@ -119,6 +132,7 @@ impl Pair<'_> {
     /// Whether the nominal flight from liftoff on `i` through `goal` lands on `j` first.
     fn flight_is_clear(&self, terrain: &Terrain, geometry: &TerrainGeometry, goal: Apex) -> bool {
         let (arc, t_td) = self.nominal_flight(goal);
+        self.reads(&arc, t_td, geometry.params().body_radius + READ_PAD);
         let foot_clear = matches!(first_contact(terrain, &arc, 0.0),
             Contact::Touchdown { y, height, .. }
                 if (height - self.sj.segment.height).abs() < 1e-12 && self.sj.segment.contains(y));
@@ -153,7 +167,14 @@ pub struct ChoiceWork {
     /// Whether the regions met but every candidate's flight collided: the pair was
     /// pruned.
     pub pruned: bool,
+    /// The `y`-interval of terrain the choice read, `(lo, hi)` (empty, `lo > hi`,
+    /// when the regions did not meet): the choice can change only if the ground
+    /// there does. The online planner recomputes a pair when it does.
+    pub read: (f64, f64),
 }
+
+/// Slack added to every interval of terrain read, m: covers rounding in the walks.
+const READ_PAD: f64 = 1e-6;
 
 /// Chooses the intermediate goal for `i` preparing `j`, or `None` when the regions
 /// do not meet (on the candidate grid) or every meeting point's flight is blocked.
@@ -166,7 +187,25 @@ pub fn choose_goal(
     geometry: Option<&TerrainGeometry>,
     work: &mut ChoiceWork,
 ) -> Option<GoalChoice> {
-    let pair = Pair { ri, si, rj, sj };
+    let pair = Pair {
+        ri,
+        si,
+        rj,
+        sj,
+        read: Cell::new((f64::INFINITY, f64::NEG_INFINITY)),
+    };
+    let found = choose(&pair, terrain, geometry, work);
+    work.read = pair.read.get();
+    found
+}
+
+fn choose(
+    pair: &Pair,
+    terrain: &Terrain,
+    geometry: Option<&TerrainGeometry>,
+    work: &mut ChoiceWork,
+) -> Option<GoalChoice> {
+    let (ri, rj) = (pair.ri, pair.rj);
     let vel = rj.template.velocity;
     let cands = ri.goal_velocities.samples_with_speed_in(vel.lo, vel.hi);
     work.candidates += cands.len();

@@ -12,7 +12,7 @@ use crate::prepares::PreparesGraph;
 use crate::region::{RegionError, SlipAdjust, TemplateRegions};
 use crate::safety::{safety, SafetyWeights};
 use crate::template::{paper_templates, PolicyTemplate};
-use crate::terrain::Terrain;
+use crate::terrain::{Segment, Terrain};
 use serde::Serialize;
 use slotmap::SlotMap;
 use thiserror::Error;
@@ -46,6 +46,12 @@ pub struct PlanConfig {
     /// clear the terrain with the body of this radius and the leg. `None` plans for
     /// the paper's point hopper that passes through walls.
     pub collision: Option<CollisionParams>,
+    /// Saturate `d_e` of (34) at this distance, m. `None` (the default) is the
+    /// paper's measure. The online planner needs a cap: without one, revealing the
+    /// far end of a long platform changes `d_e`, hence the safety, of every policy
+    /// on it, and an update's cost would follow the platform's length instead of
+    /// the change. Past a metre of flat ground on both sides no stride can tell.
+    pub edge_distance_cap: Option<f64>,
 }
 
 /// How the planner finds the pairs of regions to compare.
@@ -72,7 +78,43 @@ impl Default for PlanConfig {
             slip: None,
             min_goal_margin: 0.01,
             collision: Some(CollisionParams::default()),
+            edge_distance_cap: None,
         }
+    }
+}
+
+impl PlanConfig {
+    /// `segment` with its `d_e` saturated at [`PlanConfig::edge_distance_cap`].
+    pub fn capped(&self, mut segment: Segment) -> Segment {
+        if let Some(cap) = self.edge_distance_cap {
+            segment.edge_distance = segment.edge_distance.min(cap);
+        }
+        segment
+    }
+
+    /// Builds the regions of every template, in order.
+    pub fn template_regions(&self) -> Result<Vec<TemplateRegions>, PlanError> {
+        if !(self.half_length > 0.0 && self.half_length.is_finite()) {
+            return Err(PlanError::Config(format!(
+                "half segment length must be positive, got {}",
+                self.half_length
+            )));
+        }
+        if let Some(cap) = self.edge_distance_cap {
+            if !(cap > 0.0) {
+                return Err(PlanError::Config(format!(
+                    "edge distance cap must be positive, got {cap}"
+                )));
+            }
+        }
+        Ok(self
+            .templates
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                TemplateRegions::with_adjustment(i, *t, self.params, self.half_length, self.slip)
+            })
+            .collect::<Result<Vec<_>, _>>()?)
     }
 }
 
@@ -187,26 +229,7 @@ impl Plan {
     pub fn build(config: PlanConfig, terrain: Terrain, goal: Apex) -> Result<Plan, PlanError> {
         let start = std::time::Instant::now();
         goal.check_finite()?;
-        if !(config.half_length > 0.0 && config.half_length.is_finite()) {
-            return Err(PlanError::Config(format!(
-                "half segment length must be positive, got {}",
-                config.half_length
-            )));
-        }
-        let regions = config
-            .templates
-            .iter()
-            .enumerate()
-            .map(|(i, t)| {
-                TemplateRegions::with_adjustment(
-                    i,
-                    *t,
-                    config.params,
-                    config.half_length,
-                    config.slip,
-                )
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let regions = config.template_regions()?;
         let geometry = match config.collision {
             Some(c) => Some(TerrainGeometry::new(&terrain, c)?),
             None => None,
@@ -225,8 +248,9 @@ impl Plan {
         let mut domains: BoxIndex<SituatedId> = BoxIndex::default();
         let mut graph = PreparesGraph::new();
         for seg in &segments {
+            let seg = config.capped(*seg);
             for r in &regions {
-                let s = SituatedPolicy::new(r, *seg);
+                let s = SituatedPolicy::new(r, seg);
                 let id = situated.insert(s);
                 domains.insert(id, s.domain_box);
                 graph.add_situated(id);
@@ -245,7 +269,7 @@ impl Plan {
             if !s.goal_contains(r, goal) {
                 continue;
             }
-            if geometry.is_some() && !ascent_is_clear(&config.params, &terrain, s, goal) {
+            if geometry.is_some() && !s.ascent_is_clear(&config.params, &terrain, goal) {
                 stats.pruned.goal_policies += 1;
                 continue;
             }
@@ -369,15 +393,4 @@ impl Plan {
             None => s.domain_contains(r, z),
         }
     }
-}
-
-/// Whether the ascent from liftoff on `s` to apex `goal` meets no ground on the way up.
-fn ascent_is_clear(p: &Params, terrain: &Terrain, s: &SituatedPolicy, goal: Apex) -> bool {
-    use crate::flight::first_contact;
-    if goal.z - s.segment.height - p.rho0 < 0.0 {
-        return false;
-    }
-    let arc = s.liftoff_foot_arc(p, goal);
-    // The first contact must come after the apex (at t = vz/g).
-    first_contact(terrain, &arc, 0.0).time() >= arc.vz / p.g - 1e-12
 }

@@ -121,6 +121,17 @@ impl SituatedPolicy {
         )
     }
 
+    /// Whether the ascent from liftoff on this segment to apex `goal` meets no
+    /// ground on the way up (a goal policy's last stride).
+    pub fn ascent_is_clear(&self, p: &Params, terrain: &Terrain, goal: Apex) -> bool {
+        if goal.z - self.segment.height - p.rho0 < 0.0 {
+            return false;
+        }
+        let arc = self.liftoff_foot_arc(p, goal);
+        // The first contact must come after the apex (at t = vz/g).
+        first_contact(terrain, &arc, 0.0).time() >= arc.vz / p.g - 1e-12
+    }
+
     /// Feasible-goal membership (6), world apex.
     pub fn goal_contains(&self, r: &TemplateRegions, z: Apex) -> bool {
         self.goal_box.contains(z) && r.goal_contains(self.to_local(z))

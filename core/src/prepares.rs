@@ -72,6 +72,17 @@ impl PreparesGraph {
         }
     }
 
+    /// Withdraws `goal(a) ∈ D(s)` (the ground between changed). Returns whether it was there.
+    pub fn remove_prepares(&mut self, a: PolicyId, s: SituatedId) -> bool {
+        if let (Some(&an), Some(&sn)) = (self.instantiated.get(a), self.situated.get(s)) {
+            if let Some(e) = self.graph.find_edge(an, sn) {
+                self.graph.remove_edge(e);
+                return true;
+            }
+        }
+        false
+    }
+
     /// Removes an instantiated policy and its edges.
     pub fn remove_instantiated(&mut self, a: PolicyId) {
         if let Some(n) = self.instantiated.remove(a) {

@@ -1,0 +1,169 @@
+//! Backward chaining: every policy's cost-to-goal, repaired incrementally in the
+//! manner of LPA* (Koenig & Likhachev), over the factored prepares graph.
+//!
+//! # Costs
+//! The cost is the number of strides to the goal; the safety measure (34) is only
+//! the tie-break of the deployment order (see [`crate::planner`]). Over the two
+//! kinds of node of [`stride_core::prepares::PreparesGraph`]:
+//!
+//! * instance `a`: `c(a) = 0` for a goal policy, else `1 + min { c(s) : goal(a) ∈ D(s) }`;
+//! * situated `s`: `c(s) = min { c(b) : b instantiates s }`, and, for a policy at the
+//!   frontier of the known ground (it may prepare domains not yet sensed), also
+//!   its provisional cost-to-go, an admissible (never too high) estimate.
+//!
+//! Every stride costs 1, so the fixed point is unique and a selected instance's goal
+//! lies in the domain of a situated policy of cost exactly one less: the stride
+//! controller's guarantee.
+//!
+//! # Repair
+//! Each node keeps `g` (its cost) and `rhs` (the one-step lookahead above). A node
+//! is *locally inconsistent* when they differ; inconsistent nodes wait in a priority
+//! queue keyed by `min(g, rhs)`. An insertion or removal makes only its neighbours
+//! inconsistent; popping in key order settles exactly the nodes whose cost changes
+//! (lowered ones once, raised ones twice), as in LPA* without a start state, and
+//! leaves every node consistent, so the result equals a from-scratch computation.
+
+use slotmap::SecondaryMap;
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, HashMap};
+use stride_core::policy::{PolicyId, SituatedId};
+
+/// A node of the cost graph.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Node {
+    /// A situated policy.
+    Situated(SituatedId),
+    /// An instantiated policy.
+    Instance(PolicyId),
+}
+
+/// What the repair needs to know of the graph.
+pub trait Chain {
+    /// The lookahead `rhs(n)` from the current costs `g`.
+    fn lookahead(&self, n: Node, g: &Costs) -> f64;
+    /// The nodes whose lookahead reads `g(n)`.
+    fn predecessors(&self, n: Node, out: &mut Vec<Node>);
+}
+
+/// Order-preserving key of a non-negative cost (`f64::INFINITY` included).
+fn key(c: f64) -> u64 {
+    debug_assert!(c >= 0.0);
+    c.to_bits()
+}
+
+/// Costs and the queue of inconsistent nodes.
+#[derive(Debug, Clone, Default)]
+pub struct Costs {
+    g_s: SecondaryMap<SituatedId, f64>,
+    g_i: SecondaryMap<PolicyId, f64>,
+    rhs_s: SecondaryMap<SituatedId, f64>,
+    rhs_i: SecondaryMap<PolicyId, f64>,
+    queue: BinaryHeap<Reverse<(u64, Node)>>,
+    queued: HashMap<Node, u64>,
+}
+
+impl Costs {
+    /// The settled cost of `n` (`INFINITY` if unknown or unreachable).
+    pub fn g(&self, n: Node) -> f64 {
+        match n {
+            Node::Situated(s) => self.g_s.get(s),
+            Node::Instance(a) => self.g_i.get(a),
+        }
+        .copied()
+        .unwrap_or(f64::INFINITY)
+    }
+
+    fn rhs(&self, n: Node) -> f64 {
+        match n {
+            Node::Situated(s) => self.rhs_s.get(s),
+            Node::Instance(a) => self.rhs_i.get(a),
+        }
+        .copied()
+        .unwrap_or(f64::INFINITY)
+    }
+
+    fn set(&mut self, n: Node, g: Option<f64>, rhs: Option<f64>) {
+        match n {
+            Node::Situated(s) => {
+                if let Some(g) = g {
+                    self.g_s.insert(s, g);
+                }
+                if let Some(r) = rhs {
+                    self.rhs_s.insert(s, r);
+                }
+            }
+            Node::Instance(a) => {
+                if let Some(g) = g {
+                    self.g_i.insert(a, g);
+                }
+                if let Some(r) = rhs {
+                    self.rhs_i.insert(a, r);
+                }
+            }
+        }
+    }
+
+    /// Forgets a removed node (its neighbours must be [`Costs::touch`]ed).
+    pub fn remove(&mut self, n: Node) {
+        match n {
+            Node::Situated(s) => {
+                self.g_s.remove(s);
+                self.rhs_s.remove(s);
+            }
+            Node::Instance(a) => {
+                self.g_i.remove(a);
+                self.rhs_i.remove(a);
+            }
+        }
+        self.queued.remove(&n);
+    }
+
+    /// Recomputes `rhs(n)` and queues `n` if it became inconsistent (UpdateVertex).
+    pub fn touch(&mut self, chain: &impl Chain, n: Node) {
+        let rhs = chain.lookahead(n, self);
+        self.set(n, None, Some(rhs));
+        let g = self.g(n);
+        if g == rhs {
+            self.queued.remove(&n);
+        } else {
+            let k = key(g.min(rhs));
+            if self.queued.insert(n, k) != Some(k) {
+                self.queue.push(Reverse((k, n)));
+            }
+        }
+    }
+
+    /// Settles every inconsistent node; calls `changed` for each node whose `g`
+    /// changed (possibly more than once). Returns how many nodes were settled.
+    pub fn repair(&mut self, chain: &impl Chain, mut changed: impl FnMut(Node)) -> usize {
+        let mut preds = Vec::new();
+        let mut settled = 0;
+        while let Some(Reverse((k, n))) = self.queue.pop() {
+            if self.queued.get(&n) != Some(&k) {
+                continue; // stale entry: re-queued with another key, or removed
+            }
+            self.queued.remove(&n);
+            settled += 1;
+            let (g, rhs) = (self.g(n), self.rhs(n));
+            preds.clear();
+            chain.predecessors(n, &mut preds);
+            if g > rhs {
+                self.set(n, Some(rhs), None);
+            } else {
+                // Raised: forget the old cost and look again.
+                self.set(n, Some(f64::INFINITY), None);
+                self.touch(chain, n);
+            }
+            changed(n);
+            for &p in &preds {
+                self.touch(chain, p);
+            }
+        }
+        settled
+    }
+
+    /// Nodes waiting in the queue.
+    pub fn inconsistent(&self) -> usize {
+        self.queued.len()
+    }
+}

@@ -1,0 +1,234 @@
+//! The cost graph the repair runs on, the deployment keys, and the frontier's
+//! provisional goals.
+
+use super::{OnlinePlanner, UpdateReport};
+use crate::cost::{Chain, Costs, Node};
+use slotmap::{SecondaryMap, SlotMap};
+use std::cmp::Reverse;
+use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
+use stride_core::prepares::PreparesGraph;
+
+/// The order of the deployment: fewest strides to the goal, then the safest (34),
+/// then content, so it never depends on id allocation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub struct DeployKey {
+    cost: u64,
+    safety: Reverse<i64>,
+    tie: (i64, usize, i64, usize),
+}
+
+impl DeployKey {
+    /// The cost-to-goal, strides.
+    pub fn cost(&self) -> f64 {
+        f64::from_bits(self.cost)
+    }
+}
+
+/// A total order on `f64` as `i64`.
+fn ordered(x: f64) -> i64 {
+    let b = x.to_bits() as i64;
+    b ^ ((((b >> 63) as u64) >> 1) as i64)
+}
+
+struct View<'a> {
+    graph: &'a PreparesGraph,
+    instantiated: &'a SlotMap<PolicyId, InstantiatedPolicy>,
+    frontier: &'a SecondaryMap<SituatedId, f64>,
+}
+
+impl Chain for View<'_> {
+    fn lookahead(&self, n: Node, g: &Costs) -> f64 {
+        match n {
+            Node::Instance(a) => match self.instantiated.get(a) {
+                Some(i) if i.target.is_none() => 0.0,
+                Some(_) => {
+                    1.0 + self
+                        .graph
+                        .prepared_by(a)
+                        .map(|s| g.g(Node::Situated(s)))
+                        .fold(f64::INFINITY, f64::min)
+                }
+                None => f64::INFINITY,
+            },
+            Node::Situated(s) => self
+                .graph
+                .instances_of(s)
+                .map(|b| g.g(Node::Instance(b)))
+                .fold(
+                    self.frontier.get(s).copied().unwrap_or(f64::INFINITY),
+                    f64::min,
+                ),
+        }
+    }
+
+    fn predecessors(&self, n: Node, out: &mut Vec<Node>) {
+        match n {
+            Node::Situated(s) => out.extend(self.graph.preparers_of(s).map(Node::Instance)),
+            Node::Instance(a) => {
+                if let Some(i) = self.instantiated.get(a) {
+                    out.push(Node::Situated(i.situated));
+                }
+            }
+        }
+    }
+}
+
+impl OnlinePlanner {
+    /// Touches every node queued by the change, repairs the costs, and re-deploys
+    /// the situated policies whose instances changed cost. Returns the nodes settled.
+    pub(super) fn repair_costs(&mut self) -> usize {
+        let touched = std::mem::take(&mut self.touched);
+        let view = View {
+            graph: &self.graph,
+            instantiated: &self.instantiated,
+            frontier: &self.frontier,
+        };
+        for n in touched {
+            let alive = match n {
+                Node::Situated(s) => self.situated.contains_key(s),
+                Node::Instance(a) => self.instantiated.contains_key(a),
+            };
+            if alive {
+                self.costs.touch(&view, n);
+            }
+        }
+        let mut changed = Vec::new();
+        let settled = self.costs.repair(&view, |n| {
+            if let Node::Instance(a) = n {
+                changed.push(a);
+            }
+        });
+        for a in changed {
+            if let Some(i) = self.instantiated.get(a) {
+                self.dirty.insert(i.situated, ());
+            }
+        }
+        let dirty: Vec<SituatedId> = self.dirty.keys().collect();
+        self.dirty.clear();
+        for s in dirty {
+            self.redeploy(s);
+        }
+        settled
+    }
+
+    fn key(&self, a: PolicyId) -> DeployKey {
+        let i = &self.instantiated[a];
+        let s = &self.situated[i.situated];
+        let (ts, tt) = i
+            .target
+            .and_then(|t| self.situated.get(t))
+            .map(|t| (t.segment.index, t.template))
+            .unwrap_or((i64::MIN, usize::MAX));
+        DeployKey {
+            cost: self.costs.g(Node::Instance(a)).to_bits(),
+            safety: Reverse(ordered(i.safety)),
+            tie: (s.segment.index, s.template, ts, tt),
+        }
+    }
+
+    /// Re-selects the first instance of `s` (the lowest key of finite cost).
+    fn redeploy(&mut self, s: SituatedId) {
+        if !self.situated.contains_key(s) {
+            return;
+        }
+        let best = self
+            .graph
+            .instances_of(s)
+            .filter(|&a| self.costs.g(Node::Instance(a)).is_finite())
+            .map(|a| (self.key(a), a))
+            .min();
+        let old = self.first_instance.get(s).copied();
+        if old == best {
+            return;
+        }
+        if let Some((k, _)) = old {
+            self.deployed.remove(&k);
+        }
+        match best {
+            Some((k, a)) => {
+                self.deployed.insert(k, a);
+                self.first_instance.insert(s, (k, a));
+            }
+            None => {
+                self.first_instance.remove(s);
+            }
+        }
+    }
+
+    /// The provisional cost-to-go of `s` if it is at the frontier: it may prepare a
+    /// domain on ground not yet sensed, on the side of the goal. Admissible: a
+    /// stride advances at most `reach.stride`, and at least one is needed.
+    fn provisional_cost(&self, s: &SituatedPolicy) -> Option<f64> {
+        if !self.config.provisional_goals {
+            return None;
+        }
+        let (lo, hi) = self.known.span()?;
+        let l = self.config.plan.half_length;
+        let r = &self.reach;
+        let c = s.segment.center;
+        let y = self.goal.y;
+        if y > hi && s.goal_box.y.hi > hi + l + r.dom_lo {
+            Some(((y - (c + r.dom_hi)) / r.stride).ceil().max(1.0))
+        } else if y < lo && s.goal_box.y.lo < lo - l + r.dom_hi {
+            Some((((c + r.dom_lo) - y) / r.stride).ceil().max(1.0))
+        } else {
+            None
+        }
+    }
+
+    fn set_frontier(&mut self, s: SituatedId) {
+        let h = self.provisional_cost(&self.situated[s]);
+        if self.frontier.get(s).copied() != h {
+            match h {
+                Some(h) => self.frontier.insert(s, h),
+                None => self.frontier.remove(s),
+            };
+            self.touched.push(Node::Situated(s));
+        }
+    }
+
+    /// Re-evaluates the frontier near the ends of the known span that moved.
+    pub(super) fn refresh_frontier(
+        &mut self,
+        before: Option<(f64, f64)>,
+        _report: &mut UpdateReport,
+    ) {
+        let after = self.known.span();
+        let (Some(b), Some(a)) = (before, after) else {
+            self.refresh_frontier_all(_report);
+            return;
+        };
+        let r = self.reach;
+        let l = self.config.plan.half_length;
+        let mut ss = Vec::new();
+        let right = (
+            b.1.min(a.1) + l + r.dom_lo - r.goal_hi - 0.1,
+            b.1.max(a.1) + 1.0,
+        );
+        let left = (
+            b.0.min(a.0) - 1.0,
+            b.0.max(a.0) - l + r.dom_hi - r.goal_lo + 0.1,
+        );
+        for (lo, hi) in [right, left] {
+            if lo <= hi {
+                self.domains
+                    .for_each_intersecting(&super::situate::y_band(lo, hi), |s, _| ss.push(s));
+            }
+        }
+        // Policies that were frontier but are far from the new ends (a large jump).
+        ss.extend(self.frontier.keys());
+        ss.sort();
+        ss.dedup();
+        for s in ss {
+            self.set_frontier(s);
+        }
+    }
+
+    /// Re-evaluates every policy's frontier status (after a goal change).
+    pub(super) fn refresh_frontier_all(&mut self, _report: &mut UpdateReport) {
+        let all: Vec<SituatedId> = self.situated.keys().collect();
+        for s in all {
+            self.set_frontier(s);
+        }
+    }
+}

@@ -1,0 +1,497 @@
+//! [`OnlinePlanner`]: the prepares graph and the deployment, updated in place as
+//! terrain streams in.
+//!
+//! # What an update does
+//! A patch merges into the [`KnownTerrain`], which reports the intervals where
+//! the ground changed. Every cached result of the planner records the `y`-interval
+//! of ground it read, and exactly the results whose interval meets a change are
+//! recomputed ([`situate`](self) module docs list them): segments and their
+//! situated policies, the intermediate goal of each pair (31) (whose nominal
+//! flights read the ground between the two segments), the prepares facts (Def. 2,
+//! whose falls read the ground below the goal), the goal policies. New segments are
+//! situated and connected only to policies whose bounding boxes meet theirs
+//! (Section V-A). The cost-to-goal is then repaired ([`crate::cost`]), and the
+//! deployment follows the costs. The work is proportional to the policies near the
+//! change, not to the known terrain.
+//!
+//! # The deployment order
+//! The key of an instance is `(cost, −safety (34), content)`: fewest strides to
+//! the goal first, the safest of those next, and then the (segment, template,
+//! target segment, target template) tuple so the order never depends on id
+//! allocation. The deployed list holds each situated policy's first instance,
+//! the only one the stride controller (Fig. 8) can select, since all instances of
+//! a situated policy share its domain.
+//!
+//! # Equivalence
+//! Given the same terrain, an [`OnlinePlanner`] fed any sequence of patches ends
+//! with the policies, prepares facts and goal policies of
+//! [`stride_core::plan::Plan::build`] on that terrain (with the same
+//! [`PlanConfig`]), and with the costs of a planner fed the whole terrain at once.
+//! `tests/online.rs` checks both.
+
+mod chain;
+mod retire;
+mod situate;
+
+use crate::cost::{Costs, Node};
+use crate::known::KnownTerrain;
+use crate::patch::{PatchError, TerrainPatch};
+use crate::snapshot::{ListEntry, PolicyList};
+use serde::Serialize;
+use slotmap::{SecondaryMap, SlotMap};
+use std::collections::{BTreeMap, HashMap};
+use std::sync::Arc;
+use std::time::Instant;
+use stride_core::collision::{CollisionError, TerrainGeometry};
+use stride_core::index::BoxIndex;
+use stride_core::model::{Apex, ModelError};
+use stride_core::plan::{PlanConfig, PlanError};
+use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
+use stride_core::prepares::PreparesGraph;
+use stride_core::region::TemplateRegions;
+use stride_core::terrain::{Segment, Terrain, TerrainError};
+use thiserror::Error;
+
+pub use chain::DeployKey;
+
+/// Configuration of the online planner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OnlineConfig {
+    /// The planner's templates, parameters, weights, collision pruning and minimum
+    /// goal margin, as for the static planner (its `pick_best` and `broad_phase`
+    /// are not used). The default caps `d_e` at 1 m
+    /// ([`PlanConfig::edge_distance_cap`]) so that updates stay local.
+    pub plan: PlanConfig,
+    /// Frontier policies act as provisional goals when the goal lies beyond the
+    /// known ground (default on).
+    pub provisional_goals: bool,
+    /// Retire policies behind the robot (default on): those whose segment lies more
+    /// than [`OnlineConfig::keep_behind`] behind its apex, and those behind it that
+    /// forward chaining shows it can no longer reach.
+    pub retire: bool,
+    /// How far behind the robot's apex policies are kept, m (default 1).
+    pub keep_behind: f64,
+}
+
+impl Default for OnlineConfig {
+    fn default() -> Self {
+        OnlineConfig {
+            plan: PlanConfig {
+                edge_distance_cap: Some(1.0),
+                ..PlanConfig::default()
+            },
+            provisional_goals: true,
+            retire: true,
+            keep_behind: 1.0,
+        }
+    }
+}
+
+/// Why an update is refused. A refused update changes nothing.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum OnlineError {
+    /// A malformed terrain patch.
+    #[error(transparent)]
+    Patch(#[from] PatchError),
+    /// The merged terrain is invalid (cannot happen for validated patches).
+    #[error(transparent)]
+    Terrain(#[from] TerrainError),
+    /// Bad configuration or templates.
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+    /// Bad collision parameters.
+    #[error(transparent)]
+    Collision(#[from] CollisionError),
+    /// The goal has a NaN or infinite component.
+    #[error("goal: {0}")]
+    Goal(ModelError),
+    /// The apex state has a NaN or infinite component.
+    #[error("apex state: {0}")]
+    Apex(ModelError),
+}
+
+/// What one update did.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct UpdateReport {
+    /// Length of ground that changed (newly seen or corrected), m.
+    pub changed_metres: f64,
+    /// Situated policies added and removed.
+    pub situated_added: usize,
+    /// …
+    pub situated_removed: usize,
+    /// Instantiated policies added and removed (goal policies included).
+    pub instances_added: usize,
+    /// …
+    pub instances_removed: usize,
+    /// Pairs whose intermediate goal was (re)computed.
+    pub pairs_evaluated: usize,
+    /// Nodes the cost repair settled.
+    pub settled: usize,
+    /// Wall-clock time, s.
+    pub seconds: f64,
+}
+
+/// Live counts.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct OnlineStats {
+    /// Segments.
+    pub segments: usize,
+    /// Situated policies.
+    pub situated: usize,
+    /// Instantiated policies (goal policies included).
+    pub instantiated: usize,
+    /// Goal policies.
+    pub goal_policies: usize,
+    /// Stored prepares facts (`a → s` edges).
+    pub facts: usize,
+    /// Deployed entries (situated policies with a finite-cost instance).
+    pub deployed: usize,
+    /// Frontier policies holding a provisional cost.
+    pub provisional: usize,
+    /// Pieces of known terrain held.
+    pub known_pieces: usize,
+}
+
+/// A segment slot of the global grid and the policies situated on it.
+#[derive(Debug, Clone)]
+struct Slot {
+    segment: Segment,
+    situated: Vec<SituatedId>,
+}
+
+/// Distances, derived from the templates' boxes, that bound what a result reads.
+#[derive(Debug, Clone, Copy)]
+struct Reach {
+    /// Extremes of the domain boxes' `y`, relative to the segment centre.
+    dom_lo: f64,
+    dom_hi: f64,
+    /// Extremes of the goal boxes' `y`, relative to the segment centre.
+    goal_lo: f64,
+    goal_hi: f64,
+    /// Longest stride: goal-box front less domain-box back, over templates.
+    stride: f64,
+    /// From a segment centre, how far the terrain read by its pairs can reach.
+    pair: f64,
+}
+
+/// The incremental planner; see the [module docs](self).
+#[derive(Debug)]
+pub struct OnlinePlanner {
+    config: OnlineConfig,
+    regions: Arc<Vec<TemplateRegions>>,
+    reach: Reach,
+    goal: Apex,
+    known: KnownTerrain,
+    terrain: Option<Arc<Terrain>>,
+    geometry: Option<TerrainGeometry>,
+    slots: BTreeMap<i64, Slot>,
+    situated: SlotMap<SituatedId, SituatedPolicy>,
+    instantiated: SlotMap<PolicyId, InstantiatedPolicy>,
+    graph: PreparesGraph,
+    domains: BoxIndex<SituatedId>,
+    goal_boxes: BoxIndex<SituatedId>,
+    goal_points: BoxIndex<PolicyId>,
+    /// Instances whose goal was chosen in the key's domain (31).
+    targeted_by: SecondaryMap<SituatedId, Vec<PolicyId>>,
+    /// The instance of each pair `(i, j)`.
+    pair_instance: HashMap<(SituatedId, SituatedId), PolicyId>,
+    /// For each `i`, the pairs `(i, j)` whose choice read terrain, and where.
+    pair_reads: SecondaryMap<SituatedId, Vec<(SituatedId, f64, f64)>>,
+    goal_instance: SecondaryMap<SituatedId, PolicyId>,
+    costs: Costs,
+    /// Provisional cost-to-go of frontier policies.
+    frontier: SecondaryMap<SituatedId, f64>,
+    first_instance: SecondaryMap<SituatedId, (DeployKey, PolicyId)>,
+    deployed: BTreeMap<DeployKey, PolicyId>,
+    /// Nodes whose lookahead may have changed, to touch before the repair.
+    touched: Vec<Node>,
+    /// Situated policies whose instances changed, to re-deploy after the repair.
+    dirty: SecondaryMap<SituatedId, ()>,
+    robot: Option<Apex>,
+    version: u64,
+    peak_policies: usize,
+}
+
+impl OnlinePlanner {
+    /// A planner that knows no terrain yet, planning towards `goal`.
+    pub fn new(config: OnlineConfig, goal: Apex) -> Result<Self, OnlineError> {
+        goal.check_finite().map_err(OnlineError::Goal)?;
+        if !(config.keep_behind >= 0.0) {
+            return Err(PlanError::Config(format!(
+                "keep_behind must be non-negative, got {}",
+                config.keep_behind
+            ))
+            .into());
+        }
+        if let Some(c) = &config.plan.collision {
+            c.validate()?;
+        }
+        let regions = config.plan.template_regions()?;
+        let l = config.plan.half_length;
+        let fold = |f: &dyn Fn(&TemplateRegions) -> f64, min: bool| {
+            regions.iter().map(f).fold(
+                if min {
+                    f64::INFINITY
+                } else {
+                    f64::NEG_INFINITY
+                },
+                |a, b| if min { a.min(b) } else { a.max(b) },
+            )
+        };
+        let dom_lo = fold(&|r| r.domain_box.y.lo, true);
+        let dom_hi = fold(&|r| r.domain_box.y.hi, false);
+        let goal_lo = fold(&|r| r.goal_box.y.lo, true);
+        let goal_hi = fold(&|r| r.goal_box.y.hi, false);
+        let stride = fold(&|r| r.goal_box.y.hi - r.domain_box.y.lo, false)
+            .max(fold(&|r| r.domain_box.y.hi - r.goal_box.y.lo, false));
+        let body = config.plan.collision.map_or(0.0, |c| c.body_radius);
+        // A pair's flights run from liftoff near segment i to touchdown on a segment
+        // j whose domain meets i's goal box; half a metre covers the stance shift.
+        let pair = (goal_hi - dom_lo).max(dom_hi - goal_lo) + 2.0 * l + body + 0.5;
+        Ok(OnlinePlanner {
+            reach: Reach {
+                dom_lo,
+                dom_hi,
+                goal_lo,
+                goal_hi,
+                stride,
+                pair,
+            },
+            regions: Arc::new(regions),
+            config,
+            goal,
+            known: KnownTerrain::new(),
+            terrain: None,
+            geometry: None,
+            slots: BTreeMap::new(),
+            situated: SlotMap::with_key(),
+            instantiated: SlotMap::with_key(),
+            graph: PreparesGraph::new(),
+            domains: BoxIndex::default(),
+            goal_boxes: BoxIndex::default(),
+            goal_points: BoxIndex::default(),
+            targeted_by: SecondaryMap::new(),
+            pair_instance: HashMap::new(),
+            pair_reads: SecondaryMap::new(),
+            goal_instance: SecondaryMap::new(),
+            costs: Costs::default(),
+            frontier: SecondaryMap::new(),
+            first_instance: SecondaryMap::new(),
+            deployed: BTreeMap::new(),
+            touched: Vec::new(),
+            dirty: SecondaryMap::new(),
+            robot: None,
+            version: 0,
+            peak_policies: 0,
+        })
+    }
+
+    /// Merges `patches` (all validated first: one malformed patch refuses the whole
+    /// batch) and updates the policies, the graph, the costs and the deployment in
+    /// place. Many patches in one call cost one update: the runtime coalesces
+    /// bursts this way.
+    pub fn update(&mut self, patches: &[TerrainPatch]) -> Result<UpdateReport, OnlineError> {
+        let start = Instant::now();
+        for p in patches {
+            p.validate()?;
+        }
+        let mut changed: Vec<(f64, f64)> = Vec::new();
+        let mut span_changed = false;
+        let span_before = self.known.span();
+        for p in patches {
+            let m = self.known.merge(p)?;
+            changed.extend(m.changed);
+            span_changed |= m.span_changed;
+        }
+        let mut report = UpdateReport::default();
+        if changed.is_empty() && !span_changed {
+            report.seconds = start.elapsed().as_secs_f64();
+            return Ok(report);
+        }
+        changed = union(changed);
+        report.changed_metres = changed.iter().map(|(a, b)| b - a).sum();
+        self.rebuild_terrain()?;
+        self.apply_changes(&changed, &mut report);
+        self.refresh_frontier(span_before, &mut report);
+        self.finish(&mut report);
+        report.seconds = start.elapsed().as_secs_f64();
+        Ok(report)
+    }
+
+    /// Changes the goal: goal policies and frontier costs are recomputed for all
+    /// policies and the costs re-chained from the new goal. `O(policies)`.
+    pub fn set_goal(&mut self, goal: Apex) -> Result<UpdateReport, OnlineError> {
+        let start = Instant::now();
+        goal.check_finite().map_err(OnlineError::Goal)?;
+        self.goal = goal;
+        let mut report = UpdateReport::default();
+        let all: Vec<SituatedId> = self.situated.keys().collect();
+        for s in &all {
+            self.check_goal_policy(*s, &mut report);
+        }
+        self.refresh_frontier_all(&mut report);
+        self.finish(&mut report);
+        report.seconds = start.elapsed().as_secs_f64();
+        Ok(report)
+    }
+
+    fn rebuild_terrain(&mut self) -> Result<(), OnlineError> {
+        self.terrain = match self.known.terrain() {
+            Some(t) => Some(Arc::new(t?)),
+            None => None,
+        };
+        self.geometry = match (&self.terrain, self.config.plan.collision) {
+            (Some(t), Some(c)) => Some(TerrainGeometry::new(t, c)?),
+            _ => None,
+        };
+        Ok(())
+    }
+
+    /// Repairs the costs, then the deployment of every situated policy whose
+    /// instances changed cost, and bumps the version.
+    fn finish(&mut self, report: &mut UpdateReport) {
+        report.settled += self.repair_costs();
+        self.version += 1;
+        self.peak_policies = self.peak_policies.max(self.live_policies());
+    }
+
+    /// The goal.
+    pub fn goal(&self) -> Apex {
+        self.goal
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &OnlineConfig {
+        &self.config
+    }
+
+    /// The regions of each template.
+    pub fn regions(&self) -> &Arc<Vec<TemplateRegions>> {
+        &self.regions
+    }
+
+    /// The known terrain as planned on (`None` before any ground is known).
+    pub fn terrain(&self) -> Option<&Arc<Terrain>> {
+        self.terrain.as_ref()
+    }
+
+    /// The known terrain's merged patches.
+    pub fn known(&self) -> &KnownTerrain {
+        &self.known
+    }
+
+    /// Situated policies.
+    pub fn situated(&self) -> &SlotMap<SituatedId, SituatedPolicy> {
+        &self.situated
+    }
+
+    /// Instantiated policies, goal policies included.
+    pub fn instantiated(&self) -> &SlotMap<PolicyId, InstantiatedPolicy> {
+        &self.instantiated
+    }
+
+    /// The prepares graph.
+    pub fn graph(&self) -> &PreparesGraph {
+        &self.graph
+    }
+
+    /// Goal policies.
+    pub fn goal_policies(&self) -> impl Iterator<Item = PolicyId> + '_ {
+        self.goal_instance.values().copied()
+    }
+
+    /// The cost-to-goal of an instance (strides; `INFINITY` when it leads nowhere).
+    pub fn cost(&self, a: PolicyId) -> f64 {
+        self.costs.g(Node::Instance(a))
+    }
+
+    /// The cost-to-goal of a situated policy.
+    pub fn situated_cost(&self, s: SituatedId) -> f64 {
+        self.costs.g(Node::Situated(s))
+    }
+
+    /// The provisional cost-to-go of a frontier policy, if it is one.
+    pub fn provisional(&self, s: SituatedId) -> Option<f64> {
+        self.frontier.get(s).copied()
+    }
+
+    /// Deployed instances in deployed order (each situated policy's first instance).
+    pub fn deployed(&self) -> impl Iterator<Item = (&DeployKey, PolicyId)> + '_ {
+        self.deployed.iter().map(|(k, &a)| (k, a))
+    }
+
+    /// The list version: one more after every update that changed something.
+    pub fn version(&self) -> u64 {
+        self.version
+    }
+
+    /// Live situated plus instantiated policies.
+    pub fn live_policies(&self) -> usize {
+        self.situated.len() + self.instantiated.len()
+    }
+
+    /// The most live policies seen so far.
+    pub fn peak_policies(&self) -> usize {
+        self.peak_policies
+    }
+
+    /// Live counts.
+    pub fn stats(&self) -> OnlineStats {
+        OnlineStats {
+            segments: self.slots.len(),
+            situated: self.situated.len(),
+            instantiated: self.instantiated.len(),
+            goal_policies: self.goal_instance.len(),
+            facts: self.graph.goal_in_domain_count(),
+            deployed: self.deployed.len(),
+            provisional: self.frontier.len(),
+            known_pieces: self.known.pieces(),
+        }
+    }
+
+    /// An immutable snapshot of the deployed list, for the controller.
+    ///
+    /// # Complexity
+    /// `O(deployed)`: one entry per deployed situated policy.
+    pub fn snapshot(&self) -> PolicyList {
+        let entries = self
+            .deployed
+            .iter()
+            .map(|(k, &a)| {
+                let inst = &self.instantiated[a];
+                ListEntry {
+                    policy: a,
+                    situated_id: inst.situated,
+                    situated: self.situated[inst.situated],
+                    goal: inst.goal,
+                    cost: k.cost(),
+                    safety: inst.safety,
+                    is_goal_policy: inst.target.is_none(),
+                }
+            })
+            .collect();
+        PolicyList::new(
+            self.version,
+            self.goal,
+            entries,
+            self.terrain.clone(),
+            self.regions.clone(),
+            self.config.plan.params,
+            self.geometry.is_some(),
+        )
+    }
+}
+
+/// Sorts and joins overlapping or touching intervals.
+fn union(mut v: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    v.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(v.len());
+    for (a, b) in v {
+        match out.last_mut() {
+            Some(last) if a <= last.1 => last.1 = last.1.max(b),
+            _ => out.push((a, b)),
+        }
+    }
+    out
+}

@@ -1,0 +1,90 @@
+//! Forward chaining from the robot's apex, and retirement of what it has left
+//! behind, so memory follows the sensed window and not the course length.
+
+use super::{OnlineError, OnlinePlanner, UpdateReport};
+use slotmap::SecondaryMap;
+use std::time::Instant;
+use stride_core::model::Apex;
+use stride_core::policy::SituatedId;
+
+impl OnlinePlanner {
+    /// The situated policies the robot at apex `z` can still reach: those whose
+    /// domain box holds `z`, then every domain holding the goal of an instance of a
+    /// reached policy, transitively (forward chaining over Def. 2).
+    ///
+    /// # Complexity
+    /// `O(reached policies and their facts)`.
+    pub fn forward_reachable(&self, z: Apex) -> SecondaryMap<SituatedId, ()> {
+        let mut seen: SecondaryMap<SituatedId, ()> = SecondaryMap::new();
+        let mut stack = Vec::new();
+        self.domains.for_each_containing(z, |s, _| stack.push(s));
+        while let Some(s) = stack.pop() {
+            if seen.insert(s, ()).is_some() {
+                continue;
+            }
+            for a in self.graph.instances_of(s) {
+                stack.extend(self.graph.prepared_by(a).filter(|t| !seen.contains_key(*t)));
+            }
+        }
+        seen
+    }
+
+    /// The robot reached apex `z`. With [`super::OnlineConfig::retire`], retires
+    /// the segments (and every policy on them) whose right end lies more than
+    /// `keep_behind` behind `z`, and those behind `z` of which forward chaining
+    /// reaches no policy; the known terrain well behind them is forgotten.
+    /// Retirement is not a change of the ground: nothing else is recomputed.
+    pub fn apex(&mut self, z: Apex) -> Result<UpdateReport, OnlineError> {
+        let start = Instant::now();
+        z.check_finite().map_err(OnlineError::Apex)?;
+        self.robot = Some(z);
+        let mut report = UpdateReport::default();
+        if !self.config.retire {
+            return Ok(report);
+        }
+        let cut = z.y - self.config.keep_behind;
+        let reachable = self.forward_reachable(z);
+        let doomed: Vec<i64> = self
+            .slots
+            .iter()
+            .filter(|(_, slot)| {
+                let right = slot.segment.right();
+                right < cut
+                    || (right < z.y && !slot.situated.iter().any(|s| reachable.contains_key(*s)))
+            })
+            .map(|(k, _)| *k)
+            .collect();
+        if doomed.is_empty() {
+            return Ok(report);
+        }
+        for k in doomed {
+            if let Some(slot) = self.slots.remove(&k) {
+                for s in slot.situated {
+                    self.remove_situated(s, &mut report);
+                }
+            }
+        }
+        // Keep the ground any live policy may read.
+        let margin = self.reach.pair
+            + self.config.plan.edge_distance_cap.unwrap_or(0.0)
+            + 2.0 * self.config.plan.half_length;
+        let floor = self
+            .slots
+            .values()
+            .next()
+            .map_or(cut, |s| s.segment.left().min(cut))
+            - margin;
+        if self.config.plan.edge_distance_cap.is_some() {
+            self.known.retire_below(floor);
+            self.rebuild_terrain()?;
+        }
+        self.finish(&mut report);
+        report.seconds = start.elapsed().as_secs_f64();
+        Ok(report)
+    }
+
+    /// The last apex reported, if any.
+    pub fn robot(&self) -> Option<Apex> {
+        self.robot
+    }
+}

@@ -1,0 +1,174 @@
+//! A limited-range terrain sensor: it sees the true terrain from a short way
+//! behind the robot's apex to `range` ahead, and reports what it has not reported
+//! before as [`TerrainPatch`]es.
+//!
+//! Height noise, when set, is a fixed error per terrain region, uniform in
+//! `±height_noise` and seeded by `(seed, region)`: the same region always looks the
+//! same (a map error, as the ground noise of the experiments), so re-scans do not
+//! churn the planner.
+
+use crate::patch::TerrainPatch;
+use rand::Rng;
+use rand_chacha::rand_core::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use stride_core::terrain::{Region, Terrain};
+
+/// Sensor settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensorConfig {
+    /// How far ahead of the apex the sensor sees, m.
+    pub range: f64,
+    /// How far behind the apex it sees, m.
+    pub behind: f64,
+    /// Uniform height error per region, m (0: exact).
+    pub height_noise: f64,
+    /// Seed of the height error.
+    pub seed: u64,
+}
+
+impl Default for SensorConfig {
+    fn default() -> Self {
+        SensorConfig {
+            range: 3.0,
+            behind: 0.5,
+            height_noise: 0.0,
+            seed: 0,
+        }
+    }
+}
+
+/// The ground of `terrain` over `[from, to]` as a patch (regions clipped).
+pub fn patch_of(terrain: &Terrain, from: f64, to: f64, stamp: u64) -> TerrainPatch {
+    TerrainPatch {
+        from,
+        to,
+        stamp,
+        regions: terrain
+            .regions_overlapping(from, to)
+            .iter()
+            .filter_map(|r| {
+                let (a, b) = (r.from.max(from), r.to.min(to));
+                (a < b).then_some(Region {
+                    from: a,
+                    to: b,
+                    height: r.height,
+                })
+            })
+            .collect(),
+    }
+}
+
+/// A sensor over the true terrain; see the [module docs](self).
+#[derive(Debug, Clone)]
+pub struct Sensor {
+    config: SensorConfig,
+    truth: Terrain,
+    /// The interval reported so far.
+    seen: Option<(f64, f64)>,
+    stamp: u64,
+}
+
+impl Sensor {
+    /// A sensor over `truth`, with the height error applied once.
+    pub fn new(config: SensorConfig, truth: &Terrain) -> Self {
+        let truth = if config.height_noise > 0.0 {
+            let regions = truth
+                .regions()
+                .iter()
+                .enumerate()
+                .map(|(i, r)| {
+                    let mut rng = ChaCha8Rng::seed_from_u64(
+                        config.seed ^ (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15),
+                    );
+                    let e = rng.random_range(-config.height_noise..=config.height_noise);
+                    Region {
+                        height: r.height + e,
+                        ..*r
+                    }
+                })
+                .collect();
+            Terrain::new(regions).unwrap_or_else(|_| truth.clone())
+        } else {
+            truth.clone()
+        };
+        Sensor {
+            config,
+            truth,
+            seen: None,
+            stamp: 0,
+        }
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &SensorConfig {
+        &self.config
+    }
+
+    /// What the sensor sees from apex position `y` that it has not reported yet
+    /// (at most two patches: behind and ahead of what was seen).
+    pub fn sense(&mut self, y: f64) -> Vec<TerrainPatch> {
+        let (lo, hi) = (y - self.config.behind, y + self.config.range);
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return Vec::new();
+        }
+        self.stamp += 1;
+        let mut out = Vec::new();
+        match self.seen {
+            None => {
+                out.push(patch_of(&self.truth, lo, hi, self.stamp));
+                self.seen = Some((lo, hi));
+            }
+            Some((a, b)) => {
+                if lo < a {
+                    out.push(patch_of(&self.truth, lo, a.min(hi), self.stamp));
+                }
+                if hi > b {
+                    out.push(patch_of(&self.truth, b.max(lo), hi, self.stamp));
+                }
+                self.seen = Some((a.min(lo), b.max(hi)));
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sensor_reports_each_stretch_once_and_only_within_range() {
+        let t = Terrain::builtin("rough-10m").unwrap();
+        let mut s = Sensor::new(SensorConfig::default(), &t);
+        let first = s.sense(1.0);
+        assert_eq!(first.len(), 1);
+        assert_eq!((first[0].from, first[0].to), (0.5, 4.0));
+        assert!(s.sense(1.0).is_empty());
+        let next = s.sense(1.5);
+        assert_eq!(next.len(), 1);
+        assert_eq!((next[0].from, next[0].to), (4.0, 4.5));
+        for r in &next[0].regions {
+            assert!(r.from >= 4.0 && r.to <= 4.5);
+        }
+    }
+
+    #[test]
+    fn height_noise_is_seeded_and_bounded() {
+        let t = Terrain::builtin("rough-10m").unwrap();
+        let cfg = SensorConfig {
+            height_noise: 0.05,
+            seed: 7,
+            ..SensorConfig::default()
+        };
+        let a = Sensor::new(cfg, &t).sense(2.0);
+        let b = Sensor::new(cfg, &t).sense(2.0);
+        assert_eq!(a, b);
+        let exact = patch_of(&t, a[0].from, a[0].to, 1);
+        let mut differs = false;
+        for (n, e) in a[0].regions.iter().zip(&exact.regions) {
+            assert!((n.height - e.height).abs() <= 0.05);
+            differs |= n.height != e.height;
+        }
+        assert!(differs);
+    }
+}
