@@ -207,6 +207,16 @@ fn choose(
 ) -> Option<GoalChoice> {
     let (ri, rj) = (pair.ri, pair.rj);
     let vel = rj.template.velocity;
+    // No sample can meet j's energy range or reach j's height: nothing to score.
+    // (Exactly the samples' own tests in `goal_for`, over their extremes.)
+    let p = &ri.params;
+    let dh = pair.si.segment.height - pair.sj.segment.height;
+    let (s2_lo, s2_hi, vz2_hi) = ri.goal_velocities.sample_speed2;
+    let e = |s2: f64| 0.5 * p.mass * s2 + p.mass * p.g * dh;
+    let energy = rj.template.energy;
+    if e(s2_hi) < energy.lo || e(s2_lo) > energy.hi || vz2_hi / (2.0 * p.g) + dh < 0.0 {
+        return None;
+    }
     let cands = ri.goal_velocities.samples_with_speed_in(vel.lo, vel.hi);
     work.candidates += cands.len();
     // Without collision pruning the hopper is the paper's point: no terrain checks.

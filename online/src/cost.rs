@@ -25,7 +25,7 @@
 
 use slotmap::SecondaryMap;
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::BinaryHeap;
 use stride_core::policy::{PolicyId, SituatedId};
 
 /// A node of the cost graph.
@@ -59,10 +59,37 @@ pub struct Costs {
     rhs_s: SecondaryMap<SituatedId, f64>,
     rhs_i: SecondaryMap<PolicyId, f64>,
     queue: BinaryHeap<Reverse<(u64, Node)>>,
-    queued: HashMap<Node, u64>,
+    queued_s: SecondaryMap<SituatedId, u64>,
+    queued_i: SecondaryMap<PolicyId, u64>,
+    queued_len: usize,
 }
 
 impl Costs {
+    fn queued(&self, n: Node) -> Option<u64> {
+        match n {
+            Node::Situated(s) => self.queued_s.get(s),
+            Node::Instance(a) => self.queued_i.get(a),
+        }
+        .copied()
+    }
+
+    fn enqueue(&mut self, n: Node, k: u64) -> Option<u64> {
+        let old = match n {
+            Node::Situated(s) => self.queued_s.insert(s, k),
+            Node::Instance(a) => self.queued_i.insert(a, k),
+        };
+        self.queued_len += usize::from(old.is_none());
+        old
+    }
+
+    fn dequeue(&mut self, n: Node) {
+        let old = match n {
+            Node::Situated(s) => self.queued_s.remove(s),
+            Node::Instance(a) => self.queued_i.remove(a),
+        };
+        self.queued_len -= usize::from(old.is_some());
+    }
+
     /// The settled cost of `n` (`INFINITY` if unknown or unreachable).
     pub fn g(&self, n: Node) -> f64 {
         match n {
@@ -115,7 +142,7 @@ impl Costs {
                 self.rhs_i.remove(a);
             }
         }
-        self.queued.remove(&n);
+        self.dequeue(n);
     }
 
     /// Recomputes `rhs(n)` and queues `n` if it became inconsistent (UpdateVertex).
@@ -124,10 +151,10 @@ impl Costs {
         self.set(n, None, Some(rhs));
         let g = self.g(n);
         if g == rhs {
-            self.queued.remove(&n);
+            self.dequeue(n);
         } else {
             let k = key(g.min(rhs));
-            if self.queued.insert(n, k) != Some(k) {
+            if self.enqueue(n, k) != Some(k) {
                 self.queue.push(Reverse((k, n)));
             }
         }
@@ -135,14 +162,43 @@ impl Costs {
 
     /// Settles every inconsistent node; calls `changed` for each node whose `g`
     /// changed (possibly more than once). Returns how many nodes were settled.
-    pub fn repair(&mut self, chain: &impl Chain, mut changed: impl FnMut(Node)) -> usize {
+    ///
+    /// With `starts` (the nodes the robot is in), the repair stops as LPA* does once
+    /// every start node is consistent and no queued key is below the lowest start
+    /// key: the costs the controller reads at the robot, and along every path it can
+    /// follow from there to the goal, are then exact; nodes with higher keys (behind
+    /// the robot, further from the goal) stay queued for a later repair.
+    pub fn repair(
+        &mut self,
+        chain: &impl Chain,
+        starts: Option<&[Node]>,
+        mut changed: impl FnMut(Node),
+    ) -> usize {
         let mut preds = Vec::new();
         let mut settled = 0;
-        while let Some(Reverse((k, n))) = self.queue.pop() {
-            if self.queued.get(&n) != Some(&k) {
+        let mut bound = 0u64;
+        while let Some(&Reverse((k, n))) = self.queue.peek() {
+            if self.queued(n) != Some(k) {
+                self.queue.pop();
                 continue; // stale entry: re-queued with another key, or removed
             }
-            self.queued.remove(&n);
+            if let Some(starts) = starts {
+                if k > bound {
+                    // Refresh the bound; stop if the starts are settled below it.
+                    let mut consistent = true;
+                    bound = u64::MAX;
+                    for &s in starts {
+                        let (g, rhs) = (self.g(s), self.rhs(s));
+                        consistent &= g == rhs;
+                        bound = bound.min(key(g.min(rhs)));
+                    }
+                    if consistent && k > bound {
+                        break;
+                    }
+                }
+            }
+            self.queue.pop();
+            self.dequeue(n);
             settled += 1;
             let (g, rhs) = (self.g(n), self.rhs(n));
             preds.clear();
@@ -164,6 +220,6 @@ impl Costs {
 
     /// Nodes waiting in the queue.
     pub fn inconsistent(&self) -> usize {
-        self.queued.len()
+        self.queued_len
     }
 }

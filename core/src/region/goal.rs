@@ -51,6 +51,9 @@ pub struct GoalVelocitySet {
     /// Points of `W` on a regular grid over the bounding box (each passes
     /// [`GoalVelocitySet::contains`]); the planner's candidate intermediate goals.
     pub samples: Vec<[f64; 2]>,
+    /// Range of `|v|²` over `samples` and the largest `ż²`, (m/s)²: a pair whose
+    /// energy window no sample can meet is rejected before any sample is scored.
+    pub sample_speed2: (f64, f64, f64),
     /// Grid spacing of `samples`, m/s.
     pub sample_step: [f64; 2],
 }
@@ -84,6 +87,7 @@ impl GoalVelocitySet {
             bbox: (Interval::new(0.0, 0.0), Interval::new(0.0, 0.0)),
             product_range: Interval::new(0.0, 0.0),
             samples: Vec::new(),
+            sample_speed2: (f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY),
             sample_step: [0.0, 0.0],
         };
         // Every reachable speed satisfies k_l|w| ≤ |v| ≤ k_u|w| for each w ∈ V_td.
@@ -136,6 +140,11 @@ impl GoalVelocitySet {
                     w.samples.push(v);
                 }
             }
+        }
+        for v in &w.samples {
+            let s2 = v[0] * v[0] + v[1] * v[1];
+            let (lo, hi, vz2) = w.sample_speed2;
+            w.sample_speed2 = (lo.min(s2), hi.max(s2), vz2.max(v[1] * v[1]));
         }
         // Sorted by ẏ so a velocity window is a contiguous slice.
         w.samples

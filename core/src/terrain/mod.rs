@@ -10,6 +10,7 @@
 mod builtin;
 mod cover;
 mod error;
+pub mod generate;
 mod json;
 
 pub use cover::{Segment, COVER_TOLERANCE};

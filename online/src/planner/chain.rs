@@ -92,8 +92,14 @@ impl OnlinePlanner {
                 self.costs.touch(&view, n);
             }
         }
+        let mut starts = Vec::new();
+        if let (Some(z), true) = (self.robot, self.focus) {
+            self.domains
+                .for_each_containing(z, |s, _| starts.push(Node::Situated(s)));
+        }
+        let starts = (!starts.is_empty()).then_some(&starts[..]);
         let mut changed = Vec::new();
-        let settled = self.costs.repair(&view, |n| {
+        let settled = self.costs.repair(&view, starts, |n| {
             if let Node::Instance(a) = n {
                 changed.push(a);
             }

@@ -130,6 +130,12 @@ pub struct UpdateReport {
     pub settled: usize,
     /// Wall-clock time, s.
     pub seconds: f64,
+    /// … of which choosing intermediate goals (31), s.
+    pub choose_seconds: f64,
+    /// … setting prepares facts (Def. 2), s.
+    pub facts_seconds: f64,
+    /// … repairing costs and the deployment, s.
+    pub repair_seconds: f64,
 }
 
 /// Live counts.
@@ -209,6 +215,8 @@ pub struct OnlinePlanner {
     /// Situated policies whose instances changed, to re-deploy after the repair.
     dirty: SecondaryMap<SituatedId, ()>,
     robot: Option<Apex>,
+    /// Stop the cost repair at the robot (LPA*'s termination); off: settle all.
+    focus: bool,
     version: u64,
     peak_policies: usize,
 }
@@ -282,6 +290,7 @@ impl OnlinePlanner {
             touched: Vec::new(),
             dirty: SecondaryMap::new(),
             robot: None,
+            focus: true,
             version: 0,
             peak_policies: 0,
         })
@@ -351,9 +360,25 @@ impl OnlinePlanner {
     /// Repairs the costs, then the deployment of every situated policy whose
     /// instances changed cost, and bumps the version.
     fn finish(&mut self, report: &mut UpdateReport) {
+        let t = Instant::now();
         report.settled += self.repair_costs();
+        report.repair_seconds += t.elapsed().as_secs_f64();
         self.version += 1;
         self.peak_policies = self.peak_policies.max(self.live_policies());
+    }
+
+    /// Settles every queued cost, not only those the robot's apex needs: afterwards
+    /// every policy's cost is exact, as after planning the known terrain at once.
+    pub fn settle_all(&mut self) -> usize {
+        self.focus = false;
+        let n = self.repair_costs();
+        self.focus = true;
+        n
+    }
+
+    /// Cost nodes still waiting for the repair (behind the robot).
+    pub fn pending_costs(&self) -> usize {
+        self.costs.inconsistent()
     }
 
     /// The goal.

@@ -12,14 +12,18 @@
 
 use super::{OnlinePlanner, Slot, UpdateReport};
 use crate::cost::Node;
+use rayon::prelude::*;
 use std::collections::BTreeSet;
-use stride_core::instantiate::{choose_goal, ChoiceWork};
+use stride_core::instantiate::{choose_goal, ChoiceWork, GoalChoice};
 use stride_core::model::Apex;
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use stride_core::region::Box3;
 use stride_core::safety::safety;
 use stride_core::template::Interval;
 use stride_core::terrain::Segment;
+
+/// Below this many pairs an update chooses goals on the calling thread.
+const PARALLEL_PAIRS: usize = 256;
 
 /// A box spanning `y ∈ [lo, hi]` and everything in `z`, `ẏ`.
 pub(super) fn y_band(lo: f64, hi: f64) -> Box3 {
@@ -154,20 +158,25 @@ impl OnlinePlanner {
         }
         pairs.sort();
         pairs.dedup();
+        // The choices are independent: computed in parallel, applied in order.
+        let t = std::time::Instant::now();
+        let choices = self.choose_all(&pairs);
+        report.choose_seconds += t.elapsed().as_secs_f64();
+        report.pairs_evaluated += pairs.len();
         let mut fresh_instances: Vec<PolicyId> = Vec::new();
-        for (i, j) in pairs {
-            self.evaluate_pair(i, j, &mut fresh_instances, report);
+        for ((i, j), (choice, read)) in pairs.into_iter().zip(choices) {
+            self.apply_choice(i, j, choice, read, &mut fresh_instances, report);
         }
 
+        let t = std::time::Instant::now();
         // 3. Prepares facts: of every new instance; into every new domain; and
         // those whose fall reads changed ground.
-        for &a in &fresh_instances {
-            let goal = self.instantiated[a].goal;
-            let mut ss = Vec::new();
-            self.domains.for_each_containing(goal, |s, _| ss.push(s));
+        let facts = self.facts_of_all(&fresh_instances);
+        for (&a, ss) in fresh_instances.iter().zip(facts) {
             for s in ss {
-                self.set_fact(a, s);
+                self.graph.add_prepares(a, s);
             }
+            self.touched.push(Node::Instance(a));
         }
         fresh_instances.sort();
         for &s in &fresh_situated {
@@ -209,6 +218,7 @@ impl OnlinePlanner {
             }
         }
 
+        report.facts_seconds += t.elapsed().as_secs_f64();
         // 4. Goal policies: new policies, and the few whose goal region holds the
         // goal (their ascent may read changed ground).
         let mut gs = Vec::new();
@@ -334,24 +344,43 @@ impl OnlinePlanner {
         a
     }
 
-    /// (Re)computes the intermediate goal of pair `(i, j)` (31), as the static
-    /// planner does, and replaces its instance if the choice changed.
-    fn evaluate_pair(
+    /// The intermediate goal (31) of every pair, as the static planner chooses it,
+    /// with the interval of ground each choice read.
+    fn choose_all(
+        &self,
+        pairs: &[(SituatedId, SituatedId)],
+    ) -> Vec<(Option<GoalChoice>, (f64, f64))> {
+        let Some(terrain) = self.terrain.as_deref() else {
+            return vec![(None, (f64::INFINITY, f64::NEG_INFINITY)); pairs.len()];
+        };
+        let (situated, regions) = (&self.situated, &self.regions);
+        let (geometry, min_margin) = (self.geometry.as_ref(), self.config.plan.min_goal_margin);
+        let one = |&(i, j): &(SituatedId, SituatedId)| {
+            let (si, sj) = (&situated[i], &situated[j]);
+            let (ri, rj) = (&regions[si.template], &regions[sj.template]);
+            let mut wk = ChoiceWork::default();
+            let c = choose_goal(ri, si, rj, sj, terrain, geometry, &mut wk)
+                .filter(|c| c.margin >= min_margin);
+            (c, wk.read)
+        };
+        if pairs.len() < PARALLEL_PAIRS {
+            pairs.iter().map(one).collect()
+        } else {
+            pairs.par_iter().with_min_len(64).map(one).collect()
+        }
+    }
+
+    /// Replaces the instance of pair `(i, j)` if its choice changed.
+    fn apply_choice(
         &mut self,
         i: SituatedId,
         j: SituatedId,
+        choice: Option<GoalChoice>,
+        read: (f64, f64),
         fresh: &mut Vec<PolicyId>,
         report: &mut UpdateReport,
     ) {
-        let Some(terrain) = self.terrain.clone() else {
-            return;
-        };
-        report.pairs_evaluated += 1;
-        let (si, sj) = (self.situated[i], self.situated[j]);
-        let (ri, rj) = (&self.regions[si.template], &self.regions[sj.template]);
-        let mut wk = ChoiceWork::default();
-        let choice = choose_goal(ri, &si, rj, &sj, &terrain, self.geometry.as_ref(), &mut wk)
-            .filter(|c| c.margin >= self.config.plan.min_goal_margin);
+        let si = self.situated[i];
         // Remember where it read, for later changes.
         let reads = match self.pair_reads.get_mut(i) {
             Some(v) => v,
@@ -361,8 +390,8 @@ impl OnlinePlanner {
             }
         };
         reads.retain(|&(x, _, _)| x != j);
-        if wk.read.0 <= wk.read.1 {
-            reads.push((j, wk.read.0, wk.read.1));
+        if read.0 <= read.1 {
+            reads.push((j, read.0, read.1));
         }
         let old = self.pair_instance.get(&(i, j)).copied();
         if let (Some(a), Some(c)) = (old, choice) {
@@ -390,23 +419,47 @@ impl OnlinePlanner {
         }
     }
 
-    /// Sets or withdraws the fact `goal(a) ∈ D(s)` (Def. 2) from the exact domain
-    /// test and, with collision pruning, a fall from the goal that lands on `s`.
-    fn set_fact(&mut self, a: PolicyId, s: SituatedId) {
-        let inst = self.instantiated[a];
+    /// Whether `goal(a) ∈ D(s)` (Def. 2) holds: the exact domain test and, with
+    /// collision pruning, a fall from the goal that lands on `s`.
+    fn fact_holds(&self, a: PolicyId, s: SituatedId) -> bool {
+        let inst = &self.instantiated[a];
         if inst.target.is_none() {
-            return; // a goal policy ends the run; its goal prepares nothing
+            return false; // a goal policy ends the run; its goal prepares nothing
         }
-        let sp = self.situated[s];
+        let sp = &self.situated[s];
         let r = &self.regions[sp.template];
-        let holds = r.domain_contains(sp.to_local(inst.goal))
+        r.domain_contains(sp.to_local(inst.goal))
             && match (&self.geometry, &self.terrain) {
                 (Some(_), Some(t)) => sp.descent_is_clear(&self.config.plan.params, t, inst.goal),
                 (Some(_), None) => false,
                 (None, _) => true,
-            };
-        let has = self.graph.prepares(a, s);
-        if holds != has {
+            }
+    }
+
+    /// The domains holding the goal of each of `instances`, in parallel.
+    fn facts_of_all(&self, instances: &[PolicyId]) -> Vec<Vec<SituatedId>> {
+        let one = |&a: &PolicyId| {
+            let mut ss = Vec::new();
+            self.domains
+                .for_each_containing(self.instantiated[a].goal, |s, _| {
+                    if self.fact_holds(a, s) {
+                        ss.push(s);
+                    }
+                });
+            ss
+        };
+        if instances.len() < PARALLEL_PAIRS / 4 {
+            instances.iter().map(one).collect()
+        } else {
+            instances.par_iter().with_min_len(16).map(one).collect()
+        }
+    }
+
+    /// Sets or withdraws the fact `goal(a) ∈ D(s)` (Def. 2) from the exact domain
+    /// test and, with collision pruning, a fall from the goal that lands on `s`.
+    fn set_fact(&mut self, a: PolicyId, s: SituatedId) {
+        let holds = self.fact_holds(a, s);
+        if holds != self.graph.prepares(a, s) {
             if holds {
                 self.graph.add_prepares(a, s);
             } else {
