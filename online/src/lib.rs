@@ -12,6 +12,7 @@ pub mod cost;
 pub mod known;
 pub mod patch;
 pub mod planner;
+pub mod runtime;
 pub mod sensing;
 pub mod snapshot;
 
