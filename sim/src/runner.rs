@@ -109,10 +109,83 @@ pub struct Setup<'a> {
     pub config: SimConfig,
 }
 
+/// Where the controller's policies come from: a static [`Plan`], or an online
+/// planner that learns the terrain as the robot goes (`crate::online`).
+pub trait Policies {
+    /// The global goal.
+    fn goal(&self) -> Apex;
+    /// Called at every apex before the controller selects, with the true and the
+    /// measured apex: an online planner senses and updates here.
+    fn at_apex(&mut self, _truth: Apex, _measured: Apex) {}
+    /// The policy for measured apex `z` (Fig. 8), with nearest-domain recovery
+    /// within `recovery`.
+    fn select(&self, z: Apex, recovery: f64) -> Option<Selection>;
+    /// The flat extent of ground around `y` as the planner knows it.
+    fn flat_extent(&self, y: f64) -> Option<(f64, f64)>;
+}
+
+/// A static plan's stride controller.
+#[derive(Debug, Clone, Copy)]
+pub struct StaticPolicies<'a>(pub &'a Plan);
+
+impl Policies for StaticPolicies<'_> {
+    fn goal(&self) -> Apex {
+        self.0.goal
+    }
+    fn select(&self, z: Apex, recovery: f64) -> Option<Selection> {
+        StrideController::new(self.0).select_with_recovery(z, recovery)
+    }
+    fn flat_extent(&self, y: f64) -> Option<(f64, f64)> {
+        self.0.terrain.flat_extent(y)
+    }
+}
+
+/// The world a run happens in.
+#[derive(Debug, Clone, Copy)]
+pub struct World<'a> {
+    /// The true terrain.
+    pub terrain: &'a Terrain,
+    /// Its solid geometry.
+    pub geometry: &'a TerrainGeometry,
+    /// Disturbances.
+    pub noise: Noise,
+    /// Settings.
+    pub config: SimConfig,
+}
+
+impl<'a> Setup<'a> {
+    /// The world of this setup.
+    pub fn world(&self) -> World<'a> {
+        World {
+            terrain: self.terrain,
+            geometry: self.geometry,
+            noise: self.noise,
+            config: self.config,
+        }
+    }
+}
+
 /// Runs `model` from the true apex `start` under the plan's controller.
 pub fn run(model: &dyn Hopper, setup: &Setup, start: Apex, rng: &mut ChaCha8Rng) -> RunResult {
+    run_with(
+        model,
+        &mut StaticPolicies(setup.plan),
+        &setup.world(),
+        start,
+        rng,
+    )
+}
+
+/// Runs `model` from the true apex `start` under the controller over `policies`.
+pub fn run_with(
+    model: &dyn Hopper,
+    policies: &mut dyn Policies,
+    setup: &World,
+    start: Apex,
+    rng: &mut ChaCha8Rng,
+) -> RunResult {
     let cfg = setup.config;
-    let ctl = StrideController::new(setup.plan);
+    let goal = policies.goal();
     let mut res = RunResult {
         reached_goal: false,
         steps: 0,
@@ -137,9 +210,9 @@ pub fn run(model: &dyn Hopper, setup: &Setup, start: Apex, rng: &mut ChaCha8Rng)
         res.failure_detail = Some(why);
     };
     loop {
-        if z.max_abs_diff(setup.plan.goal) <= cfg.goal_tolerance {
+        if z.max_abs_diff(goal) <= cfg.goal_tolerance {
             res.reached_goal = true;
-            res.final_error = z.max_abs_diff(setup.plan.goal);
+            res.final_error = z.max_abs_diff(goal);
             return res;
         }
         if res.steps >= cfg.max_steps {
@@ -158,7 +231,8 @@ pub fn run(model: &dyn Hopper, setup: &Setup, start: Apex, rng: &mut ChaCha8Rng)
                 *b += cfg.compensation * (e - *b);
             }
         }
-        let Some(sel) = ctl.select_with_recovery(measured, cfg.recovery) else {
+        policies.at_apex(z, measured);
+        let Some(sel) = policies.select(measured, cfg.recovery) else {
             let why = format!(
                 "measured apex [{:.3}, {:.3}, {:.3}] is outside every deployed policy's domain",
                 measured.y, measured.z, measured.ydot
@@ -173,9 +247,7 @@ pub fn run(model: &dyn Hopper, setup: &Setup, start: Apex, rng: &mut ChaCha8Rng)
         );
         last_goal = Some(sel.goal);
         let seg = sel.segment;
-        let window = setup
-            .plan
-            .terrain
+        let window = policies
             .flat_extent(seg.center)
             .map(|(a, b)| (a + FOOTHOLD_MARGIN, b - FOOTHOLD_MARGIN))
             .filter(|(a, b)| a <= &seg.left() && &seg.right() <= b)
@@ -209,7 +281,7 @@ pub fn run(model: &dyn Hopper, setup: &Setup, start: Apex, rng: &mut ChaCha8Rng)
                     // this apex is the goal itself; otherwise it is off by what the
                     // last stride's disturbance did (reported as `final_error`).
                     res.reached_goal = true;
-                    res.final_error = z.max_abs_diff(setup.plan.goal);
+                    res.final_error = z.max_abs_diff(goal);
                     return res;
                 }
             }
@@ -224,7 +296,7 @@ pub fn run(model: &dyn Hopper, setup: &Setup, start: Apex, rng: &mut ChaCha8Rng)
 /// One stride from the true apex `z`: descent, stance, ascent.
 fn stride(
     model: &dyn Hopper,
-    setup: &Setup,
+    setup: &World,
     res: &mut RunResult,
     z: Apex,
     u: &[f64; 3],

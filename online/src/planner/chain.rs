@@ -94,8 +94,19 @@ impl OnlinePlanner {
         }
         let mut starts = Vec::new();
         if let (Some(z), true) = (self.robot, self.focus) {
-            self.domains
-                .for_each_containing(z, |s, _| starts.push(Node::Situated(s)));
+            // The domains the controller would select from (exact test, and the
+            // fall reaches the segment), as a virtual start: LPA* settles them.
+            self.domains.for_each_containing(z, |s, _| {
+                let sp = &self.situated[s];
+                let r = &self.regions[sp.template];
+                let holds = match &self.terrain {
+                    Some(t) if self.geometry.is_some() => sp.domain_contains_on(r, t, z),
+                    _ => sp.domain_contains(r, z),
+                };
+                if holds {
+                    starts.push(Node::Situated(s));
+                }
+            });
         }
         let starts = (!starts.is_empty()).then_some(&starts[..]);
         let mut changed = Vec::new();
@@ -161,9 +172,11 @@ impl OnlinePlanner {
         }
     }
 
-    /// The provisional cost-to-go of `s` if it is at the frontier: it may prepare a
-    /// domain on ground not yet sensed, on the side of the goal. Admissible: a
-    /// stride advances at most `reach.stride`, and at least one is needed.
+    /// The provisional cost-to-go of `s` if it is at the frontier: its segment lies
+    /// within [`super::OnlineConfig::frontier_depth`] of the edge of the sensed
+    /// ground on the goal's side, and its goal box reaches a domain of a segment
+    /// beyond that edge. Admissible: a stride advances at most `reach.stride`, and
+    /// at least one stride onto unsensed ground is needed.
     fn provisional_cost(&self, s: &SituatedPolicy) -> Option<f64> {
         if !self.config.provisional_goals {
             return None;
@@ -173,10 +186,14 @@ impl OnlinePlanner {
         let r = &self.reach;
         let c = s.segment.center;
         let y = self.goal.y;
-        if y > hi && s.goal_box.y.hi > hi + l + r.dom_lo {
-            Some(((y - (c + r.dom_hi)) / r.stride).ceil().max(1.0))
-        } else if y < lo && s.goal_box.y.lo < lo - l + r.dom_hi {
-            Some((((c + r.dom_lo) - y) / r.stride).ceil().max(1.0))
+        let depth = self.config.frontier_depth;
+        // At least one stride onto ground beyond the edge, then the fewest strides
+        // from there; and no fewer than the fewest from `s` itself.
+        let lb = |d: f64| (d / r.stride).ceil().max(0.0);
+        if y > hi && c >= hi - depth && s.goal_box.y.hi > hi + l + r.dom_lo {
+            Some((1.0 + lb(y - (hi + l) - r.dom_hi)).max(lb(y - (c + r.dom_hi)).max(1.0)))
+        } else if y < lo && c <= lo + depth && s.goal_box.y.lo < lo - l + r.dom_hi {
+            Some((1.0 + lb((lo - l) + r.dom_lo - y)).max(lb((c + r.dom_lo) - y).max(1.0)))
         } else {
             None
         }

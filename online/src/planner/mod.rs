@@ -65,6 +65,13 @@ pub struct OnlineConfig {
     /// Frontier policies act as provisional goals when the goal lies beyond the
     /// known ground (default on).
     pub provisional_goals: bool,
+    /// Only policies on segments this close to the edge of the sensed ground act as
+    /// provisional goals, m (default 1). Deeper policies could, by their boxes,
+    /// also jump onto unsensed ground (the fastest templates reach 1.6 m ahead),
+    /// but planning through them commits the robot to fast, narrow strides towards
+    /// ground it has not seen; from the last metre it still can, and the robot
+    /// must reach it on sensed ground first.
+    pub frontier_depth: f64,
     /// Retire policies behind the robot (default on): those whose segment lies more
     /// than [`OnlineConfig::keep_behind`] behind its apex, and those behind it that
     /// forward chaining shows it can no longer reach.
@@ -81,6 +88,7 @@ impl Default for OnlineConfig {
                 ..PlanConfig::default()
             },
             provisional_goals: true,
+            frontier_depth: 1.0,
             retire: true,
             keep_behind: 1.0,
         }

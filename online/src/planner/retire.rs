@@ -40,6 +40,8 @@ impl OnlinePlanner {
         self.robot = Some(z);
         let mut report = UpdateReport::default();
         if !self.config.retire {
+            self.settle_at_robot(&mut report);
+            report.seconds = start.elapsed().as_secs_f64();
             return Ok(report);
         }
         let cut = z.y - self.config.keep_behind;
@@ -55,6 +57,8 @@ impl OnlinePlanner {
             .map(|(k, _)| *k)
             .collect();
         if doomed.is_empty() {
+            self.settle_at_robot(&mut report);
+            report.seconds = start.elapsed().as_secs_f64();
             return Ok(report);
         }
         for k in doomed {
@@ -81,6 +85,16 @@ impl OnlinePlanner {
         self.finish(&mut report);
         report.seconds = start.elapsed().as_secs_f64();
         Ok(report)
+    }
+
+    /// Costs queued while the robot was elsewhere may be needed where it is now.
+    fn settle_at_robot(&mut self, report: &mut UpdateReport) {
+        if self.costs.inconsistent() > 0 {
+            report.settled += self.repair_costs();
+            if report.settled > 0 {
+                self.version += 1;
+            }
+        }
     }
 
     /// The last apex reported, if any.

@@ -95,9 +95,11 @@ pub struct PlanArgs {
     /// Terrain: a built-in course (flat-10m, rough-10m, well-14m, risers-12m) or a JSON file.
     #[arg(long, default_value = "rough-10m")]
     pub terrain: String,
-    /// Global goal apex `y,z,ydot` (m, m, m/s; z is world height).
-    #[arg(long, value_parser = apex, allow_hyphen_values = true, default_value = "9.5,1.3,0")]
-    pub goal: Apex,
+    /// Global goal apex `y,z,ydot` (m, m, m/s; z is world height). Default: at rest
+    /// 1.3 m above the last ground, 1 m before the terrain's end (`9.5,1.3,0` on
+    /// rough-10m).
+    #[arg(long, value_parser = apex, allow_hyphen_values = true)]
+    pub goal: Option<Apex>,
     /// Plan without the bounding-box broad phase (quadratic; for comparison).
     #[arg(long)]
     pub all_pairs: bool,
@@ -132,6 +134,19 @@ pub enum PickBestArg {
 }
 
 impl PlanArgs {
+    /// The goal: `--goal`, or the default on `terrain`.
+    pub fn goal_on(&self, terrain: &Terrain) -> Apex {
+        self.goal.unwrap_or_else(|| {
+            let (_, end) = terrain.span();
+            let h = terrain.regions().last().map_or(0.0, |r| r.height);
+            Apex::new(
+                end - 1.0,
+                h + stride_core::terrain::generate::GOAL_HEIGHT,
+                0.0,
+            )
+        })
+    }
+
     /// Loads the terrain.
     pub fn load_terrain(&self) -> anyhow::Result<Terrain> {
         Ok(Terrain::load(&self.terrain)?)

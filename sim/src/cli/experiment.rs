@@ -107,6 +107,22 @@ pub struct Experiment {
     pub model: Box<dyn Hopper + Sync>,
 }
 
+/// An experiment's world, before any planning.
+pub struct Base {
+    /// The true terrain.
+    pub truth: Terrain,
+    /// Its solid geometry.
+    pub geometry: TerrainGeometry,
+    /// Disturbances.
+    pub noise: Noise,
+    /// Simulation settings.
+    pub config: SimConfig,
+    /// The model.
+    pub model: Box<dyn Hopper + Sync>,
+    /// The SLIP adjustments of the plans, for the SLIP model.
+    pub slip: Option<SlipAdjust>,
+}
+
 impl ExperimentArgs {
     /// The disturbances.
     pub fn noise(&self) -> Noise {
@@ -119,6 +135,26 @@ impl ExperimentArgs {
 
     /// Builds the plans and the model.
     pub fn prepare(&self, p: &PlanArgs, path_samples: usize) -> anyhow::Result<Experiment> {
+        let b = self.prepare_world(p, path_samples)?;
+        let ideal = build_on(p, b.truth.clone(), b.slip)?;
+        let plan = if b.noise.ground > 0.0 {
+            build_on(p, b.noise.planner_terrain(&b.truth, self.seed)?, b.slip)?
+        } else {
+            ideal.clone()
+        };
+        Ok(Experiment {
+            ideal,
+            plan,
+            truth: b.truth,
+            geometry: b.geometry,
+            noise: b.noise,
+            config: b.config,
+            model: b.model,
+        })
+    }
+
+    /// Everything but the plans: the true terrain, the model, the settings.
+    pub fn prepare_world(&self, p: &PlanArgs, path_samples: usize) -> anyhow::Result<Base> {
         let noise = self.noise();
         noise.validate()?;
         let truth = p.load_terrain()?;
@@ -126,13 +162,7 @@ impl ExperimentArgs {
         if let (Some(s), Some(l)) = (slip.as_mut(), self.slip_limits) {
             s.limits = l;
         }
-        let ideal = build_on(p, truth.clone(), slip)?;
-        let plan = if noise.ground > 0.0 {
-            build_on(p, noise.planner_terrain(&truth, self.seed)?, slip)?
-        } else {
-            ideal.clone()
-        };
-        let params = ideal.config.params;
+        let params = stride_core::plan::PlanConfig::default().params;
         let model: Box<dyn Hopper + Sync> = match self.model {
             ModelKind::Bhop => Box::new(Bhop { params }),
             ModelKind::Slip => Box::new(Slip {
@@ -150,14 +180,13 @@ impl ExperimentArgs {
         let radius = p.body_radius;
         let geometry =
             TerrainGeometry::new(&truth, CollisionParams::default().with_body_radius(radius))?;
-        Ok(Experiment {
-            ideal,
-            plan,
+        Ok(Base {
             truth,
             geometry,
             noise,
             config,
             model,
+            slip,
         })
     }
 

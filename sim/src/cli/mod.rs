@@ -11,6 +11,7 @@ macro_rules! outln {
 mod args;
 mod experiment;
 mod model_cmd;
+mod online_args;
 mod plan_cmd;
 mod run_cmd;
 mod sweep_cmd;

@@ -27,13 +27,9 @@ pub fn build(a: &PlanArgs) -> anyhow::Result<Plan> {
     build_on(a, a.load_terrain()?, None)
 }
 
-/// Builds the plan for `a` on `terrain`.
-pub fn build_on(
-    a: &PlanArgs,
-    terrain: stride_core::terrain::Terrain,
-    slip: Option<stride_core::region::SlipAdjust>,
-) -> anyhow::Result<Plan> {
-    let config = PlanConfig {
+/// The planner configuration `a` asks for.
+pub fn plan_config(a: &PlanArgs, slip: Option<stride_core::region::SlipAdjust>) -> PlanConfig {
+    PlanConfig {
         broad_phase: if a.all_pairs {
             BroadPhase::AllPairs
         } else {
@@ -49,8 +45,17 @@ pub fn build_on(
         collision: (!a.no_collision_pruning)
             .then(|| CollisionParams::default().with_body_radius(a.body_radius)),
         ..PlanConfig::default()
-    };
-    Ok(Plan::build(config, terrain, a.goal)?)
+    }
+}
+
+/// Builds the plan for `a` on `terrain`.
+pub fn build_on(
+    a: &PlanArgs,
+    terrain: stride_core::terrain::Terrain,
+    slip: Option<stride_core::region::SlipAdjust>,
+) -> anyhow::Result<Plan> {
+    let goal = a.goal_on(&terrain);
+    Ok(Plan::build(plan_config(a, slip), terrain, goal)?)
 }
 
 impl PlanCmd {

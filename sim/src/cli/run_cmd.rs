@@ -2,13 +2,16 @@
 
 use super::args::{apex, PlanArgs};
 use super::experiment::ExperimentArgs;
+use super::online_args::{peak_rss_mb, OnlineArgs, PlannerKind};
 use clap::Args;
 use serde::Serialize;
 use stride_core::model::Apex;
 use stride_core::plan::Plan;
 use stride_core::policy::PolicyId;
 use stride_sim::noise::run_rng;
+use stride_sim::online::OnlinePolicies;
 use stride_sim::outcome::RunResult;
+use stride_sim::runner::run_with;
 use stride_sim::runner::{run, Setup};
 use stride_sim::svg::{run_svg, ApexBox, BoxKind, RunPicture};
 
@@ -51,6 +54,8 @@ pub struct RunCmd {
     /// Write a picture of the run to this SVG file.
     #[arg(long)]
     svg: Option<std::path::PathBuf>,
+    #[command(flatten)]
+    online: OnlineArgs,
 }
 
 #[derive(Serialize)]
@@ -69,6 +74,9 @@ struct RunOut<'a> {
 
 impl RunCmd {
     pub fn run(self, json: bool) -> anyhow::Result<()> {
+        if self.online.planner == PlannerKind::Online {
+            return self.run_online(json);
+        }
         let e = self.exp.prepare(&self.plan, 16)?;
         let setup = Setup {
             plan: &e.plan,
@@ -146,6 +154,148 @@ impl RunCmd {
         }
         if let Some(a) = r.apexes.last() {
             outln!("  last apex [{:.3}, {:.3}, {:.3}]", a[0], a[1], a[2]);
+        }
+        if let Some(p) = &self.svg {
+            outln!("  picture: {}", p.display());
+        }
+        Ok(())
+    }
+}
+
+#[derive(Serialize)]
+struct LatencyMs {
+    p50: f64,
+    p99: f64,
+    max: f64,
+}
+
+#[derive(Serialize)]
+struct OnlineRunOut<'a> {
+    terrain: &'a str,
+    model: &'a str,
+    planner: &'static str,
+    range: f64,
+    goal: [f64; 3],
+    start: [f64; 3],
+    seed: u64,
+    #[serde(flatten)]
+    run: &'a RunResult,
+    planner_updates: usize,
+    update_ms: LatencyMs,
+    /// Update time per metre of newly sensed ground, ms: the median over updates
+    /// that sensed ground.
+    update_ms_per_metre_p50: f64,
+    peak_policies: usize,
+    peak_rss_mb: Option<f64>,
+    planner_error: Option<String>,
+    svg: Option<String>,
+}
+
+impl RunCmd {
+    /// A rolling-horizon run: the planner knows only what the sensor has seen.
+    fn run_online(self, json: bool) -> anyhow::Result<()> {
+        let b = self.exp.prepare_world(&self.plan, 16)?;
+        let goal = self.plan.goal_on(&b.truth);
+        let mut pol = OnlinePolicies::new(
+            self.online.planner(&self.plan, b.slip, goal)?,
+            self.online
+                .sensor(&b.truth, self.exp.ground_noise, self.exp.seed),
+        );
+        let world = stride_sim::runner::World {
+            terrain: &b.truth,
+            geometry: &b.geometry,
+            noise: b.noise,
+            config: b.config,
+        };
+        let r = run_with(
+            b.model.as_ref(),
+            &mut pol,
+            &world,
+            self.start,
+            &mut run_rng(self.exp.seed, 0),
+        );
+        let (p50, p99, max) = pol.latency_ms();
+        let mut per_m: Vec<f64> = pol
+            .updates
+            .iter()
+            .filter(|u| u.sensed_metres > 0.0)
+            .map(|u| u.seconds * 1e3 / u.sensed_metres)
+            .collect();
+        per_m.sort_by(f64::total_cmp);
+        let per_m_p50 = per_m.get(per_m.len() / 2).copied().unwrap_or(0.0);
+        let peak = pol.planner().peak_policies();
+        let summary = match r.failure {
+            None => format!("reached the goal in {} strides", r.steps),
+            Some(f) => format!("failed after {} strides: {}", r.steps, f.as_str()),
+        };
+        if let Some(path) = &self.svg {
+            let title = format!(
+                "{} on {}, online planner, sensor range {} m",
+                self.exp.model_name(),
+                self.plan.terrain,
+                self.online.range
+            );
+            let failure = r.failure.zip(r.failure_at).map(|(f, at)| (f.as_str(), at));
+            let pic = RunPicture {
+                terrain: &b.truth,
+                rho0: stride_core::model::Params::default().rho0,
+                path: &r.path,
+                apexes: &r.apexes,
+                footholds: &r.footholds,
+                goal: goal.to_array(),
+                failure,
+                title: &title,
+                subtitle: &summary,
+                boxes: &[],
+            };
+            std::fs::write(path, run_svg(&pic)).map_err(|err| {
+                anyhow::anyhow!("cannot write the SVG to {}: {err}", path.display())
+            })?;
+        }
+        if json {
+            return super::print_json(&OnlineRunOut {
+                terrain: &self.plan.terrain,
+                model: self.exp.model_name(),
+                planner: "online",
+                range: self.online.range,
+                goal: goal.to_array(),
+                start: self.start.to_array(),
+                seed: self.exp.seed,
+                run: &r,
+                planner_updates: pol.updates.len(),
+                update_ms: LatencyMs { p50, p99, max },
+                update_ms_per_metre_p50: per_m_p50,
+                peak_policies: peak,
+                peak_rss_mb: peak_rss_mb(),
+                planner_error: pol.error.as_ref().map(|e| e.to_string()),
+                svg: self.svg.as_ref().map(|p| p.display().to_string()),
+            });
+        }
+        outln!(
+            "online planner, sensor range {} m, on {} ({:.0} m) towards [{}, {}, {}]",
+            self.online.range,
+            self.plan.terrain,
+            b.truth.span().1 - b.truth.span().0,
+            goal.y,
+            goal.z,
+            goal.ydot
+        );
+        outln!(
+            "from [{}, {}, {}]: {summary}",
+            self.start.y,
+            self.start.z,
+            self.start.ydot
+        );
+        if let Some(d) = &r.failure_detail {
+            outln!("  {d}");
+        }
+        outln!(
+            "  {} planner updates: p50 {p50:.2} ms, p99 {p99:.2} ms, max {max:.2} ms ({per_m_p50:.2} ms per sensed metre, median)",
+            pol.updates.len()
+        );
+        outln!("  peak live policies {peak}");
+        if let Some(e) = &pol.error {
+            outln!("  planner error: {e}");
         }
         if let Some(p) = &self.svg {
             outln!("  picture: {}", p.display());

@@ -1,0 +1,95 @@
+//! Options of the online planner and its sensor, shared by the commands that run it.
+
+use super::args::{finite, PlanArgs};
+use super::plan_cmd::plan_config;
+use clap::{Args, ValueEnum};
+use stride_core::model::Apex;
+use stride_core::plan::PlanConfig;
+use stride_core::region::SlipAdjust;
+use stride_core::terrain::Terrain;
+use stride_online::sensing::{Sensor, SensorConfig};
+use stride_online::{OnlineConfig, OnlinePlanner};
+
+/// Where the controller's policies come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PlannerKind {
+    /// Plan the whole known terrain once, before the run (the paper).
+    Static,
+    /// Plan online, from what a limited-range sensor has seen (rolling horizon).
+    Online,
+}
+
+fn positive(s: &str) -> Result<f64, String> {
+    let v = finite(s)?;
+    if v <= 0.0 {
+        return Err(format!("expected a positive distance, got '{s}'"));
+    }
+    Ok(v)
+}
+
+fn nonnegative(s: &str) -> Result<f64, String> {
+    let v = finite(s)?;
+    if v < 0.0 {
+        return Err(format!("expected a distance ≥ 0, got '{s}'"));
+    }
+    Ok(v)
+}
+
+/// The online planner's options.
+#[derive(Debug, Clone, Args)]
+pub struct OnlineArgs {
+    /// Which planner: `static` plans the whole terrain first; `online` plans as the
+    /// sensor reveals it.
+    #[arg(long, value_enum, default_value = "static")]
+    pub planner: PlannerKind,
+    /// Online: how far ahead of the apex the sensor sees, m.
+    #[arg(long, value_parser = positive, default_value = "3")]
+    pub range: f64,
+    /// Online: how far behind the apex the sensor sees, m.
+    #[arg(long, value_parser = nonnegative, default_value = "0.5")]
+    pub sensor_behind: f64,
+    /// Online: policies further than this behind the robot are retired, m.
+    #[arg(long, value_parser = nonnegative, default_value = "1")]
+    pub keep_behind: f64,
+}
+
+impl OnlineArgs {
+    /// An online planner for `p`'s options.
+    pub fn planner(
+        &self,
+        p: &PlanArgs,
+        slip: Option<SlipAdjust>,
+        goal: Apex,
+    ) -> anyhow::Result<OnlinePlanner> {
+        let cfg = OnlineConfig {
+            plan: PlanConfig {
+                edge_distance_cap: OnlineConfig::default().plan.edge_distance_cap,
+                ..plan_config(p, slip)
+            },
+            keep_behind: self.keep_behind,
+            ..OnlineConfig::default()
+        };
+        Ok(OnlinePlanner::new(cfg, goal)?)
+    }
+
+    /// The sensor over the true terrain; `height_noise` is the ground-map noise.
+    pub fn sensor(&self, truth: &Terrain, height_noise: f64, seed: u64) -> Sensor {
+        Sensor::new(
+            SensorConfig {
+                range: self.range,
+                behind: self.sensor_behind,
+                height_noise,
+                seed,
+            },
+            truth,
+        )
+    }
+}
+
+/// This process's peak resident memory, MB (Linux `VmHWM`), if known.
+pub fn peak_rss_mb() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
