@@ -5,7 +5,7 @@ use stride_online::{OnlineConfig, OnlinePlanner};
 fn main() {
     let t = Terrain::builtin("rough-10m").unwrap();
     let mut o = OnlinePlanner::new(OnlineConfig::default(), Apex::new(9.5, 1.3, 0.0)).unwrap();
-    for r in o.regions().iter() {
+    for r in o.regions().iter().take(0) {
         println!(
             "t{} dom y [{:.2},{:.2}] v [{:.2},{:.2}] goal y [{:.2},{:.2}] v [{:.2},{:.2}]",
             r.index,
@@ -20,7 +20,14 @@ fn main() {
         );
     }
     let mut s = Sensor::new(SensorConfig::default(), &t);
-    for z in [Apex::new(0.3, 1.5, 0.5), Apex::new(0.908, 1.562, 0.642)] {
+    let zs: Vec<Apex> = std::env::args()
+        .skip(1)
+        .map(|a| {
+            let v: Vec<f64> = a.split(',').map(|x| x.parse().unwrap()).collect();
+            Apex::new(v[0], v[1], v[2])
+        })
+        .collect();
+    for z in zs {
         let p = s.sense(z.y);
         o.update(&p).unwrap();
         o.apex(z).unwrap();

@@ -6,7 +6,7 @@
 
 use crate::noise::{run_rng, Noise};
 use crate::outcome::Failure;
-use crate::runner::{run, Hopper, Setup};
+use crate::runner::{run_with, Hopper, Policies, Setup, StaticPolicies, World};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -115,6 +115,10 @@ pub struct SweepSpec {
     pub max_steps: usize,
     /// Goal tolerance.
     pub goal_tolerance: f64,
+    /// The online planner's sensor range, m, when the runs plan online (`None`:
+    /// the static plan).
+    #[serde(default)]
+    pub online_range: Option<f64>,
 }
 
 /// The outcome at one start.
@@ -221,6 +225,23 @@ pub fn sweep(
     shard: Option<(usize, usize)>,
     progress: bool,
 ) -> SweepReport {
+    let plan = setup.plan;
+    sweep_with(model, ideal, &setup.world(), spec, shard, progress, &|| {
+        Box::new(StaticPolicies(plan))
+    })
+}
+
+/// [`sweep`] with the policies of every run from `policies` (a fresh online
+/// planner per start, say).
+pub fn sweep_with<'p>(
+    model: &(dyn Hopper + Sync),
+    ideal: &Plan,
+    world: &World,
+    spec: SweepSpec,
+    shard: Option<(usize, usize)>,
+    progress: bool,
+    policies: &(dyn Fn() -> Box<dyn Policies + 'p> + Sync),
+) -> SweepReport {
     let (starts, grid_points, cell) = initial_conditions(ideal, &spec.grid, spec.ydot0);
     let mine: Vec<(usize, Apex)> = starts
         .iter()
@@ -239,14 +260,15 @@ pub fn sweep(
         )
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let mut setup = *setup;
-    setup.config.path_samples = 0;
+    let mut world = *world;
+    world.config.path_samples = 0;
     let seed = spec.seed;
     let outcomes: Vec<StartOutcome> = mine
         .par_iter()
         .map(|&(index, start)| {
             let mut rng = run_rng(seed, index as u64);
-            let r = run(model, &setup, start, &mut rng);
+            let mut p = policies();
+            let r = run_with(model, p.as_mut(), &world, start, &mut rng);
             bar.inc(1);
             StartOutcome {
                 index,

@@ -23,6 +23,7 @@ fn small_sweep(noise: Noise, seed: u64, shard: Option<(usize, usize)>) -> SweepR
         n: (9, 7),
     };
     let spec = SweepSpec {
+        online_range: None,
         terrain: "rough-10m".into(),
         goal: plan.goal.to_array(),
         model: "bhop".into(),

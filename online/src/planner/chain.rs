@@ -173,8 +173,8 @@ impl OnlinePlanner {
     }
 
     /// The provisional cost-to-go of `s` if it is at the frontier: its segment lies
-    /// within [`super::OnlineConfig::frontier_depth`] of the edge of the sensed
-    /// ground on the goal's side, and its goal box reaches a domain of a segment
+    /// within [`super::OnlineConfig::frontier_depth`] of the last sensed ground on
+    /// the goal's side, and its goal box reaches a domain of a segment
     /// beyond that edge. Admissible: a stride advances at most `reach.stride`, and
     /// at least one stride onto unsensed ground is needed.
     fn provisional_cost(&self, s: &SituatedPolicy) -> Option<f64> {
@@ -187,12 +187,20 @@ impl OnlinePlanner {
         let c = s.segment.center;
         let y = self.goal.y;
         let depth = self.config.frontier_depth;
+        // Depth is counted from the last foothold (segment) sensed: behind a sensed
+        // hole the frontier stays on the last ground before it.
+        let g_lo = self.slots.values().next().map_or(lo, |s| s.segment.left());
+        let g_hi = self
+            .slots
+            .values()
+            .next_back()
+            .map_or(hi, |s| s.segment.right());
         // At least one stride onto ground beyond the edge, then the fewest strides
         // from there; and no fewer than the fewest from `s` itself.
         let lb = |d: f64| (d / r.stride).ceil().max(0.0);
-        if y > hi && c >= hi - depth && s.goal_box.y.hi > hi + l + r.dom_lo {
+        if y > hi && c >= g_hi.min(hi) - depth && s.goal_box.y.hi > hi + l + r.dom_lo {
             Some((1.0 + lb(y - (hi + l) - r.dom_hi)).max(lb(y - (c + r.dom_hi)).max(1.0)))
-        } else if y < lo && c <= lo + depth && s.goal_box.y.lo < lo - l + r.dom_hi {
+        } else if y < lo && c <= g_lo.max(lo) + depth && s.goal_box.y.lo < lo - l + r.dom_hi {
             Some((1.0 + lb((lo - l) + r.dom_lo - y)).max(lb((c + r.dom_lo) - y).max(1.0)))
         } else {
             None

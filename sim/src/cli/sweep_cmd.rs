@@ -2,14 +2,17 @@
 
 use super::args::{counts, finite, range, PlanArgs};
 use super::experiment::ExperimentArgs;
+use super::online_args::{OnlineArgs, PlannerKind};
 use clap::Args;
 use serde::Serialize;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use stride_core::terrain::Terrain;
+use stride_sim::online::OnlinePolicies;
+use stride_sim::runner::Policies;
 use stride_sim::runner::Setup;
 use stride_sim::svg::{coverage_svg, CellOutcome, CoverageCell, CoveragePicture};
-use stride_sim::sweep::{merge, sweep, Grid, SweepReport, SweepSpec};
+use stride_sim::sweep::{merge, sweep, sweep_with, Grid, SweepReport, SweepSpec};
 
 fn shard(s: &str) -> Result<(usize, usize), String> {
     let (k, n) = s
@@ -68,6 +71,8 @@ pub struct SweepCmd {
     /// Write a domain-of-attraction map to this SVG file.
     #[arg(long)]
     svg: Option<PathBuf>,
+    #[command(flatten)]
+    online: OnlineArgs,
 }
 
 /// Arguments of `stride merge`.
@@ -109,6 +114,7 @@ impl SweepCmd {
             seed: self.exp.seed,
             max_steps: e.config.max_steps,
             goal_tolerance: e.config.goal_tolerance,
+            online_range: (self.online.planner == PlannerKind::Online).then_some(self.online.range),
         };
         let setup = Setup {
             plan: &e.plan,
@@ -118,14 +124,41 @@ impl SweepCmd {
             config: e.config,
         };
         let progress = std::io::stderr().is_terminal();
-        let report = sweep(
-            e.model.as_ref(),
-            &e.ideal,
-            &setup,
-            spec,
-            self.shard,
-            progress,
-        );
+        let report = match self.online.planner {
+            PlannerKind::Static => sweep(
+                e.model.as_ref(),
+                &e.ideal,
+                &setup,
+                spec,
+                self.shard,
+                progress,
+            ),
+            PlannerKind::Online => {
+                // Every run starts with a planner that knows nothing, on the truth
+                // seen through the sensor (with the ground noise as height error).
+                let goal = e.plan.goal;
+                let slip = e.plan.config.slip;
+                self.online.planner(&self.plan, slip, goal)?;
+                let make = || -> Box<dyn Policies> {
+                    Box::new(OnlinePolicies::new(
+                        self.online
+                            .planner(&self.plan, slip, goal)
+                            .expect("checked above"),
+                        self.online
+                            .sensor(&e.truth, self.exp.ground_noise, self.exp.seed),
+                    ))
+                };
+                sweep_with(
+                    e.model.as_ref(),
+                    &e.ideal,
+                    &setup.world(),
+                    spec,
+                    self.shard,
+                    progress,
+                    &make,
+                )
+            }
+        };
         let seconds = t0.elapsed().as_secs_f64();
         if let Some(path) = &self.svg {
             write_map(path, &e.truth, &report)?;
