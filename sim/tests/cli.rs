@@ -514,3 +514,80 @@ fn on_the_risers_course_pruning_removes_every_collision() {
         without["failures"]
     );
 }
+
+#[test]
+fn a_generated_course_is_reproducible_and_the_online_planner_crosses_it() {
+    let a = temp_file("course-a.json", "");
+    let b = temp_file("course-b.json", "");
+    let c = temp_file("course-c.json", "");
+    let info = json(&[
+        "--json", "course", "--length", "30", "--seed", "4", "--out", &a,
+    ]);
+    assert!(info["regions"].as_u64().unwrap() > 5);
+    json(&[
+        "--json", "course", "--length", "30", "--seed", "4", "--out", &b,
+    ]);
+    json(&[
+        "--json", "course", "--length", "30", "--seed", "5", "--out", &c,
+    ]);
+    let (ta, tb, tc) = (
+        std::fs::read_to_string(&a).unwrap(),
+        std::fs::read_to_string(&b).unwrap(),
+        std::fs::read_to_string(&c).unwrap(),
+    );
+    assert_eq!(ta, tb);
+    assert_ne!(ta, tc);
+    let r = json(&[
+        "--json",
+        "run",
+        "--terrain",
+        &a,
+        "--planner",
+        "online",
+        "--range",
+        "3",
+        "--max-steps",
+        "400",
+    ]);
+    assert_eq!(r["reached_goal"], true, "{r}");
+    assert_eq!(r["goal"], info["goal"]);
+    let updates = r["planner_updates"].as_u64().unwrap();
+    assert_eq!(
+        updates,
+        r["steps"].as_u64().unwrap(),
+        "one update per stride"
+    );
+    let ms = &r["update_ms"];
+    let (p50, p99, max) = (
+        ms["p50"].as_f64().unwrap(),
+        ms["p99"].as_f64().unwrap(),
+        ms["max"].as_f64().unwrap(),
+    );
+    assert!(0.0 < p50 && p50 <= p99 && p99 <= max, "{ms}");
+    assert!(r["peak_policies"].as_u64().unwrap() > 1000);
+    // The same run again takes the same strides (timings aside).
+    let again = json(&[
+        "--json",
+        "run",
+        "--terrain",
+        &a,
+        "--planner",
+        "online",
+        "--range",
+        "3",
+        "--max-steps",
+        "400",
+    ]);
+    assert_eq!(r["apexes"], again["apexes"]);
+    for f in [a, b, c] {
+        let _ = std::fs::remove_file(f);
+    }
+}
+
+#[test]
+fn bad_course_and_online_arguments_are_refused() {
+    refused(&["course", "--length", "2"], "length");
+    refused(&["course", "--difficulty", "1.5"], "difficulty");
+    refused(&["run", "--planner", "online", "--range", "0"], "positive");
+    refused(&["run", "--planner", "online", "--range", "nan"], "nan");
+}

@@ -9,6 +9,8 @@ macro_rules! outln {
 }
 
 mod args;
+mod bench_cmd;
+mod course_cmd;
 mod experiment;
 mod model_cmd;
 mod online_args;
@@ -36,6 +38,10 @@ enum Command {
     Run(run_cmd::RunCmd),
     /// Run every start of a grid that lies in the deployed domain; report how many reach the goal.
     Sweep(sweep_cmd::SweepCmd),
+    /// Benchmarks: `stride bench online` times the online planner's updates.
+    Bench(bench_cmd::BenchCmd),
+    /// Generate a long rough course (steps, gaps, platforms) as a terrain file.
+    Course(course_cmd::CourseCmd),
     /// Combine the JSON outputs of `sweep --shard K/N` into the result of one sweep.
     Merge(sweep_cmd::MergeCmd),
     /// The one-stride deadbeat control from one apex to another (25)–(29).
@@ -53,6 +59,8 @@ pub fn run() -> anyhow::Result<()> {
         Command::Run(c) => c.run(json),
         Command::Sweep(c) => c.run(json),
         Command::Merge(c) => c.run(json),
+        Command::Course(c) => c.run(json),
+        Command::Bench(c) => c.run(json),
         Command::Deadbeat(c) => c.run(json),
         Command::ReturnMap(c) => c.run(json),
     }

@@ -1,0 +1,258 @@
+//! `stride bench online`: the online planner's incremental update against the
+//! known-terrain length, and against rebuilding from scratch, in one run.
+
+use super::online_args::peak_rss_mb;
+use clap::{Args, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use std::io::IsTerminal;
+use std::time::Instant;
+use stride_core::model::Apex;
+use stride_core::plan::Plan;
+use stride_core::terrain::generate::CourseSpec;
+use stride_core::terrain::Terrain;
+use stride_online::sensing::patch_of;
+use stride_online::{OnlineConfig, OnlinePlanner};
+
+/// Arguments of `stride bench`.
+#[derive(Debug, Args)]
+pub struct BenchCmd {
+    #[command(subcommand)]
+    what: BenchWhat,
+}
+
+#[derive(Debug, Subcommand)]
+enum BenchWhat {
+    /// Incremental update cost of the online planner.
+    Online(OnlineBench),
+}
+
+/// Arguments of `stride bench online`.
+#[derive(Debug, Args)]
+struct OnlineBench {
+    /// Known-terrain lengths to measure at, m (comma-separated).
+    #[arg(long, value_delimiter = ',', default_value = "20,100,500")]
+    known: Vec<f64>,
+    /// Ground newly sensed per update, m (a stride's worth at range 3).
+    #[arg(long, default_value_t = 0.5)]
+    step: f64,
+    /// Updates measured at each length.
+    #[arg(long, default_value_t = 40)]
+    samples: usize,
+    /// Known length at which the rebuild from scratch is timed, m.
+    #[arg(long, default_value_t = 100.0)]
+    rebuild_at: f64,
+    /// Seed of the generated course.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Difficulty of the generated course.
+    #[arg(long, default_value_t = 0.5)]
+    difficulty: f64,
+    /// How far behind the sensed edge the robot is, m (the sensor range).
+    #[arg(long, default_value_t = 3.0)]
+    range: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct AtLength {
+    known_m: f64,
+    live_policies: usize,
+    update_ms_p50: f64,
+    update_ms_p90: f64,
+    update_ms_per_metre_p50: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct OnlineBenchOut {
+    course: String,
+    step_m: f64,
+    samples: usize,
+    lengths: Vec<AtLength>,
+    rebuild_at_m: f64,
+    /// `Plan::build` (segments → policies → graph → deployment) on the known terrain.
+    rebuild_static_ms: f64,
+    /// Policies the static plan deployed.
+    rebuild_static_deployed: usize,
+    /// A fresh online planner fed the known terrain in one patch.
+    rebuild_online_ms: f64,
+    /// rebuild_static_ms / the median update at `rebuild_at`.
+    speedup_vs_static_rebuild: f64,
+    /// rebuild_online_ms / the median update at `rebuild_at`.
+    speedup_vs_online_rebuild: f64,
+    /// Median per-metre update at the longest length over that at the shortest.
+    flatness_ratio: f64,
+    peak_rss_mb: Option<f64>,
+}
+
+fn quantile(v: &mut [f64], q: f64) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v.get(((v.len() as f64 - 1.0) * q).round() as usize)
+        .copied()
+        .unwrap_or(f64::NAN)
+}
+
+impl BenchCmd {
+    pub fn run(self, json: bool) -> anyhow::Result<()> {
+        match self.what {
+            BenchWhat::Online(b) => b.run(json),
+        }
+    }
+}
+
+impl OnlineBench {
+    fn run(self, json: bool) -> anyhow::Result<()> {
+        if !(self.step > 0.0) || self.known.iter().any(|l| !(*l >= 5.0)) {
+            anyhow::bail!("--step must be positive and every --known length at least 5 m");
+        }
+        let mut lengths = self.known.clone();
+        lengths.sort_by(f64::total_cmp);
+        let longest = lengths.last().copied().unwrap_or(20.0).max(self.rebuild_at);
+        let extra = self.step * (self.samples as f64 + 2.0) + self.range + 5.0;
+        let course = CourseSpec {
+            length: longest + extra,
+            seed: self.seed,
+            difficulty: self.difficulty,
+        }
+        .generate()?;
+        let t = &course.terrain;
+        // The goal beyond everything sensed: every cost rests on the frontier, the
+        // rolling-horizon situation.
+        let goal = course.goal;
+        let cfg = OnlineConfig {
+            retire: false,
+            ..OnlineConfig::default()
+        };
+        let mut o = OnlinePlanner::new(cfg.clone(), goal)?;
+        let (start, _) = t.span();
+        let mut edge = start;
+        let bar = if std::io::stderr().is_terminal() {
+            ProgressBar::new(longest.ceil() as u64)
+        } else {
+            ProgressBar::hidden()
+        };
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} revealing [{bar:40}] {pos}/{len} m, {elapsed}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        let robot = |t: &Terrain, y: f64| {
+            t.height_at(y)
+                .map(|h| Apex::new(y, h + 1.3, 0.5))
+                .unwrap_or(Apex::new(y, 1.5, 0.5))
+        };
+        let step = |o: &mut OnlinePlanner, edge: &mut f64| -> anyhow::Result<f64> {
+            let t0 = Instant::now();
+            o.apex(robot(t, *edge - self.range))?;
+            o.update(&[patch_of(t, *edge, *edge + self.step, 1)])?;
+            *edge += self.step;
+            Ok(t0.elapsed().as_secs_f64())
+        };
+        let mut out_lengths = Vec::new();
+        let (mut rebuild_static_ms, mut rebuild_online_ms, mut at_rebuild) =
+            (f64::NAN, f64::NAN, f64::NAN);
+        let mut static_deployed = 0;
+        let mut marks: Vec<f64> = lengths.clone();
+        if !marks.contains(&self.rebuild_at) {
+            marks.push(self.rebuild_at);
+            marks.sort_by(f64::total_cmp);
+        }
+        for &len in &marks {
+            while edge - start < len {
+                step(&mut o, &mut edge)?;
+                bar.set_position((edge - start) as u64);
+            }
+            let mut times: Vec<f64> = (0..self.samples)
+                .map(|_| step(&mut o, &mut edge).map(|s| s * 1e3))
+                .collect::<anyhow::Result<_>>()?;
+            let p50 = quantile(&mut times, 0.5);
+            let p90 = quantile(&mut times, 0.9);
+            if len == self.rebuild_at {
+                at_rebuild = p50;
+                let known = Terrain::new(patch_of(t, start, edge, 1).regions)?;
+                // The static planner needs a goal on known ground: at rest over
+                // the last platform long enough to stand on.
+                let last = known
+                    .regions()
+                    .iter()
+                    .rev()
+                    .find(|r| r.to - r.from >= 0.5)
+                    .copied()
+                    .ok_or_else(|| anyhow::anyhow!("no platform in the known terrain"))?;
+                let static_goal = Apex::new(0.5 * (last.from + last.to), last.height + 1.3, 0.0);
+                let t0 = Instant::now();
+                let plan = Plan::build(cfg.plan.clone(), known, static_goal)?;
+                rebuild_static_ms = t0.elapsed().as_secs_f64() * 1e3;
+                static_deployed = plan.stats.deployed;
+                let t0 = Instant::now();
+                let mut fresh = OnlinePlanner::new(cfg.clone(), goal)?;
+                fresh.update(&[patch_of(t, start, edge, 1)])?;
+                fresh.settle_all();
+                rebuild_online_ms = t0.elapsed().as_secs_f64() * 1e3;
+            }
+            if lengths.contains(&len) {
+                out_lengths.push(AtLength {
+                    known_m: len,
+                    live_policies: o.live_policies(),
+                    update_ms_p50: p50,
+                    update_ms_p90: p90,
+                    update_ms_per_metre_p50: p50 / self.step,
+                });
+            }
+        }
+        bar.finish_and_clear();
+        let flat = match (out_lengths.first(), out_lengths.last()) {
+            (Some(a), Some(b)) => b.update_ms_per_metre_p50 / a.update_ms_per_metre_p50,
+            _ => f64::NAN,
+        };
+        let out = OnlineBenchOut {
+            course: t.name().unwrap_or("generated").to_string(),
+            step_m: self.step,
+            samples: self.samples,
+            lengths: out_lengths,
+            rebuild_at_m: self.rebuild_at,
+            rebuild_static_ms,
+            rebuild_static_deployed: static_deployed,
+            rebuild_online_ms,
+            speedup_vs_static_rebuild: rebuild_static_ms / at_rebuild,
+            speedup_vs_online_rebuild: rebuild_online_ms / at_rebuild,
+            flatness_ratio: flat,
+            peak_rss_mb: peak_rss_mb(),
+        };
+        if json {
+            return super::print_json(&out);
+        }
+        outln!(
+            "online planner on {}, {} m sensed per update, {} updates measured per length",
+            out.course,
+            out.step_m,
+            out.samples
+        );
+        outln!(
+            "  known (m)   live policies   update p50 (ms)   p90 (ms)   per sensed metre p50 (ms)"
+        );
+        for l in &out.lengths {
+            outln!(
+                "  {:>9.0}   {:>13}   {:>15.2}   {:>8.2}   {:>25.2}",
+                l.known_m,
+                l.live_policies,
+                l.update_ms_p50,
+                l.update_ms_p90,
+                l.update_ms_per_metre_p50
+            );
+        }
+        outln!(
+            "  rebuild at {} m known: static plan {:.0} ms ({:.0}× the median update), fresh online planner {:.0} ms ({:.0}×)",
+            out.rebuild_at_m,
+            out.rebuild_static_ms,
+            out.speedup_vs_static_rebuild,
+            out.rebuild_online_ms,
+            out.speedup_vs_online_rebuild
+        );
+        outln!(
+            "  per-metre update at {} m over at {} m: {:.2}×",
+            out.lengths.last().map_or(0.0, |l| l.known_m),
+            out.lengths.first().map_or(0.0, |l| l.known_m),
+            out.flatness_ratio
+        );
+        Ok(())
+    }
+}
