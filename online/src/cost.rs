@@ -156,6 +156,7 @@ impl Costs {
             let k = key(g.min(rhs));
             if self.enqueue(n, k) != Some(k) {
                 self.queue.push(Reverse((k, n)));
+                self.compact();
             }
         }
     }
@@ -216,6 +217,30 @@ impl Costs {
             }
         }
         settled
+    }
+
+    /// Drops stale heap entries (re-queued or removed nodes) once they outnumber
+    /// the live ones: with the repair stopped at the robot, entries of nodes
+    /// behind it would otherwise pile up for the length of the course.
+    fn compact(&mut self) {
+        if self.queue.len() > 2 * self.queued_len + 4096 {
+            let live: Vec<Reverse<(u64, Node)>> = self
+                .queued_s
+                .iter()
+                .map(|(s, &k)| Reverse((k, Node::Situated(s))))
+                .chain(
+                    self.queued_i
+                        .iter()
+                        .map(|(a, &k)| Reverse((k, Node::Instance(a)))),
+                )
+                .collect();
+            self.queue = BinaryHeap::from(live);
+        }
+    }
+
+    /// Heap entries held (live and stale).
+    pub fn heap_len(&self) -> usize {
+        self.queue.len()
     }
 
     /// Nodes waiting in the queue.
