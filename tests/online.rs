@@ -232,3 +232,80 @@ fn a_correction_matches_planning_the_corrected_terrain() {
     assert_eq!(costs(&o), costs(&fresh));
     assert_eq!(costs(&o), bfs_costs(&o));
 }
+
+/// The controller's guarantee, online: every deployed policy that is not a goal
+/// policy has its goal in the domain of a situated policy of cost exactly one less
+/// (a deployed one, or a frontier policy holding that provisional cost).
+#[test]
+fn every_deployed_goal_lies_in_a_domain_of_lower_cost() {
+    let t = course(5.0);
+    for goal in [GOAL, FAR_GOAL] {
+        let o = reveal_towards(config(true), goal, &[patch_of(&t, -1.5, 3.6, 1)]);
+        let mut checked = 0;
+        for (key, a) in o.deployed() {
+            let inst = &o.instantiated()[a];
+            if inst.target.is_none() {
+                assert_eq!(key.cost(), 0.0);
+                continue;
+            }
+            let best = o
+                .graph()
+                .prepared_by(a)
+                .map(|s| o.situated_cost(s))
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(best, key.cost() - 1.0, "{inst:?}");
+            // …and that domain really holds the goal.
+            let s = o
+                .graph()
+                .prepared_by(a)
+                .find(|&s| o.situated_cost(s) == best)
+                .unwrap();
+            let sp = &o.situated()[s];
+            assert!(sp.domain_contains(&o.regions()[sp.template], inst.goal));
+            checked += 1;
+        }
+        assert!(checked > 100, "{checked}");
+    }
+}
+
+/// Retirement: walking a robot along 40 m of generated course with the sensor
+/// ahead, the live policies follow the window, not the distance.
+#[test]
+fn memory_follows_the_sensed_window() {
+    use stride_core::terrain::generate::CourseSpec;
+    let c = CourseSpec {
+        length: 45.0,
+        seed: 2,
+        difficulty: 0.5,
+    }
+    .generate()
+    .unwrap();
+    let mut o = OnlinePlanner::new(OnlineConfig::default(), c.goal).unwrap();
+    let mut live = Vec::new();
+    let mut y = 0.5;
+    while y < 40.0 {
+        let h = c.terrain.height_at(y).unwrap_or(0.0);
+        o.apex(Apex::new(y, h + 1.3, 0.5)).unwrap();
+        o.update(&[patch_of(&c.terrain, y - 0.5, y + 3.0, 1)])
+            .unwrap();
+        live.push((y, o.live_policies()));
+        y += 0.5;
+    }
+    let early = live
+        .iter()
+        .filter(|(y, _)| *y < 10.0)
+        .map(|l| l.1)
+        .max()
+        .unwrap();
+    let late = live
+        .iter()
+        .filter(|(y, _)| *y >= 10.0)
+        .map(|l| l.1)
+        .max()
+        .unwrap();
+    assert!(
+        late as f64 <= 1.5 * early as f64,
+        "early {early}, late {late}"
+    );
+    assert!(o.known().span().unwrap().0 > 30.0, "{:?}", o.known().span());
+}

@@ -43,6 +43,8 @@ pub trait Chain {
     fn lookahead(&self, n: Node, g: &Costs) -> f64;
     /// The nodes whose lookahead reads `g(n)`.
     fn predecessors(&self, n: Node, out: &mut Vec<Node>);
+    /// The cost of the step from predecessor `p` to `n`: `rhs(p) ≤ weight + g(n)`.
+    fn weight(&self, p: Node, n: Node) -> f64;
 }
 
 /// Order-preserving key of a non-negative cost (`f64::INFINITY` included).
@@ -161,6 +163,23 @@ impl Costs {
         }
     }
 
+    /// `rhs(n) = min(rhs(n), candidate)`, queued if that makes `n` inconsistent.
+    fn lower(&mut self, n: Node, candidate: f64) {
+        if candidate < self.rhs(n) {
+            self.set(n, None, Some(candidate));
+            let g = self.g(n);
+            if g != candidate {
+                let k = key(g.min(candidate));
+                if self.enqueue(n, k) != Some(k) {
+                    self.queue.push(Reverse((k, n)));
+                    self.compact();
+                }
+            } else {
+                self.dequeue(n);
+            }
+        }
+    }
+
     /// Settles every inconsistent node; calls `changed` for each node whose `g`
     /// changed (possibly more than once). Returns how many nodes were settled.
     ///
@@ -206,6 +225,13 @@ impl Costs {
             chain.predecessors(n, &mut preds);
             if g > rhs {
                 self.set(n, Some(rhs), None);
+                changed(n);
+                // Lowered: a predecessor's lookahead can only fall to this value
+                // plus its step; no need to rescan its other successors.
+                for &p in &preds {
+                    self.lower(p, rhs + chain.weight(p, n));
+                }
+                continue;
             } else {
                 // Raised: forget the old cost and look again.
                 self.set(n, Some(f64::INFINITY), None);

@@ -61,6 +61,15 @@ impl Chain for View<'_> {
         }
     }
 
+    fn weight(&self, p: Node, _n: Node) -> f64 {
+        match p {
+            // An instance's lookahead is one stride more than the domain's cost…
+            Node::Instance(_) => 1.0,
+            // …a situated policy's, its cheapest instance's.
+            Node::Situated(_) => 0.0,
+        }
+    }
+
     fn predecessors(&self, n: Node, out: &mut Vec<Node>) {
         match n {
             Node::Situated(s) => out.extend(self.graph.preparers_of(s).map(Node::Instance)),
