@@ -1,0 +1,151 @@
+//! The controller's selection on the borrowed wire slice equals
+//! `StrideController::select` on the plan it was built from.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use stride_core::control::StrideController;
+use stride_core::model::Apex;
+use stride_core::plan::{Plan, PlanConfig};
+use stride_core::terrain::Terrain;
+use stride_ipc::wire::{build_list, ListController, ListView, WireError, FORMAT_VERSION};
+
+fn plan(collision: bool) -> Plan {
+    let mut config = PlanConfig::default();
+    if !collision {
+        config.collision = None;
+    }
+    let terrain = Terrain::builtin("rough-10m").expect("builtin course");
+    Plan::build(config, terrain, Apex::new(9.5, 1.3, 0.0)).expect("plan")
+}
+
+/// Apexes: half inside random deployed domain boxes, half uniform over the course.
+fn samples(plan: &Plan, n: usize) -> Vec<Apex> {
+    let mut rng = ChaCha8Rng::seed_from_u64(6);
+    let order = &plan.deployment.order;
+    (0..n)
+        .map(|i| {
+            if i % 2 == 0 {
+                let id = order[rng.random_range(0..order.len())];
+                let b = plan.situated[plan.instantiated[id].situated].domain_box;
+                Apex::new(
+                    rng.random_range(b.y.lo..=b.y.hi),
+                    rng.random_range(b.z.lo..=b.z.hi),
+                    rng.random_range(b.ydot.lo..=b.ydot.hi),
+                )
+            } else {
+                Apex::new(
+                    rng.random_range(-1.0..10.5),
+                    rng.random_range(0.9..2.6),
+                    rng.random_range(-2.6..2.6),
+                )
+            }
+        })
+        .collect()
+}
+
+fn check_equal(plan: &Plan, controller: &ListController) {
+    let list = build_list(plan).expect("list");
+    assert_eq!(list.entries.len(), plan.deployment.len());
+    let view = controller.view(&list.header, &list.entries).expect("view");
+    let reference = StrideController::new(plan);
+    let (mut hits, mut n) = (0, 0);
+    for z in samples(plan, 20_000) {
+        let want = reference.select(z);
+        let got = controller.select(&view, z);
+        assert_eq!(
+            got.map(|e| e.policy()),
+            want.map(|s| s.policy),
+            "apex {z:?}"
+        );
+        if let (Some(e), Some(s)) = (got, want) {
+            assert_eq!(e.rank, s.rank);
+            assert_eq!(e.goal(), s.goal);
+            assert_eq!(e.segment_index, s.segment.index);
+            assert_eq!(e.template as usize, s.template);
+            assert_eq!(e.is_goal_policy(), s.is_goal_policy);
+            let u = controller
+                .bhop_control(&view, z)
+                .expect("selected")
+                .expect("control");
+            let r = reference
+                .bhop_control(z)
+                .expect("selected")
+                .expect("control");
+            assert_eq!(u.1, r.1);
+            hits += 1;
+        }
+        n += 1;
+    }
+    assert!(hits > n / 4, "only {hits} of {n} samples selected a policy");
+}
+
+#[test]
+fn selection_on_the_slice_equals_the_plans_without_collision_pruning() {
+    let plan = plan(false);
+    let controller = ListController::new(&plan.config).expect("regions");
+    check_equal(&plan, &controller);
+}
+
+#[test]
+fn selection_on_the_slice_equals_the_plans_with_collision_pruning() {
+    let plan = plan(true);
+    let controller = ListController::new(&plan.config)
+        .expect("regions")
+        .with_terrain(plan.terrain.clone());
+    check_equal(&plan, &controller);
+}
+
+#[test]
+fn entries_are_sorted_and_the_segment_table_finds_them() {
+    let plan = plan(false);
+    let list = build_list(&plan).expect("list");
+    let view = ListView::new(&list.header, &list.entries, None).expect("view");
+    assert!(list
+        .entries
+        .windows(2)
+        .all(|w| (w[0].segment_index, w[0].rank) < (w[1].segment_index, w[1].rank)));
+    let mut total = 0;
+    for j in 0..list.header.segment_slots {
+        let k = list.header.k0 + i64::from(j);
+        let seg = view.segment(k);
+        assert!(seg.iter().all(|e| e.segment_index == k));
+        total += seg.len();
+    }
+    assert_eq!(total, list.entries.len());
+    assert!(view.segment(list.header.k0 - 1).is_empty());
+    assert!(view.near(f64::NAN).is_empty());
+}
+
+#[test]
+fn a_list_from_other_templates_or_format_is_refused() {
+    let plan = plan(false);
+    let list = build_list(&plan).expect("list");
+    let mut other = plan.config.clone();
+    other.templates.truncate(19);
+    let controller = ListController::new(&other).expect("regions");
+    let err = controller.view(&list.header, &list.entries).unwrap_err();
+    assert!(matches!(err, WireError::Fingerprint { .. }), "{err}");
+
+    let controller = ListController::new(&plan.config).expect("regions");
+    let mut h = list.header;
+    h.format_version = FORMAT_VERSION + 1;
+    let err = controller.view(&h, &list.entries).unwrap_err();
+    assert!(matches!(err, WireError::FormatVersion { .. }), "{err}");
+    assert!(err.to_string().contains("format version"));
+    let mut h = list.header;
+    h.magic = 0;
+    assert!(matches!(
+        controller.view(&h, &list.entries),
+        Err(WireError::BadMagic { .. })
+    ));
+    assert!(matches!(
+        controller.view(&list.header, &list.entries[1..]),
+        Err(WireError::CountMismatch { .. })
+    ));
+    let mut h = list.header;
+    h.slot_start[1] = u32::MAX;
+    assert!(matches!(
+        controller.view(&h, &list.entries),
+        Err(WireError::SegmentTable(_))
+    ));
+}
