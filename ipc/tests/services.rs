@@ -1,0 +1,135 @@
+//! The services in one process: refusals by the subscriber, the way back to the
+//! planner, patches.
+
+use std::time::Duration;
+
+use stride_core::model::Apex;
+use stride_core::plan::PlanConfig;
+use stride_core::terrain::Region;
+use stride_ipc::service::{
+    now_ns, ApexMsg, IpcError, IpcOptions, PlannerInbox, PlannerLink, PolicyPublisher,
+    PolicySubscriber, TerrainPatchMsg, PATCH_REGIONS,
+};
+use stride_ipc::wire::{config_fingerprint, synthetic_list, WireError};
+
+fn options(test: &str) -> IpcOptions {
+    IpcOptions::with_prefix(format!("s{}-{test}", std::process::id()))
+}
+
+const WAIT: Duration = Duration::from_secs(10);
+
+fn wait_for_list(sub: &mut PolicySubscriber) -> Result<u64, IpcError> {
+    for _ in 0..100 {
+        if let Some(v) = sub.wait(WAIT / 100)? {
+            return Ok(v);
+        }
+    }
+    panic!("no list arrived");
+}
+
+#[test]
+fn a_list_planned_with_other_templates_is_refused_and_the_held_list_kept() {
+    let o = options("fingerprint");
+    let config = PlanConfig::default();
+    let mut other = config.clone();
+    other.templates.pop();
+    let mut publisher = PolicyPublisher::new(&o).expect("publisher");
+    let mut sub =
+        PolicySubscriber::new(&o, Some(config_fingerprint(&config)), WAIT).expect("subscriber");
+    assert!(sub.is_stale(), "stale before anything was heard");
+    let good = synthetic_list(500, &config).expect("list");
+    let v = publisher.publish(&good).expect("publish");
+    assert_eq!(wait_for_list(&mut sub).expect("accepted"), v);
+    assert!(!sub.is_stale());
+    let bad = synthetic_list(10, &other).expect("list");
+    publisher.publish(&bad).expect("publish");
+    let err = loop {
+        match sub.wait(WAIT / 100) {
+            Err(e) => break e,
+            Ok(None) => continue,
+            Ok(Some(v)) => panic!("accepted {v}"),
+        }
+    };
+    assert!(
+        matches!(err, IpcError::Refused(WireError::Fingerprint { .. })),
+        "{err}"
+    );
+    assert!(err.to_string().contains("other parameters or templates"));
+    assert_eq!(sub.version(), Some(v));
+    let (h, e) = sub.latest().expect("held");
+    assert_eq!((h.entry_count, e.len()), (500, 500));
+    assert_eq!(e, &good.entries[..]);
+    assert_eq!(sub.refused(), 1);
+}
+
+#[test]
+fn versions_increase_and_a_late_subscriber_gets_the_history_after_update_connections() {
+    let o = options("history");
+    let config = PlanConfig::default();
+    let mut publisher = PolicyPublisher::new(&o).expect("publisher");
+    let list = synthetic_list(40_000, &config).expect("list");
+    let mut last = 0;
+    for _ in 0..5 {
+        let v = publisher.publish(&list).expect("publish");
+        assert!(v > last);
+        last = v;
+    }
+    let mut sub = PolicySubscriber::new(&o, None, WAIT).expect("subscriber");
+    publisher.update_connections().expect("update");
+    assert_eq!(wait_for_list(&mut sub).expect("history"), last);
+    let view = sub.view().expect("view");
+    assert_eq!(view.entries().len(), 40_000);
+    assert_eq!(view.header().list_version, last);
+}
+
+#[test]
+fn apexes_and_terrain_patches_reach_the_planner_with_a_hello_first() {
+    let o = options("inbox");
+    let inbox = PlannerInbox::new(&o).expect("inbox");
+    let _sub = PolicySubscriber::new(&o, None, WAIT).expect("subscriber");
+    let link = PlannerLink::new(&o).expect("link");
+    let a = ApexMsg {
+        stamp_ns: now_ns(),
+        list_version: 7,
+        policy_id: 42,
+        y: 1.0,
+        z: 1.5,
+        ydot: 0.5,
+    };
+    link.send_apex(&a).expect("apex");
+    let regions = [
+        Region {
+            from: 0.0,
+            to: 1.0,
+            height: 0.0,
+        },
+        Region {
+            from: 1.2,
+            to: 2.0,
+            height: 0.1,
+        },
+    ];
+    let patch = TerrainPatchMsg::new(0.0, 2.0, &regions).expect("patch");
+    link.send_terrain(&patch).expect("terrain");
+    let mut got = inbox.wait(WAIT).expect("wait");
+    for _ in 0..100 {
+        if got.hello && !got.apexes.is_empty() && !got.patches.is_empty() {
+            break;
+        }
+        let more = inbox.wait(WAIT / 100).expect("wait");
+        got.hello |= more.hello;
+        got.apexes.extend(more.apexes);
+        got.patches.extend(more.patches);
+    }
+    assert!(got.hello);
+    assert_eq!(got.apexes, [a]);
+    assert_eq!(got.apexes[0].apex(), Apex::new(1.0, 1.5, 0.5));
+    assert_eq!(got.patches.len(), 1);
+    assert_eq!(got.patches[0].regions(), regions);
+    let too_many = vec![regions[0]; PATCH_REGIONS + 1];
+    assert!(matches!(
+        TerrainPatchMsg::new(0.0, 1.0, &too_many),
+        Err(IpcError::PatchTooLarge { .. })
+    ));
+    assert!(inbox.take().expect("take").is_empty());
+}
