@@ -7,10 +7,15 @@
 //! is documented in `docs/IPC.md`; a test keeps that document and these types in
 //! step.
 //!
-//! Entries are sorted by segment grid index, then by rank. The header's segment
-//! table (`slot_start`) gives, for every grid slot `k0 + j`, the range of entries
-//! situated on that segment, so the controller looks only at entries of segments
-//! near the apex (positional locality) instead of scanning the list.
+//! Entries are sorted by segment grid index; within a segment the *selectable*
+//! entries come first (the lowest-rank deployed instance of each situated policy,
+//! [`FLAG_SELECTABLE`]: all instances of a situated policy share its domain, so
+//! Fig. 8 can only ever pick that one), then the others, each part by rank. The
+//! header's segment table gives, for every grid slot `k0 + j`, the range of
+//! entries situated on that segment (`slot_start`) and where its selectable
+//! entries end (`slot_selectable_end`), so the controller looks only at the
+//! selectable entries of segments near the apex (positional locality) instead of
+//! scanning the list.
 //!
 //! `#[derive(ZeroCopySend)]` expands to an `unsafe impl` inside iceoryx2's own
 //! macro; the workspace's `unsafe_code = "forbid"` does not fire on it, so this
@@ -39,6 +44,10 @@ pub const SEGMENT_SLOTS: usize = 1024;
 /// Bit of [`PolicyEntry::flags`]: the policy is a goal policy (its goal is the
 /// global goal, it prepares nothing).
 pub const FLAG_GOAL_POLICY: u32 = 1;
+
+/// Bit of [`PolicyEntry::flags`]: the lowest-rank deployed instance of its
+/// situated policy, the only one the controller can select.
+pub const FLAG_SELECTABLE: u32 = 2;
 
 /// The user header of a policy list sample.
 #[repr(C)]
@@ -79,6 +88,9 @@ pub struct PolicyListHeader {
     /// Entries of segment `k0 + j` are `entries[slot_start[j]..slot_start[j + 1]]`
     /// for `j < segment_slots`; slots beyond hold `entry_count`.
     pub slot_start: [u32; SEGMENT_SLOTS + 1],
+    /// The selectable entries of segment `k0 + j` are
+    /// `entries[slot_start[j]..slot_selectable_end[j]]`.
+    pub slot_selectable_end: [u32; SEGMENT_SLOTS],
     /// Zero; pads the header to a multiple of 8 bytes.
     pub reserved: u32,
 }
@@ -103,6 +115,7 @@ impl Default for PolicyListHeader {
             entry_count: 0,
             segment_slots: 0,
             slot_start: [0; SEGMENT_SLOTS + 1],
+            slot_selectable_end: [0; SEGMENT_SLOTS],
             reserved: 0,
         }
     }
@@ -166,7 +179,7 @@ pub struct PolicyEntry {
     pub rank: u32,
     /// Index of the template in the planner's template list.
     pub template: u32,
-    /// Bit set: [`FLAG_GOAL_POLICY`].
+    /// Bit set: [`FLAG_GOAL_POLICY`], [`FLAG_SELECTABLE`].
     pub flags: u32,
     /// Zero.
     pub reserved: u32,
@@ -176,6 +189,11 @@ impl PolicyEntry {
     /// The goal apex.
     pub fn goal(&self) -> Apex {
         Apex::new(self.goal_y, self.goal_z, self.goal_ydot)
+    }
+
+    /// Whether the entry is the lowest-rank instance of its situated policy.
+    pub fn is_selectable(&self) -> bool {
+        self.flags & FLAG_SELECTABLE != 0
     }
 
     /// Whether the policy is a goal policy.
@@ -355,7 +373,7 @@ impl ListSource for Plan {
 pub struct PolicyList {
     /// The header; `list_version` and `stamp_ns` are set by the publisher.
     pub header: PolicyListHeader,
-    /// The entries, sorted by segment grid index, then rank.
+    /// The entries, sorted by segment grid index, selectable first, then rank.
     pub entries: Vec<PolicyEntry>,
 }
 
@@ -497,17 +515,30 @@ pub fn build_list(src: &dyn ListSource) -> Result<PolicyList, WireError> {
     Ok(PolicyList { header, entries })
 }
 
-/// Sorts `entries` by segment, then rank, and fills the header's count, reach and
-/// segment table. Fails if the entries span more than [`SEGMENT_SLOTS`] slots.
+/// Marks the lowest-rank entry of each situated policy [`FLAG_SELECTABLE`] (and
+/// clears the flag on the others), sorts `entries` by segment, selectable first,
+/// then rank, and fills the header's count, reach and segment table. Fails if the
+/// entries span more than [`SEGMENT_SLOTS`] slots.
 pub fn index_entries(
     header: &mut PolicyListHeader,
     entries: &mut [PolicyEntry],
 ) -> Result<(), WireError> {
-    entries.sort_by_key(|e| (e.segment_index, e.rank));
+    entries.sort_by_key(|e| (e.situated_id, e.rank));
+    let mut prev = None;
+    for e in entries.iter_mut() {
+        if prev == Some(e.situated_id) {
+            e.flags &= !FLAG_SELECTABLE;
+        } else {
+            e.flags |= FLAG_SELECTABLE;
+        }
+        prev = Some(e.situated_id);
+    }
+    entries.sort_by_key(|e| (e.segment_index, !e.is_selectable(), e.rank));
     let count =
         u32::try_from(entries.len()).map_err(|_| WireError::TooManyEntries(entries.len()))?;
     header.entry_count = count;
     header.slot_start = [count; SEGMENT_SLOTS + 1];
+    header.slot_selectable_end = [count; SEGMENT_SLOTS];
     let (Some(first), Some(last)) = (entries.first(), entries.last()) else {
         header.k0 = 0;
         header.segment_slots = 0;
@@ -531,7 +562,11 @@ pub fn index_entries(
         let j = (e.segment_index - k0) as usize;
         while next <= j {
             header.slot_start[next] = i as u32;
+            header.slot_selectable_end[next] = i as u32;
             next += 1;
+        }
+        if e.is_selectable() {
+            header.slot_selectable_end[j] = i as u32 + 1;
         }
         lo = lo.min(e.domain_y_lo - e.segment_center);
         hi = hi.max(e.domain_y_hi - e.segment_center);
@@ -673,6 +708,16 @@ pub fn check_header(
     if table.windows(2).any(|w| w[0] > w[1]) {
         return Err(WireError::SegmentTable("slot starts decrease"));
     }
+    let sel = &header.slot_selectable_end[..slots];
+    if sel
+        .iter()
+        .zip(table.windows(2))
+        .any(|(&e, w)| e < w[0] || e > w[1])
+    {
+        return Err(WireError::SegmentTable(
+            "a selectable end lies outside its slot",
+        ));
+    }
     Ok(())
 }
 
@@ -692,7 +737,7 @@ impl<'a> ListView<'a> {
         self.header
     }
 
-    /// All entries, sorted by segment, then rank.
+    /// All entries, sorted by segment, selectable first, then rank.
     pub fn entries(&self) -> &'a [PolicyEntry] {
         self.entries
     }
@@ -711,13 +756,12 @@ impl<'a> ListView<'a> {
         self.entries.get(a..b).unwrap_or(&[])
     }
 
-    /// The entries of every segment whose domains can reach world position `y`
-    /// (by the header's reach), in segment order; a superset of the entries
-    /// whose domain boxes contain `y`.
-    pub fn near(&self, y: f64) -> &'a [PolicyEntry] {
+    /// The slots `jl..=jh` of the segments whose domains can reach world
+    /// position `y` (by the header's reach), if any.
+    fn slots_near(&self, y: f64) -> Option<(usize, usize)> {
         let h = self.header;
         if h.segment_slots == 0 || !y.is_finite() {
-            return &[];
+            return None;
         }
         let two_l = 2.0 * h.half_length;
         // Segment k is centred at (k + ½)·2l; its domains span centre + [reach_lo, reach_hi].
@@ -727,11 +771,35 @@ impl<'a> ListView<'a> {
         let lo = lo.max(h.k0 as f64);
         let hi = hi.min(last);
         if lo > hi {
-            return &[];
+            return None;
         }
-        let (jl, jh) = ((lo - h.k0 as f64) as usize, (hi - h.k0 as f64) as usize);
+        Some(((lo - h.k0 as f64) as usize, (hi - h.k0 as f64) as usize))
+    }
+
+    /// The entries of every segment whose domains can reach world position `y`
+    /// (by the header's reach), in segment order; a superset of the entries
+    /// whose domain boxes contain `y`.
+    pub fn near(&self, y: f64) -> &'a [PolicyEntry] {
+        let Some((jl, jh)) = self.slots_near(y) else {
+            return &[];
+        };
+        let h = self.header;
         let (a, b) = (h.slot_start[jl] as usize, h.slot_start[jh + 1] as usize);
         self.entries.get(a..b).unwrap_or(&[])
+    }
+
+    /// The selectable entries ([`FLAG_SELECTABLE`]) of [`Self::near`]: what the
+    /// controller tests for an apex at `y`.
+    pub fn selectable_near(&self, y: f64) -> impl Iterator<Item = &'a PolicyEntry> + 'a {
+        let h = self.header;
+        let entries = self.entries;
+        self.slots_near(y)
+            .into_iter()
+            .flat_map(|(jl, jh)| jl..=jh)
+            .flat_map(move |j| {
+                let (a, b) = (h.slot_start[j] as usize, h.slot_selectable_end[j] as usize);
+                entries.get(a..b).unwrap_or(&[])
+            })
     }
 }
 
@@ -817,13 +885,18 @@ impl ListController {
         }
     }
 
-    /// Fig. 8 on the borrowed list: among the entries of segments near `z.y`
-    /// whose domain contains `z`, the lowest rank. `None` for non-finite apexes or
-    /// when no domain contains `z`.
+    /// Fig. 8 on the borrowed list: among the selectable entries of segments
+    /// near `z.y` whose domain contains `z`, the lowest rank. `None` for
+    /// non-finite apexes or when no domain contains `z`.
+    ///
+    /// # Complexity
+    /// The selectable entries of the segments within the header's reach of
+    /// `z.y`: at most (templates × segments in reach), independent of the list's
+    /// length.
     pub fn select<'a>(&self, list: &ListView<'a>, z: Apex) -> Option<&'a PolicyEntry> {
         z.check_finite().ok()?;
         let mut best: Option<&'a PolicyEntry> = None;
-        for e in list.near(z.y) {
+        for e in list.selectable_near(z.y) {
             if best.is_some_and(|b| b.rank <= e.rank) {
                 continue;
             }

@@ -80,6 +80,7 @@ fn the_documented_layout_is_the_real_one() {
             entry_count: "u32",
             segment_slots: "u32",
             slot_start: "[u32; 1025]",
+            slot_selectable_end: "[u32; 1024]",
             reserved: "u32",
         }),
     );

@@ -100,10 +100,16 @@ fn entries_are_sorted_and_the_segment_table_finds_them() {
     let plan = plan(false);
     let list = build_list(&plan).expect("list");
     let view = ListView::new(&list.header, &list.entries, None).expect("view");
-    assert!(list
-        .entries
-        .windows(2)
-        .all(|w| (w[0].segment_index, w[0].rank) < (w[1].segment_index, w[1].rank)));
+    let key = |e: &stride_ipc::wire::PolicyEntry| (e.segment_index, !e.is_selectable(), e.rank);
+    assert!(list.entries.windows(2).all(|w| key(&w[0]) < key(&w[1])));
+    // Exactly the plan's first instances are selectable.
+    let selectable = list.entries.iter().filter(|e| e.is_selectable()).count();
+    assert_eq!(selectable, plan.deployment.first_instance.len());
+    for e in list.entries.iter().filter(|e| e.is_selectable()) {
+        let id = e.policy();
+        let s = plan.instantiated[id].situated;
+        assert_eq!(plan.deployment.first_instance[s], id);
+    }
     let mut total = 0;
     for j in 0..list.header.segment_slots {
         let k = list.header.k0 + i64::from(j);
@@ -113,6 +119,12 @@ fn entries_are_sorted_and_the_segment_table_finds_them() {
     }
     assert_eq!(total, list.entries.len());
     assert!(view.segment(list.header.k0 - 1).is_empty());
+    for y in [0.0, 3.3, 9.9] {
+        let near = view.near(y);
+        assert!(view
+            .selectable_near(y)
+            .all(|e| e.is_selectable() && near.contains(e)));
+    }
     assert!(view.near(f64::NAN).is_empty());
 }
 

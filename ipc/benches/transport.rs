@@ -1,0 +1,325 @@
+//! Benchmarks of issue 6, each beside its baseline in the same run:
+//!
+//! * `latency`: publish → subscriber-visible latency of a policy list of 1k, 10k
+//!   and 40k entries, p50 and p99, between two threads: over iceoryx2 shared
+//!   memory (loan, copy the entries in, send, wake; the subscriber wakes,
+//!   receives, checks the header and borrows the slice) against a Unix domain
+//!   socket carrying the same list with manual little-endian serialisation
+//!   (field by field, no serde; the receiver deserialises into a `Vec` and
+//!   checks the header). Latency is the receiver's wall clock minus the stamp
+//!   the sender took just before loaning/serialising. Printed as a table; not a
+//!   criterion measurement (criterion reports means, not percentiles).
+//! * `select/slice` vs `select/plan`: one controller selection for an apex on
+//!   `rough-10m`, on the borrowed wire slice, against `StrideController::select`
+//!   over the plan's own index.
+//!
+//! Run with `cargo bench -p stride-ipc --bench transport`.
+
+use std::hint::black_box;
+use std::io::{Read, Write};
+use std::os::unix::net::UnixStream;
+use std::sync::mpsc::channel;
+use std::time::Duration;
+
+use criterion::{criterion_group, BenchmarkId, Criterion};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use stride_core::control::StrideController;
+use stride_core::model::Apex;
+use stride_core::plan::{Plan, PlanConfig};
+use stride_core::terrain::Terrain;
+use stride_ipc::service::{now_ns, IpcOptions, PolicyPublisher, PolicySubscriber};
+use stride_ipc::wire::{
+    build_list, check_header, synthetic_list, ListController, PolicyEntry, PolicyList,
+    PolicyListHeader, SEGMENT_SLOTS,
+};
+
+const SIZES: [usize; 3] = [1_000, 10_000, 40_000];
+const WARMUP: usize = 20;
+const ROUNDS: usize = 300;
+
+fn percentiles(mut v: Vec<u64>) -> (f64, f64) {
+    v.sort_unstable();
+    let at = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize] as f64 / 1000.0;
+    (at(0.5), at(0.99))
+}
+
+fn iceoryx2_latency(list: &PolicyList) -> Vec<u64> {
+    let prefix = format!("bench{}-{}", std::process::id(), list.entries.len());
+    let o = IpcOptions::with_prefix(prefix);
+    let (ready_tx, ready_rx) = channel();
+    let (lat_tx, lat_rx) = channel();
+    let so = o.clone();
+    let n = list.entries.len();
+    let receiver = std::thread::spawn(move || {
+        let mut sub = PolicySubscriber::new(&so, None, Duration::from_secs(1)).expect("sub");
+        ready_tx.send(()).expect("ready");
+        for _ in 0..WARMUP + ROUNDS {
+            loop {
+                if sub.wait(Duration::from_secs(5)).expect("wait").is_some() {
+                    break;
+                }
+            }
+            let view = sub.view().expect("view");
+            let t = now_ns();
+            assert_eq!(view.entries().len(), n);
+            black_box(view.entries()[n - 1].rank);
+            lat_tx
+                .send(t.saturating_sub(view.header().stamp_ns))
+                .expect("send");
+        }
+    });
+    let mut publisher = PolicyPublisher::new(&o).expect("publisher");
+    ready_rx.recv().expect("ready");
+    let mut out = Vec::new();
+    for i in 0..WARMUP + ROUNDS {
+        publisher.publish(list).expect("publish");
+        let l = lat_rx.recv().expect("latency");
+        if i >= WARMUP {
+            out.push(l);
+        }
+    }
+    receiver.join().expect("receiver");
+    out
+}
+
+fn put_u32(b: &mut Vec<u8>, v: u32) {
+    b.extend_from_slice(&v.to_le_bytes());
+}
+fn put_u64(b: &mut Vec<u8>, v: u64) {
+    b.extend_from_slice(&v.to_le_bytes());
+}
+fn put_f64(b: &mut Vec<u8>, v: f64) {
+    b.extend_from_slice(&v.to_le_bytes());
+}
+
+/// Manual serialisation, field by field, little-endian.
+fn serialise(h: &PolicyListHeader, entries: &[PolicyEntry], b: &mut Vec<u8>) {
+    b.clear();
+    put_u64(b, 0); // length, patched below
+    put_u64(b, h.magic);
+    put_u32(b, h.format_version);
+    put_u32(b, h.entry_size);
+    put_u64(b, h.list_version);
+    put_u64(b, h.stamp_ns);
+    put_u64(b, h.config_fingerprint);
+    for v in [
+        h.goal_y,
+        h.goal_z,
+        h.goal_ydot,
+        h.half_length,
+        h.reach_lo,
+        h.reach_hi,
+    ] {
+        put_f64(b, v);
+    }
+    put_u64(b, h.k0 as u64);
+    put_u32(b, h.entry_count);
+    put_u32(b, h.segment_slots);
+    for &s in h.slot_start.iter().chain(&h.slot_selectable_end) {
+        put_u32(b, s);
+    }
+    for e in entries {
+        put_u64(b, e.policy_id);
+        put_u64(b, e.situated_id);
+        put_f64(b, e.cost);
+        put_u64(b, e.segment_index as u64);
+        for v in [
+            e.segment_center,
+            e.segment_height,
+            e.segment_half_length,
+            e.segment_edge_distance,
+            e.goal_y,
+            e.goal_z,
+            e.goal_ydot,
+            e.energy_lo,
+            e.energy_hi,
+            e.velocity_lo,
+            e.velocity_hi,
+            e.domain_y_lo,
+            e.domain_y_hi,
+            e.domain_z_lo,
+            e.domain_z_hi,
+            e.domain_ydot_lo,
+            e.domain_ydot_hi,
+        ] {
+            put_f64(b, v);
+        }
+        put_u32(b, e.rank);
+        put_u32(b, e.template);
+        put_u32(b, e.flags);
+    }
+    let len = (b.len() - 8) as u64;
+    b[..8].copy_from_slice(&len.to_le_bytes());
+}
+
+struct Cursor<'a>(&'a [u8]);
+impl Cursor<'_> {
+    fn take<const N: usize>(&mut self) -> [u8; N] {
+        let (a, r) = self.0.split_at(N);
+        self.0 = r;
+        a.try_into().expect("N bytes")
+    }
+    fn u32(&mut self) -> u32 {
+        u32::from_le_bytes(self.take())
+    }
+    fn u64(&mut self) -> u64 {
+        u64::from_le_bytes(self.take())
+    }
+    fn f64(&mut self) -> f64 {
+        f64::from_le_bytes(self.take())
+    }
+}
+
+fn deserialise(b: &[u8]) -> (PolicyListHeader, Vec<PolicyEntry>) {
+    let mut c = Cursor(b);
+    let mut h = PolicyListHeader {
+        magic: c.u64(),
+        format_version: c.u32(),
+        entry_size: c.u32(),
+        list_version: c.u64(),
+        stamp_ns: c.u64(),
+        config_fingerprint: c.u64(),
+        goal_y: c.f64(),
+        goal_z: c.f64(),
+        goal_ydot: c.f64(),
+        half_length: c.f64(),
+        reach_lo: c.f64(),
+        reach_hi: c.f64(),
+        k0: c.u64() as i64,
+        entry_count: c.u32(),
+        segment_slots: c.u32(),
+        ..PolicyListHeader::default()
+    };
+    for s in h.slot_start.iter_mut().take(SEGMENT_SLOTS + 1) {
+        *s = c.u32();
+    }
+    for s in h.slot_selectable_end.iter_mut() {
+        *s = c.u32();
+    }
+    let entries = (0..h.entry_count)
+        .map(|_| PolicyEntry {
+            policy_id: c.u64(),
+            situated_id: c.u64(),
+            cost: c.f64(),
+            segment_index: c.u64() as i64,
+            segment_center: c.f64(),
+            segment_height: c.f64(),
+            segment_half_length: c.f64(),
+            segment_edge_distance: c.f64(),
+            goal_y: c.f64(),
+            goal_z: c.f64(),
+            goal_ydot: c.f64(),
+            energy_lo: c.f64(),
+            energy_hi: c.f64(),
+            velocity_lo: c.f64(),
+            velocity_hi: c.f64(),
+            domain_y_lo: c.f64(),
+            domain_y_hi: c.f64(),
+            domain_z_lo: c.f64(),
+            domain_z_hi: c.f64(),
+            domain_ydot_lo: c.f64(),
+            domain_ydot_hi: c.f64(),
+            rank: c.u32(),
+            template: c.u32(),
+            flags: c.u32(),
+            reserved: 0,
+        })
+        .collect();
+    (h, entries)
+}
+
+fn uds_latency(list: &PolicyList) -> Vec<u64> {
+    let (mut tx, mut rx) = UnixStream::pair().expect("socket pair");
+    let (lat_tx, lat_rx) = channel();
+    let receiver = std::thread::spawn(move || {
+        let mut buf = Vec::new();
+        for _ in 0..WARMUP + ROUNDS {
+            let mut len = [0u8; 8];
+            rx.read_exact(&mut len).expect("len");
+            buf.resize(u64::from_le_bytes(len) as usize, 0);
+            rx.read_exact(&mut buf).expect("body");
+            let (h, entries) = deserialise(&buf);
+            check_header(&h, entries.len(), None).expect("valid");
+            let t = now_ns();
+            black_box(entries.last().map(|e| e.rank));
+            lat_tx.send(t.saturating_sub(h.stamp_ns)).expect("send");
+        }
+    });
+    let mut buf = Vec::new();
+    let mut out = Vec::new();
+    for i in 0..WARMUP + ROUNDS {
+        let mut h = list.header;
+        h.list_version = i as u64 + 1;
+        h.stamp_ns = now_ns();
+        serialise(&h, &list.entries, &mut buf);
+        tx.write_all(&buf).expect("write");
+        let l = lat_rx.recv().expect("latency");
+        if i >= WARMUP {
+            out.push(l);
+        }
+    }
+    receiver.join().expect("receiver");
+    out
+}
+
+fn latency_report() {
+    let config = PlanConfig::default();
+    println!("latency: publish -> subscriber-visible, two threads, {ROUNDS} lists each (µs)");
+    println!("| entries | bytes | iceoryx2 p50 | iceoryx2 p99 | UDS+manual p50 | UDS+manual p99 |");
+    println!("|---|---|---|---|---|---|");
+    for n in SIZES {
+        let list = synthetic_list(n, &config).expect("list");
+        let (i50, i99) = percentiles(iceoryx2_latency(&list));
+        let (u50, u99) = percentiles(uds_latency(&list));
+        let bytes =
+            n * std::mem::size_of::<PolicyEntry>() + std::mem::size_of::<PolicyListHeader>();
+        println!("| {n} | {bytes} | {i50:.1} | {i99:.1} | {u50:.1} | {u99:.1} |");
+    }
+}
+
+fn select(c: &mut Criterion) {
+    let terrain = Terrain::builtin("rough-10m").expect("built-in course");
+    let plan = Plan::build(PlanConfig::default(), terrain, Apex::new(9.5, 1.3, 0.0)).expect("plan");
+    let list = build_list(&plan).expect("list");
+    let controller = ListController::new(&plan.config)
+        .expect("regions")
+        .with_terrain(plan.terrain.clone());
+    let view = controller.view(&list.header, &list.entries).expect("view");
+    let reference = StrideController::new(&plan);
+    let mut rng = ChaCha8Rng::seed_from_u64(6);
+    let apexes: Vec<Apex> = (0..1024)
+        .map(|_| {
+            Apex::new(
+                rng.random_range(0.0..9.5),
+                rng.random_range(1.1..1.9),
+                rng.random_range(-0.5..1.5),
+            )
+        })
+        .collect();
+    let name = format!("rough-10m/{}", list.entries.len());
+    let mut g = c.benchmark_group("select");
+    let mut i = 0;
+    g.bench_function(BenchmarkId::new("slice", &name), |b| {
+        b.iter(|| {
+            i = (i + 1) % apexes.len();
+            black_box(controller.select(&view, apexes[i]))
+        })
+    });
+    g.bench_function(BenchmarkId::new("plan", &name), |b| {
+        b.iter(|| {
+            i = (i + 1) % apexes.len();
+            black_box(reference.select(apexes[i]))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, select);
+
+fn main() {
+    stride_ipc::service::quiet_logs();
+    latency_report();
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}
