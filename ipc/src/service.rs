@@ -362,7 +362,8 @@ impl PolicyPublisher {
         notify(&self.ready, EVENT_LIST)
     }
 
-    /// Tells the subscribers the planner is alive without a new list.
+    /// Tells the subscribers the planner is alive without a new list; call it
+    /// more often than the controllers' staleness deadline.
     pub fn heartbeat(&self) -> Result<(), IpcError> {
         notify(&self.ready, EVENT_HEARTBEAT)
     }
@@ -512,10 +513,11 @@ impl PolicySubscriber {
             .map(|s| (s.user_header(), s.payload()))
     }
 
-    /// The held list as a checked [`ListView`] (checked when it was accepted).
+    /// The held list as a [`ListView`], for selection (checked once, when it
+    /// was accepted; this costs nothing).
     pub fn view(&self) -> Option<ListView<'_>> {
         let (h, e) = self.latest()?;
-        ListView::new(h, e, self.fingerprint).ok()
+        Some(ListView::checked(h, e))
     }
 
     /// Version of the held list.

@@ -732,6 +732,11 @@ impl<'a> ListView<'a> {
         Ok(ListView { header, entries })
     }
 
+    /// A list already checked by [`check_header`] (with the same slice).
+    pub(crate) fn checked(header: &'a PolicyListHeader, entries: &'a [PolicyEntry]) -> Self {
+        ListView { header, entries }
+    }
+
     /// The header.
     pub fn header(&self) -> &'a PolicyListHeader {
         self.header

@@ -161,3 +161,54 @@ fn a_list_from_other_templates_or_format_is_refused() {
         Err(WireError::SegmentTable(_))
     ));
 }
+
+#[test]
+fn corrupted_headers_are_refused_or_select_without_panicking() {
+    let config = PlanConfig::default();
+    let list = stride_ipc::wire::synthetic_list(5_000, &config).expect("list");
+    let controller = ListController::new(&config).expect("regions");
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let (mut refused, mut accepted) = (0, 0);
+    for _ in 0..3_000 {
+        let mut h = list.header;
+        for _ in 0..rng.random_range(1..4) {
+            match rng.random_range(0..8) {
+                0 => h.k0 = rng.random_range(-2_000..2_000),
+                1 => h.segment_slots = rng.random_range(0..1_100),
+                2 => {
+                    h.half_length =
+                        [0.0, -1.0, 1e-300, 1e300, f64::NAN, 0.2][rng.random_range(0..6)]
+                }
+                3 => h.reach_lo = [f64::NAN, -1e300, 0.0, 3.0][rng.random_range(0..4)],
+                4 => h.reach_hi = [f64::INFINITY, 1e300, -3.0, 0.5][rng.random_range(0..4)],
+                5 => {
+                    let j = rng.random_range(0..h.slot_start.len());
+                    h.slot_start[j] = rng.random_range(0..6_000);
+                }
+                6 => {
+                    let j = rng.random_range(0..h.slot_selectable_end.len());
+                    h.slot_selectable_end[j] = rng.random_range(0..6_000);
+                }
+                _ => h.entry_count = rng.random_range(0..6_000),
+            }
+        }
+        match controller.view(&h, &list.entries) {
+            Err(_) => refused += 1,
+            Ok(view) => {
+                accepted += 1;
+                for _ in 0..5 {
+                    let z = Apex::new(
+                        rng.random_range(-200.0..200.0),
+                        rng.random_range(0.0..3.0),
+                        rng.random_range(-3.0..3.0),
+                    );
+                    let _ = controller.select(&view, z);
+                }
+            }
+        }
+    }
+    assert!(
+        refused > 0 && accepted > 0,
+        "{refused} refused, {accepted} accepted"
+    );
+}
