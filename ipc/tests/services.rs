@@ -133,3 +133,55 @@ fn apexes_and_terrain_patches_reach_the_planner_with_a_hello_first() {
     ));
     assert!(inbox.take().expect("take").is_empty());
 }
+
+#[test]
+fn the_controller_selects_on_the_shared_memory_slice_as_on_the_plan() {
+    use stride_core::control::StrideController;
+    use stride_core::plan::Plan;
+    use stride_core::terrain::Terrain;
+    use stride_ipc::wire::{build_list, ListController};
+
+    let terrain = Terrain::builtin("rough-10m").expect("course");
+    let plan = Plan::build(PlanConfig::default(), terrain, Apex::new(9.5, 1.3, 0.0)).expect("plan");
+    let o = options("e2e");
+    let mut publisher = PolicyPublisher::new(&o).expect("publisher");
+    let controller = ListController::new(&plan.config)
+        .expect("regions")
+        .with_terrain(plan.terrain.clone());
+    let mut sub = PolicySubscriber::new(&o, Some(controller.fingerprint()), WAIT).expect("sub");
+    let v = publisher
+        .publish(&build_list(&plan).expect("list"))
+        .expect("publish");
+    assert_eq!(wait_for_list(&mut sub).expect("list"), v);
+    let view = sub.view().expect("view");
+    assert_eq!(view.entries().len(), plan.deployment.len());
+    let reference = StrideController::new(&plan);
+    let mut hits = 0;
+    for i in 0..2_000 {
+        let z = Apex::new(
+            f64::from(i % 100) * 0.095,
+            1.1 + f64::from(i / 100) * 0.04,
+            0.5,
+        );
+        let got = controller.select(&view, z).map(|e| e.policy());
+        assert_eq!(got, reference.select(z).map(|s| s.policy), "{z:?}");
+        hits += usize::from(got.is_some());
+    }
+    assert!(hits > 100, "{hits}");
+}
+
+#[test]
+fn an_empty_list_goes_through() {
+    let o = options("empty");
+    let config = PlanConfig::default();
+    let mut publisher = PolicyPublisher::new(&o).expect("publisher");
+    let mut sub =
+        PolicySubscriber::new(&o, Some(config_fingerprint(&config)), WAIT).expect("subscriber");
+    let list = synthetic_list(0, &config).expect("list");
+    let v = publisher.publish(&list).expect("publish");
+    assert_eq!(wait_for_list(&mut sub).expect("accepted"), v);
+    let view = sub.view().expect("view");
+    assert!(view.entries().is_empty());
+    let controller = stride_ipc::wire::ListController::new(&config).expect("regions");
+    assert!(controller.select(&view, Apex::new(1.0, 1.5, 0.5)).is_none());
+}
