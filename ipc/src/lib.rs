@@ -9,6 +9,10 @@
 //! - [`service`]: the iceoryx2 services (`{prefix}/policies`, `{prefix}/apex`,
 //!   `{prefix}/terrain` and their wake-up events), the publisher and the
 //!   subscriber with staleness tracking.
+//! - [`demo`]: stand-ins for the planner and controller processes
+//!   (`examples/list_publisher.rs`, `examples/list_controller.rs`), used by the
+//!   fault tests in `tests/processes.rs`.
 
+pub mod demo;
 pub mod service;
 pub mod wire;

@@ -127,12 +127,16 @@ pub struct IpcOptions {
 
 impl Default for IpcOptions {
     /// Prefix [`DEFAULT_PREFIX`]; iceoryx2's default configuration except that
-    /// creating a node does not clean up *every* dead node on the machine: nodes
-    /// clean up the dead nodes of their own prefix ([`IpcOptions::node`]), so a
-    /// stride deployment never touches other applications' iceoryx2 resources.
+    /// creating or dropping a node does not clean up *every* dead node on the
+    /// machine: nodes clean up the dead nodes of their own prefix
+    /// ([`IpcOptions::node`]), so a stride deployment does not remove other
+    /// applications' iceoryx2 resources. (Opening a service still cleans up the
+    /// dead nodes registered with that service, iceoryx2's
+    /// `cleanup_dead_nodes_on_open`.)
     fn default() -> Self {
         let mut config = Config::default();
         config.global.node.cleanup_dead_nodes_on_creation = false;
+        config.global.node.cleanup_dead_nodes_on_destruction = false;
         IpcOptions {
             prefix: DEFAULT_PREFIX.to_string(),
             config,

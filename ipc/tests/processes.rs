@@ -1,7 +1,11 @@
 //! Fault tests with real processes: the planner stand-in
-//! (`stride-ipc-publisher`) and the controller stand-in
-//! (`stride-ipc-controller`), killed and restarted. Every test uses its own
-//! service prefix (pid + test name) and removes its dead nodes at the end.
+//! ([`stride_ipc::demo::publisher`]) and the controller stand-in
+//! ([`stride_ipc::demo::controller`]), killed and restarted. Every test uses its
+//! own service prefix (pid + test name) and removes its dead nodes at the end.
+//!
+//! The processes are this test binary re-executed with `STRIDE_IPC_CHILD` set,
+//! running only the `child` test (which is a no-op otherwise): no binary target
+//! is needed, so the workspace keeps a single `cargo run` binary.
 //!
 //! No timing is asserted: waits have a generous deadline only so that a broken
 //! build fails instead of hanging.
@@ -13,8 +17,38 @@ use std::time::{Duration, Instant};
 
 use stride_ipc::service::IpcOptions;
 
-const PUBLISHER: &str = env!("CARGO_BIN_EXE_stride-ipc-publisher");
-const CONTROLLER: &str = env!("CARGO_BIN_EXE_stride-ipc-controller");
+const PUBLISHER: &str = "publisher";
+const CONTROLLER: &str = "controller";
+const CHILD_ROLE: &str = "STRIDE_IPC_CHILD";
+const CHILD_ARGS: &str = "STRIDE_IPC_CHILD_ARGS";
+
+/// In a re-executed child: runs the stand-in named by `STRIDE_IPC_CHILD` and
+/// exits. In the normal test run: does nothing.
+#[test]
+fn child() {
+    let Ok(role) = std::env::var(CHILD_ROLE) else {
+        return;
+    };
+    let args: Vec<String> = std::env::var(CHILD_ARGS)
+        .unwrap_or_default()
+        .split('\u{1f}')
+        .filter(|a| !a.is_empty())
+        .map(String::from)
+        .collect();
+    let mut out = std::io::stdout();
+    // Ends the harness's unterminated "test child ... " line.
+    println!();
+    let r = match role.as_str() {
+        PUBLISHER => stride_ipc::demo::publisher(&args, &mut out),
+        CONTROLLER => stride_ipc::demo::controller(&args, &mut out),
+        _ => Err(format!("unknown role {role}").into()),
+    };
+    if let Err(e) = r {
+        eprintln!("{role}: {e}");
+        std::process::exit(1);
+    }
+    std::process::exit(0);
+}
 const DEADLINE: Duration = Duration::from_secs(60);
 
 fn prefix(test: &str) -> String {
@@ -29,13 +63,16 @@ struct Proc {
 }
 
 impl Proc {
-    fn spawn(bin: &str, name: &'static str, args: &[&str]) -> Proc {
-        let mut child = Command::new(bin)
-            .args(args)
+    fn spawn(role: &str, name: &'static str, args: &[&str]) -> Proc {
+        let exe = std::env::current_exe().expect("test executable");
+        let mut child = Command::new(exe)
+            .args(["--exact", "child", "--nocapture", "--test-threads", "1"])
+            .env(CHILD_ROLE, role)
+            .env(CHILD_ARGS, args.join("\u{1f}"))
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
             .spawn()
-            .unwrap_or_else(|e| panic!("spawning {bin}: {e}"));
+            .unwrap_or_else(|e| panic!("spawning the {role}: {e}"));
         let out = child.stdout.take().expect("piped stdout");
         let (tx, rx) = channel();
         std::thread::spawn(move || {
@@ -109,6 +146,16 @@ fn starts(p: &'static str) -> impl Fn(&str) -> bool {
     move |l: &str| l.starts_with(p)
 }
 
+/// Removes what the processes of a prefix left behind when dropped, also when
+/// the test fails; create it before the processes so it is dropped after them.
+struct Janitor(String);
+
+impl Drop for Janitor {
+    fn drop(&mut self) {
+        let _ = IpcOptions::with_prefix(&self.0).cleanup_dead_nodes();
+    }
+}
+
 /// Removes what the killed processes of `prefix` left behind and checks nothing is left.
 fn clean(prefix: &str) {
     let o = IpcOptions::with_prefix(prefix);
@@ -119,6 +166,7 @@ fn clean(prefix: &str) {
 #[test]
 fn a_controller_started_first_waits_then_receives() {
     let p = prefix("first");
+    let _janitor = Janitor(p.clone());
     let mut c = Proc::spawn(CONTROLLER, "controller", &["--prefix", &p]);
     let mut pb = Proc::spawn(PUBLISHER, "publisher", &["--prefix", &p, "--lists", "1"]);
     let v = field(&pb.expect(starts("published ")), 1);
@@ -133,6 +181,7 @@ fn a_controller_started_first_waits_then_receives() {
 #[test]
 fn a_restarted_controller_gets_the_current_list_at_once() {
     let p = prefix("restart");
+    let _janitor = Janitor(p.clone());
     let mut pb = Proc::spawn(PUBLISHER, "publisher", &["--prefix", &p, "--lists", "3"]);
     let mut last = 0;
     for _ in 0..3 {
@@ -152,6 +201,7 @@ fn a_restarted_controller_gets_the_current_list_at_once() {
 #[test]
 fn a_killed_publisher_leaves_the_last_list_which_goes_stale_and_a_restarted_one_resumes() {
     let p = prefix("stale");
+    let _janitor = Janitor(p.clone());
     let mut c = Proc::spawn(
         CONTROLLER,
         "controller",
@@ -182,6 +232,7 @@ fn a_killed_publisher_leaves_the_last_list_which_goes_stale_and_a_restarted_one_
 #[test]
 fn stale_resources_of_killed_processes_are_removed_at_start() {
     let p = prefix("dead");
+    let _janitor = Janitor(p.clone());
     let o = IpcOptions::with_prefix(&p);
     let mut pb = Proc::spawn(PUBLISHER, "publisher", &["--prefix", &p]);
     let mut c = Proc::spawn(CONTROLLER, "controller", &["--prefix", &p]);
@@ -212,6 +263,7 @@ fn stale_resources_of_killed_processes_are_removed_at_start() {
 #[test]
 fn an_incompatible_format_version_is_refused_with_a_clear_error() {
     let p = prefix("format");
+    let _janitor = Janitor(p.clone());
     let mut c = Proc::spawn(CONTROLLER, "controller", &["--prefix", &p]);
     let mut pb = Proc::spawn(
         PUBLISHER,
@@ -233,6 +285,7 @@ fn an_incompatible_format_version_is_refused_with_a_clear_error() {
 #[test]
 fn versions_seen_by_the_controller_only_increase_over_thousands_of_lists() {
     let p = prefix("long");
+    let _janitor = Janitor(p.clone());
     let n = 3000;
     let mut c = Proc::spawn(CONTROLLER, "controller", &["--prefix", &p]);
     let mut pb = Proc::spawn(

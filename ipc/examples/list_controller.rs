@@ -1,0 +1,15 @@
+//! The controller stand-in of [`stride_ipc::demo::controller`]: see there for the arguments
+//! and what it prints.
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match stride_ipc::demo::controller(&args, &mut std::io::stdout()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("list_controller: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
