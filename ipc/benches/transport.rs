@@ -1,14 +1,16 @@
 //! Benchmarks of issue 6, each beside its baseline in the same run:
 //!
 //! * `latency`: publish → subscriber-visible latency of a policy list of 1k, 10k
-//!   and 40k entries, p50 and p99, between two threads: over iceoryx2 shared
+//!   and 40k entries, p50 and p99: over iceoryx2 shared
 //!   memory (loan, copy the entries in, send, wake; the subscriber wakes,
 //!   receives, checks the header and borrows the slice) against a Unix domain
 //!   socket carrying the same list with manual little-endian serialisation
 //!   (field by field, no serde; the receiver deserialises into a `Vec` and
 //!   checks the header). Latency is the receiver's wall clock minus the stamp
-//!   the sender took just before loaning/serialising. Printed as a table; not a
-//!   criterion measurement (criterion reports means, not percentiles).
+//!   the sender took just before loaning/serialising. Measured between two
+//!   threads and between two processes (this binary re-executed as the
+//!   receiver). Printed as a table; not a criterion measurement (criterion
+//!   reports means, not percentiles).
 //! * `select/slice` vs `select/plan`: one controller selection for an apex on
 //!   `rough-10m`, on the borrowed wire slice, against `StrideController::select`
 //!   over the plan's own index.
@@ -44,43 +46,100 @@ fn percentiles(mut v: Vec<u64>) -> (f64, f64) {
     (at(0.5), at(0.99))
 }
 
-fn iceoryx2_latency(list: &PolicyList) -> Vec<u64> {
-    let prefix = format!("bench{}-{}", std::process::id(), list.entries.len());
-    let o = IpcOptions::with_prefix(prefix);
+/// The subscriber's side: for every list, the latency from its stamp to now.
+fn iox_receive(o: &IpcOptions, n: usize, ready: impl FnOnce(), mut sink: impl FnMut(u64)) {
+    let mut sub = PolicySubscriber::new(o, None, Duration::from_secs(1)).expect("sub");
+    ready();
+    for _ in 0..WARMUP + ROUNDS {
+        while sub.wait(Duration::from_secs(5)).expect("wait").is_none() {}
+        let view = sub.view().expect("view");
+        let t = now_ns();
+        assert_eq!(view.entries().len(), n);
+        black_box(view.entries()[n - 1].rank);
+        sink(t.saturating_sub(view.header().stamp_ns));
+    }
+}
+
+/// The publisher's side: publish, then wait for the receiver's latency.
+fn iox_send(o: &IpcOptions, list: &PolicyList, mut latency: impl FnMut() -> u64) -> Vec<u64> {
+    let mut publisher = PolicyPublisher::new(o).expect("publisher");
+    let mut out = Vec::new();
+    for i in 0..WARMUP + ROUNDS {
+        publisher.publish(list).expect("publish");
+        let l = latency();
+        if i >= WARMUP {
+            out.push(l);
+        }
+    }
+    out
+}
+
+fn iox_options(n: usize, mode: &str) -> IpcOptions {
+    IpcOptions::with_prefix(format!("bench{}-{mode}-{n}", std::process::id()))
+}
+
+fn iceoryx2_threads(list: &PolicyList) -> Vec<u64> {
+    let o = iox_options(list.entries.len(), "t");
     let (ready_tx, ready_rx) = channel();
     let (lat_tx, lat_rx) = channel();
     let so = o.clone();
     let n = list.entries.len();
     let receiver = std::thread::spawn(move || {
-        let mut sub = PolicySubscriber::new(&so, None, Duration::from_secs(1)).expect("sub");
-        ready_tx.send(()).expect("ready");
-        for _ in 0..WARMUP + ROUNDS {
-            loop {
-                if sub.wait(Duration::from_secs(5)).expect("wait").is_some() {
-                    break;
-                }
-            }
-            let view = sub.view().expect("view");
-            let t = now_ns();
-            assert_eq!(view.entries().len(), n);
-            black_box(view.entries()[n - 1].rank);
-            lat_tx
-                .send(t.saturating_sub(view.header().stamp_ns))
-                .expect("send");
-        }
+        iox_receive(
+            &so,
+            n,
+            || ready_tx.send(()).expect("ready"),
+            |l| lat_tx.send(l).expect("send"),
+        )
     });
-    let mut publisher = PolicyPublisher::new(&o).expect("publisher");
     ready_rx.recv().expect("ready");
-    let mut out = Vec::new();
-    for i in 0..WARMUP + ROUNDS {
-        publisher.publish(list).expect("publish");
-        let l = lat_rx.recv().expect("latency");
-        if i >= WARMUP {
-            out.push(l);
-        }
-    }
+    let out = iox_send(&o, list, || lat_rx.recv().expect("latency"));
     receiver.join().expect("receiver");
     out
+}
+
+/// This bench binary re-executed as the receiving process.
+struct ChildProc {
+    child: std::process::Child,
+    lines: std::io::Lines<std::io::BufReader<std::process::ChildStdout>>,
+}
+
+impl ChildProc {
+    fn spawn(role: &str) -> ChildProc {
+        let mut child = std::process::Command::new(std::env::current_exe().expect("exe"))
+            .env(CHILD, role)
+            .stdout(std::process::Stdio::piped())
+            .spawn()
+            .expect("spawn the receiver");
+        let out = child.stdout.take().expect("stdout");
+        let mut c = ChildProc {
+            child,
+            lines: std::io::BufRead::lines(std::io::BufReader::new(out)),
+        };
+        assert_eq!(c.line(), "ready");
+        c
+    }
+    fn line(&mut self) -> String {
+        self.lines.next().expect("a line").expect("utf-8")
+    }
+    fn latency(&mut self) -> u64 {
+        self.line().parse().expect("latency")
+    }
+}
+
+impl Drop for ChildProc {
+    fn drop(&mut self) {
+        let _ = self.child.wait();
+    }
+}
+
+const CHILD: &str = "STRIDE_IPC_BENCH_CHILD";
+
+fn iceoryx2_processes(list: &PolicyList) -> Vec<u64> {
+    let n = list.entries.len();
+    let o = iox_options(n, "p");
+    let mut c = ChildProc::spawn(&format!("iox {} {n}", o.prefix));
+    iox_send(&o, list, || c.latency())
 }
 
 fn put_u32(b: &mut Vec<u8>, v: u32) {
@@ -229,23 +288,22 @@ fn deserialise(b: &[u8]) -> (PolicyListHeader, Vec<PolicyEntry>) {
     (h, entries)
 }
 
-fn uds_latency(list: &PolicyList) -> Vec<u64> {
-    let (mut tx, mut rx) = UnixStream::pair().expect("socket pair");
-    let (lat_tx, lat_rx) = channel();
-    let receiver = std::thread::spawn(move || {
-        let mut buf = Vec::new();
-        for _ in 0..WARMUP + ROUNDS {
-            let mut len = [0u8; 8];
-            rx.read_exact(&mut len).expect("len");
-            buf.resize(u64::from_le_bytes(len) as usize, 0);
-            rx.read_exact(&mut buf).expect("body");
-            let (h, entries) = deserialise(&buf);
-            check_header(&h, entries.len(), None).expect("valid");
-            let t = now_ns();
-            black_box(entries.last().map(|e| e.rank));
-            lat_tx.send(t.saturating_sub(h.stamp_ns)).expect("send");
-        }
-    });
+fn uds_receive(mut rx: UnixStream, mut sink: impl FnMut(u64)) {
+    let mut buf = Vec::new();
+    for _ in 0..WARMUP + ROUNDS {
+        let mut len = [0u8; 8];
+        rx.read_exact(&mut len).expect("len");
+        buf.resize(u64::from_le_bytes(len) as usize, 0);
+        rx.read_exact(&mut buf).expect("body");
+        let (h, entries) = deserialise(&buf);
+        check_header(&h, entries.len(), None).expect("valid");
+        let t = now_ns();
+        black_box(entries.last().map(|e| e.rank));
+        sink(t.saturating_sub(h.stamp_ns));
+    }
+}
+
+fn uds_send(mut tx: UnixStream, list: &PolicyList, mut latency: impl FnMut() -> u64) -> Vec<u64> {
     let mut buf = Vec::new();
     let mut out = Vec::new();
     for i in 0..WARMUP + ROUNDS {
@@ -254,27 +312,80 @@ fn uds_latency(list: &PolicyList) -> Vec<u64> {
         h.stamp_ns = now_ns();
         serialise(&h, &list.entries, &mut buf);
         tx.write_all(&buf).expect("write");
-        let l = lat_rx.recv().expect("latency");
+        let l = latency();
         if i >= WARMUP {
             out.push(l);
         }
     }
+    out
+}
+
+fn uds_threads(list: &PolicyList) -> Vec<u64> {
+    let (tx, rx) = UnixStream::pair().expect("socket pair");
+    let (lat_tx, lat_rx) = channel();
+    let receiver = std::thread::spawn(move || uds_receive(rx, |l| lat_tx.send(l).expect("send")));
+    let out = uds_send(tx, list, || lat_rx.recv().expect("latency"));
     receiver.join().expect("receiver");
     out
 }
 
+fn uds_processes(list: &PolicyList) -> Vec<u64> {
+    let path = std::env::temp_dir().join(format!(
+        "stride-ipc-bench-{}-{}.sock",
+        std::process::id(),
+        list.entries.len()
+    ));
+    let _ = std::fs::remove_file(&path);
+    let listener = std::os::unix::net::UnixListener::bind(&path).expect("bind");
+    let mut c = ChildProc::spawn(&format!("uds {}", path.display()));
+    let (tx, _) = listener.accept().expect("accept");
+    let out = uds_send(tx, list, || c.latency());
+    let _ = std::fs::remove_file(&path);
+    out
+}
+
+/// The receiving process: `iox <prefix> <n>` or `uds <path>`; prints `ready`,
+/// then one latency (ns) a line.
+fn child(role: &str) {
+    let mut out = std::io::stdout();
+    let mut print = |l: u64| {
+        writeln!(out, "{l}").expect("stdout");
+        out.flush().expect("stdout");
+    };
+    let parts: Vec<&str> = role.split(' ').collect();
+    match parts.as_slice() {
+        ["iox", prefix, n] => iox_receive(
+            &IpcOptions::with_prefix(*prefix),
+            n.parse().expect("n"),
+            || println!("ready"),
+            &mut print,
+        ),
+        ["uds", path] => {
+            let rx = UnixStream::connect(path).expect("connect");
+            println!("ready");
+            uds_receive(rx, &mut print)
+        }
+        _ => panic!("unknown child role {role:?}"),
+    }
+}
+
 fn latency_report() {
     let config = PlanConfig::default();
-    println!("latency: publish -> subscriber-visible, two threads, {ROUNDS} lists each (µs)");
-    println!("| entries | bytes | iceoryx2 p50 | iceoryx2 p99 | UDS+manual p50 | UDS+manual p99 |");
-    println!("|---|---|---|---|---|---|");
+    println!(
+        "latency: publish -> subscriber-visible, {ROUNDS} lists each after {WARMUP} warm-up (µs)"
+    );
+    println!("| entries | bytes | between | iceoryx2 p50 | iceoryx2 p99 | UDS+manual p50 | UDS+manual p99 |");
+    println!("|---|---|---|---|---|---|---|");
     for n in SIZES {
         let list = synthetic_list(n, &config).expect("list");
-        let (i50, i99) = percentiles(iceoryx2_latency(&list));
-        let (u50, u99) = percentiles(uds_latency(&list));
         let bytes =
             n * std::mem::size_of::<PolicyEntry>() + std::mem::size_of::<PolicyListHeader>();
-        println!("| {n} | {bytes} | {i50:.1} | {i99:.1} | {u50:.1} | {u99:.1} |");
+        let (i50, i99) = percentiles(iceoryx2_threads(&list));
+        let (u50, u99) = percentiles(uds_threads(&list));
+        println!("| {n} | {bytes} | threads | {i50:.1} | {i99:.1} | {u50:.1} | {u99:.1} |");
+        let (i50, i99) = percentiles(iceoryx2_processes(&list));
+        let (u50, u99) = percentiles(uds_processes(&list));
+        println!("| {n} | {bytes} | processes | {i50:.1} | {i99:.1} | {u50:.1} | {u99:.1} |");
     }
 }
 
@@ -319,6 +430,10 @@ criterion_group!(benches, select);
 
 fn main() {
     stride_ipc::service::quiet_logs();
+    if let Ok(role) = std::env::var(CHILD) {
+        child(&role);
+        return;
+    }
     latency_report();
     benches();
     Criterion::default().configure_from_args().final_summary();
