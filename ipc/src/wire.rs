@@ -368,6 +368,32 @@ impl ListSource for Plan {
     }
 }
 
+/// The online planner's deployment: its order and costs-to-goal.
+impl ListSource for stride_online::OnlinePlanner {
+    fn config(&self) -> &PlanConfig {
+        &self.config().plan
+    }
+    fn regions(&self) -> &[TemplateRegions] {
+        self.regions()
+    }
+    fn goal(&self) -> Apex {
+        self.goal()
+    }
+    fn entries(&self) -> Box<dyn Iterator<Item = SourceEntry<'_>> + '_> {
+        Box::new(self.deployed().enumerate().map(move |(rank, (key, id))| {
+            let a = &self.instantiated()[id];
+            SourceEntry {
+                policy: id,
+                situated_id: a.situated,
+                rank: rank as u32,
+                cost: key.cost(),
+                situated: &self.situated()[a.situated],
+                instantiated: a,
+            }
+        }))
+    }
+}
+
 /// A policy list in process memory, ready to publish.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PolicyList {

@@ -4,6 +4,7 @@
 
 pub mod bhop;
 pub mod noise;
+pub mod ipc_link;
 pub mod online;
 pub mod outcome;
 pub mod runner;

@@ -12,6 +12,7 @@ mod args;
 mod bench_cmd;
 mod course_cmd;
 mod experiment;
+mod ipc_cmd;
 mod model_cmd;
 mod online_args;
 mod plan_cmd;
@@ -38,6 +39,12 @@ enum Command {
     Run(run_cmd::RunCmd),
     /// Run every start of a grid that lies in the deployed domain; report how many reach the goal.
     Sweep(sweep_cmd::SweepCmd),
+    /// A rolling-horizon run across two processes: planner and controller over iceoryx2.
+    Demo(ipc_cmd::DemoCmd),
+    /// The online planner as a process: takes terrain and apex states over iceoryx2, publishes policy lists.
+    Planner(ipc_cmd::PlannerCmd),
+    /// The stride controller as a process: runs the simulated hopper on the planner's shared-memory list.
+    Controller(ipc_cmd::ControllerCmd),
     /// Benchmarks: `stride bench online` times the online planner's updates.
     Bench(bench_cmd::BenchCmd),
     /// Generate a long rough course (steps, gaps, platforms) as a terrain file.
@@ -61,6 +68,9 @@ pub fn run() -> anyhow::Result<()> {
         Command::Merge(c) => c.run(json),
         Command::Course(c) => c.run(json),
         Command::Bench(c) => c.run(json),
+        Command::Demo(c) => c.run(json),
+        Command::Planner(c) => c.run(json),
+        Command::Controller(c) => c.run(json),
         Command::Deadbeat(c) => c.run(json),
         Command::ReturnMap(c) => c.run(json),
     }

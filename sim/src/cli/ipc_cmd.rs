@@ -1,0 +1,393 @@
+//! `stride planner`, `stride controller` and `stride demo`: the online planner and
+//! the stride controller as separate processes over iceoryx2 shared memory.
+
+use super::args::{apex, PlanArgs};
+use super::online_args::OnlineArgs;
+use super::plan_cmd::plan_config;
+use anyhow::Context;
+use clap::Args;
+use serde::Serialize;
+use std::io::{BufRead, BufReader};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+use stride_core::model::Apex;
+use stride_core::plan::PlanConfig;
+use stride_core::terrain::generate::CourseSpec;
+use stride_ipc::service::{
+    quiet_logs, IpcOptions, PlannerInbox, PlannerLink, PolicyPublisher, PolicySubscriber,
+};
+use stride_ipc::wire::{build_list, config_fingerprint, ListController};
+use stride_online::TerrainPatch;
+use stride_sim::bhop::Bhop;
+use stride_sim::ipc_link::IpcPolicies;
+use stride_sim::noise::{run_rng, Noise};
+use stride_sim::runner::{run_with, SimConfig, World};
+
+fn stderr_line(msg: std::fmt::Arguments) {
+    use std::io::Write as _;
+    let _ = writeln!(std::io::stderr(), "{msg}");
+}
+
+/// Arguments of `stride planner`.
+#[derive(Debug, Args)]
+pub struct PlannerCmd {
+    #[command(flatten)]
+    plan: PlanArgs,
+    #[command(flatten)]
+    online: OnlineArgs,
+    /// Service-name prefix, so several robots can share a machine.
+    #[arg(long, default_value = "stride")]
+    prefix: String,
+    /// Heartbeat period, ms: the controller flags the list stale when it hears
+    /// nothing for its deadline.
+    #[arg(long, default_value_t = 100)]
+    heartbeat_ms: u64,
+    /// Exit after this long without a message from the robot side, s (0: never).
+    #[arg(long, default_value_t = 0)]
+    max_idle_s: u64,
+}
+
+impl PlannerCmd {
+    pub fn run(self, _json: bool) -> anyhow::Result<()> {
+        quiet_logs();
+        let goal = self
+            .plan
+            .goal
+            .context("the planner needs --goal: it knows no terrain to put a default on")?;
+        let mut planner = self.online.planner(&self.plan, None, goal)?;
+        let o = IpcOptions::with_prefix(self.prefix.clone());
+        let inbox = PlannerInbox::new(&o)?;
+        let mut publisher = PolicyPublisher::new(&o)?;
+        let v = publisher.publish(&build_list(&planner)?)?;
+        stderr_line(format_args!("planner: ready on prefix '{}', list version {v}", self.prefix));
+        let mut last_heard = Instant::now();
+        let mut updates = 0usize;
+        loop {
+            // SIGTERM / SIGINT (iceoryx2 catches them): leave cleanly, so the
+            // nodes' shared memory is released.
+            if publisher.node().wait(Duration::ZERO).is_err() {
+                stderr_line(format_args!("planner: termination requested, exiting after {updates} updates"));
+                return Ok(());
+            }
+            let inb = inbox.wait(Duration::from_millis(self.heartbeat_ms))?;
+            if inb.hello {
+                publisher.update_connections()?;
+            }
+            if inb.apexes.is_empty() && inb.patches.is_empty() {
+                publisher.heartbeat()?;
+                if self.max_idle_s > 0 && last_heard.elapsed().as_secs() >= self.max_idle_s {
+                    stderr_line(format_args!("planner: idle for {} s, exiting after {updates} updates", self.max_idle_s));
+                    return Ok(());
+                }
+                continue;
+            }
+            last_heard = Instant::now();
+            // A burst is one update: every patch that arrived, then the newest apex.
+            let patches: Vec<TerrainPatch> = inb
+                .patches
+                .iter()
+                .map(|m| TerrainPatch {
+                    from: m.from,
+                    to: m.to,
+                    stamp: m.stamp_ns,
+                    regions: m.regions(),
+                })
+                .collect();
+            let t = Instant::now();
+            if let Err(e) = planner.update(&patches) {
+                stderr_line(format_args!("planner: refused a batch of {} patches: {e}", patches.len()));
+            }
+            if let Some(a) = inb.apexes.last() {
+                if let Err(e) = planner.apex(a.apex()) {
+                    stderr_line(format_args!("planner: bad apex: {e}"));
+                }
+            }
+            let list = build_list(&planner)?;
+            let v = publisher.publish(&list)?;
+            updates += 1;
+            stderr_line(format_args!(
+                "planner: list {v}: {} entries, {} live policies, update {:.1} ms",
+                list.entries.len(),
+                planner.live_policies(),
+                t.elapsed().as_secs_f64() * 1e3
+            ));
+        }
+    }
+}
+
+/// Arguments of `stride controller`.
+#[derive(Debug, Args)]
+pub struct ControllerCmd {
+    #[command(flatten)]
+    plan: PlanArgs,
+    #[command(flatten)]
+    online: OnlineArgs,
+    /// Service-name prefix (as the planner's).
+    #[arg(long, default_value = "stride")]
+    prefix: String,
+    /// Start apex `y,z,ydot`.
+    #[arg(long, value_parser = apex, allow_hyphen_values = true, default_value = "0.3,1.5,0.5")]
+    start: Apex,
+    /// Most strides.
+    #[arg(long, default_value_t = 2000)]
+    max_steps: usize,
+    /// How long to wait at each apex for the planner's answer before going on with
+    /// the last list (flagged stale), ms.
+    #[arg(long, default_value_t = 2000)]
+    deadline_ms: u64,
+    /// How long to wait for a first list at start, s.
+    #[arg(long, default_value_t = 60)]
+    startup_s: u64,
+}
+
+#[derive(Serialize)]
+struct ControllerOut {
+    reached_goal: bool,
+    steps: usize,
+    failure: Option<&'static str>,
+    failure_detail: Option<String>,
+    list_versions: usize,
+    stale_waits: usize,
+    refused: u64,
+    wait_ms_p50: f64,
+    decision_us_p50: f64,
+    decision_us_p99: f64,
+    errors: Vec<String>,
+}
+
+fn quantile(v: &[f64], q: f64) -> f64 {
+    let mut v = v.to_vec();
+    v.sort_by(f64::total_cmp);
+    v.get(((v.len() as f64 - 1.0) * q).round() as usize)
+        .copied()
+        .unwrap_or(0.0)
+}
+
+fn config_of(p: &PlanArgs) -> PlanConfig {
+    PlanConfig {
+        edge_distance_cap: stride_online::OnlineConfig::default().plan.edge_distance_cap,
+        ..plan_config(p, None)
+    }
+}
+
+impl ControllerCmd {
+    pub fn run(self, json: bool) -> anyhow::Result<()> {
+        quiet_logs();
+        let truth = self.plan.load_terrain()?;
+        let goal = self.plan.goal_on(&truth);
+        let config = config_of(&self.plan);
+        let o = IpcOptions::with_prefix(self.prefix.clone());
+        let deadline = Duration::from_millis(self.deadline_ms);
+        let sub = PolicySubscriber::new(&o, Some(config_fingerprint(&config)), deadline)?;
+        let link = PlannerLink::new(&o)?;
+        let geometry = stride_core::collision::TerrainGeometry::new(
+            &truth,
+            config.collision.unwrap_or_default(),
+        )?;
+        let controller = ListController::new(&config)?.with_terrain(truth.clone());
+        let mut pol = IpcPolicies::new(
+            sub,
+            link,
+            self.online.sensor(&truth, 0.0, 0),
+            controller,
+            truth.clone(),
+            goal,
+            deadline,
+        );
+        stderr_line(format_args!("controller: waiting for the planner on prefix '{}'", self.prefix));
+        if !pol.wait_for_newer(None, Duration::from_secs(self.startup_s)) {
+            anyhow::bail!(
+                "no policy list on prefix '{}' within {} s: is `stride planner` running?",
+                self.prefix,
+                self.startup_s
+            );
+        }
+        stderr_line(format_args!("controller: planner found, running from [{}, {}, {}]", self.start.y, self.start.z, self.start.ydot));
+        let world = World {
+            terrain: &truth,
+            geometry: &geometry,
+            noise: Noise::default(),
+            config: SimConfig {
+                max_steps: self.max_steps,
+                path_samples: 0,
+                ..SimConfig::default()
+            },
+        };
+        let model = Bhop {
+            params: config.params,
+        };
+        let r = run_with(&model, &mut pol, &world, self.start, &mut run_rng(0, 0));
+        let s = pol.finish();
+        let out = ControllerOut {
+            reached_goal: r.reached_goal,
+            steps: r.steps,
+            failure: r.failure.map(|f| f.as_str()),
+            failure_detail: r.failure_detail.clone(),
+            list_versions: s.list_versions,
+            stale_waits: s.stale_waits,
+            refused: s.refused,
+            wait_ms_p50: quantile(&s.wait_ms, 0.5),
+            decision_us_p50: quantile(&s.decision_us, 0.5),
+            decision_us_p99: quantile(&s.decision_us, 0.99),
+            errors: s.errors.iter().take(5).cloned().collect(),
+        };
+        if json {
+            return super::print_json(&out);
+        }
+        outln!(
+            "{} in {} strides; {} list versions received, {} stale waits; decision on the shared slice p50 {:.1} µs",
+            if r.reached_goal { "reached the goal" } else { "did not reach the goal" },
+            r.steps,
+            out.list_versions,
+            out.stale_waits,
+            out.decision_us_p50
+        );
+        if let Some(d) = &r.failure_detail {
+            outln!("  {d}");
+        }
+        Ok(())
+    }
+}
+
+/// Asks a child to terminate (SIGTERM, which iceoryx2 turns into a clean exit),
+/// and kills it if it has not left within three seconds.
+fn stop_gently(child: &mut std::process::Child) {
+    let _ = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status();
+    let end = Instant::now() + Duration::from_secs(3);
+    while Instant::now() < end {
+        if matches!(child.try_wait(), Ok(Some(_))) {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+}
+
+/// Arguments of `stride demo`.
+#[derive(Debug, Args)]
+pub struct DemoCmd {
+    /// Length of the generated course, m.
+    #[arg(long, default_value_t = 30.0)]
+    length: f64,
+    /// Seed of the course.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Difficulty of the course in [0, 1].
+    #[arg(long, default_value_t = 0.5)]
+    difficulty: f64,
+    /// Sensor range, m.
+    #[arg(long, default_value_t = 3.0)]
+    range: f64,
+    /// Service-name prefix (default: one of this process's own).
+    #[arg(long)]
+    prefix: Option<String>,
+}
+
+#[derive(Serialize)]
+struct DemoOut {
+    reached_goal: bool,
+    steps: usize,
+    processes: usize,
+    list_versions: usize,
+    stale_waits: usize,
+    decision_us_p50: f64,
+    wait_ms_p50: f64,
+    course: String,
+    seconds: f64,
+}
+
+impl DemoCmd {
+    pub fn run(self, json: bool) -> anyhow::Result<()> {
+        let t0 = Instant::now();
+        let c = CourseSpec {
+            length: self.length,
+            seed: self.seed,
+            difficulty: self.difficulty,
+        }
+        .generate()?;
+        let dir = std::env::temp_dir().join(format!("stride-demo-{}", std::process::id()));
+        std::fs::create_dir_all(&dir)?;
+        let course = dir.join("course.json");
+        std::fs::write(&course, c.terrain.to_json_string())?;
+        let prefix = self
+            .prefix
+            .clone()
+            .unwrap_or_else(|| format!("stride-demo-{}", std::process::id()));
+        let exe = std::env::current_exe()?;
+        let g = c.goal;
+        let goal = format!("{},{},{}", g.y, g.z, g.ydot);
+        let range = self.range.to_string();
+        if !json {
+            outln!(
+                "demo: a {} m course (seed {}), planner and controller in two processes on prefix '{prefix}'",
+                self.length,
+                self.seed
+            );
+        }
+        let mut planner = Command::new(&exe)
+            .args(["planner", "--goal", &goal, "--range", &range, "--prefix", &prefix])
+            .args(["--max-idle-s", "30"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .context("starting the planner process")?;
+        // Relay the planner's progress, one line in ten.
+        let perr = planner.stderr.take();
+        let quiet = json;
+        let relay = std::thread::spawn(move || {
+            let Some(e) = perr else { return };
+            for (i, line) in BufReader::new(e).lines().map_while(Result::ok).enumerate() {
+                if !quiet && (i % 10 == 0 || !line.contains(": list ")) {
+                    stderr_line(format_args!("  {line}"));
+                }
+            }
+        });
+        let out = Command::new(&exe)
+            .args(["--json", "controller", "--terrain"])
+            .arg(&course)
+            .args(["--goal", &goal, "--range", &range, "--prefix", &prefix])
+            .stderr(if json { Stdio::null() } else { Stdio::inherit() })
+            .output()
+            .context("running the controller process")?;
+        stop_gently(&mut planner);
+        let _ = relay.join();
+        let _ = std::fs::remove_dir_all(&dir);
+        if !out.status.success() {
+            anyhow::bail!(
+                "the controller process failed: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout)
+            .context("reading the controller's summary")?;
+        let f = |k: &str| v[k].as_f64().unwrap_or(0.0);
+        let d = DemoOut {
+            reached_goal: v["reached_goal"].as_bool().unwrap_or(false),
+            steps: f("steps") as usize,
+            processes: 2,
+            list_versions: f("list_versions") as usize,
+            stale_waits: f("stale_waits") as usize,
+            decision_us_p50: f("decision_us_p50"),
+            wait_ms_p50: f("wait_ms_p50"),
+            course: c.terrain.name().unwrap_or("generated").to_string(),
+            seconds: t0.elapsed().as_secs_f64(),
+        };
+        if json {
+            return super::print_json(&d);
+        }
+        outln!(
+            "demo: {} in {} strides across 2 processes; the controller received {} list versions ({} stale waits), decided in {:.1} µs per apex (p50) on the shared slice, waited {:.1} ms per apex for the planner (p50); {:.1} s in all",
+            if d.reached_goal { "reached the goal" } else { "did NOT reach the goal" },
+            d.steps,
+            d.list_versions,
+            d.stale_waits,
+            d.decision_us_p50,
+            d.wait_ms_p50,
+            d.seconds
+        );
+        Ok(())
+    }
+}

@@ -1,0 +1,196 @@
+//! The controller process's policy source: the planner's list in shared memory.
+//!
+//! At every apex the robot side sends what its sensor newly sees and the apex
+//! state to the planner process (iceoryx2 `{prefix}/terrain`, `{prefix}/apex`),
+//! waits (asleep on the list event, bounded by a deadline) for the list version
+//! that answers it, and selects on the borrowed shared-memory slice: no copy, no
+//! deserialisation. If the planner is gone the wait times out, the list is
+//! flagged stale, and the controller keeps running on the last list.
+
+use crate::runner::Policies;
+use serde::Serialize;
+use std::cell::RefCell;
+use std::collections::BTreeSet;
+use std::time::{Duration, Instant};
+use stride_core::control::Selection;
+use stride_core::model::Apex;
+use stride_core::terrain::Terrain;
+use stride_ipc::service::{now_ns, ApexMsg, PlannerLink, PolicySubscriber, TerrainPatchMsg};
+use stride_ipc::service::{IpcError, PATCH_REGIONS};
+use stride_ipc::wire::ListController;
+use stride_online::sensing::Sensor;
+use stride_online::TerrainPatch;
+
+/// What the controller saw of the planner.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct LinkStats {
+    /// Distinct list versions received.
+    pub list_versions: usize,
+    /// Apexes at which no new list came before the deadline (planner slow or gone).
+    pub stale_waits: usize,
+    /// Lists refused (wrong format version or configuration).
+    pub refused: u64,
+    /// Wait for the answering list at each apex, ms.
+    pub wait_ms: Vec<f64>,
+    /// Time of each selection on the borrowed slice, µs.
+    pub decision_us: Vec<f64>,
+    /// IPC errors (the run goes on with the last list).
+    pub errors: Vec<String>,
+}
+
+/// The shared-memory list as the runner's policy source.
+pub struct IpcPolicies {
+    sub: PolicySubscriber,
+    link: PlannerLink,
+    sensor: Sensor,
+    controller: ListController,
+    truth: Terrain,
+    goal: Apex,
+    deadline: Duration,
+    versions: BTreeSet<u64>,
+    decisions: RefCell<Vec<f64>>,
+    /// Counters.
+    pub stats: LinkStats,
+}
+
+impl IpcPolicies {
+    /// Links a controller to the planner's services.
+    pub fn new(
+        sub: PolicySubscriber,
+        link: PlannerLink,
+        sensor: Sensor,
+        controller: ListController,
+        truth: Terrain,
+        goal: Apex,
+        deadline: Duration,
+    ) -> Self {
+        IpcPolicies {
+            sub,
+            link,
+            sensor,
+            controller,
+            truth,
+            goal,
+            deadline,
+            versions: BTreeSet::new(),
+            decisions: RefCell::new(Vec::new()),
+            stats: LinkStats::default(),
+        }
+    }
+
+    /// Waits until a list newer than `after` arrives or `timeout` passes; returns
+    /// whether one did.
+    pub fn wait_for_newer(&mut self, after: Option<u64>, timeout: Duration) -> bool {
+        let end = Instant::now() + timeout;
+        loop {
+            match self.sub.wait(end.saturating_duration_since(Instant::now())) {
+                Ok(Some(v)) => {
+                    self.versions.insert(v);
+                    self.stats.list_versions = self.versions.len();
+                    if after.is_none_or(|a| v > a) {
+                        return true;
+                    }
+                }
+                Ok(None) => {}
+                Err(IpcError::Refused(e)) => {
+                    self.stats.refused += 1;
+                    self.stats.errors.push(e.to_string());
+                }
+                Err(e) => self.stats.errors.push(e.to_string()),
+            }
+            if Instant::now() >= end {
+                return false;
+            }
+        }
+    }
+
+    /// The counters, with the decision times.
+    pub fn finish(&self) -> LinkStats {
+        LinkStats {
+            decision_us: self.decisions.borrow().clone(),
+            ..self.stats.clone()
+        }
+    }
+
+    /// Whether the held list is stale (nothing heard for the deadline).
+    pub fn is_stale(&self) -> bool {
+        self.sub.is_stale()
+    }
+
+    fn send_patch(&mut self, p: &TerrainPatch) {
+        // A patch travels in pieces of at most PATCH_REGIONS regions.
+        let mut from = p.from;
+        for chunk in p.regions.chunks(PATCH_REGIONS) {
+            let to = if chunk.len() == PATCH_REGIONS {
+                chunk.last().map_or(p.to, |r| r.to)
+            } else {
+                p.to
+            };
+            match TerrainPatchMsg::new(from, to, chunk) {
+                Ok(m) => {
+                    if let Err(e) = self.link.send_terrain(&m) {
+                        self.stats.errors.push(e.to_string());
+                    }
+                }
+                Err(e) => self.stats.errors.push(e.to_string()),
+            }
+            from = to;
+        }
+        if p.regions.is_empty() {
+            if let Ok(m) = TerrainPatchMsg::new(p.from, p.to, &[]) {
+                let _ = self.link.send_terrain(&m);
+            }
+        }
+    }
+}
+
+impl Policies for IpcPolicies {
+    fn goal(&self) -> Apex {
+        self.goal
+    }
+
+    fn at_apex(&mut self, truth: Apex, measured: Apex) {
+        let before = self.sub.version();
+        for p in self.sensor.sense(truth.y) {
+            self.send_patch(&p);
+        }
+        let m = ApexMsg {
+            stamp_ns: now_ns(),
+            list_version: before.unwrap_or(0),
+            policy_id: 0,
+            y: measured.y,
+            z: measured.z,
+            ydot: measured.ydot,
+        };
+        if let Err(e) = self.link.send_apex(&m) {
+            self.stats.errors.push(e.to_string());
+        }
+        let t = Instant::now();
+        if !self.wait_for_newer(before, self.deadline) {
+            self.stats.stale_waits += 1;
+        }
+        self.stats.wait_ms.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+
+    fn select(&self, z: Apex, _recovery: f64) -> Option<Selection> {
+        let t = Instant::now();
+        let view = self.sub.view()?;
+        let e = self.controller.select(&view, z)?;
+        let sel = Selection {
+            policy: e.policy(),
+            rank: e.rank,
+            goal: e.goal(),
+            segment: e.segment(0),
+            template: e.template as usize,
+            is_goal_policy: e.is_goal_policy(),
+        };
+        self.decisions
+            .borrow_mut()
+            .push(t.elapsed().as_secs_f64() * 1e6);
+        Some(sel)
+    }
+
+    fn flat_extent(&self, y: f64) -> Option<(f64, f64)> {
+        self.truth.flat_extent(y)
+    }
+}
