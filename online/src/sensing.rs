@@ -104,6 +104,19 @@ impl Sensor {
         &self.config
     }
 
+    /// Everything the sensor sees from apex position `y`, reported or not: for a
+    /// consumer that may have lost what it was sent (a restarted planner). Merging
+    /// it again changes nothing for a planner that has it.
+    pub fn window(&mut self, y: f64) -> Option<TerrainPatch> {
+        let (lo, hi) = (y - self.config.behind, y + self.config.range);
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return None;
+        }
+        self.stamp += 1;
+        self.seen = Some(self.seen.map_or((lo, hi), |(a, b)| (a.min(lo), b.max(hi))));
+        Some(patch_of(&self.truth, lo, hi, self.stamp))
+    }
+
     /// What the sensor sees from apex position `y` that it has not reported yet
     /// (at most two patches: behind and ahead of what was seen).
     pub fn sense(&mut self, y: f64) -> Vec<TerrainPatch> {

@@ -21,6 +21,9 @@ use stride_ipc::wire::ListController;
 use stride_online::sensing::Sensor;
 use stride_online::TerrainPatch;
 
+/// How long the controller waits in silence before reporting its apex again.
+const RESEND: Duration = Duration::from_millis(100);
+
 /// What the controller saw of the planner.
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct LinkStats {
@@ -49,6 +52,8 @@ pub struct IpcPolicies {
     deadline: Duration,
     versions: BTreeSet<u64>,
     decisions: RefCell<Vec<f64>>,
+    /// Print each apex on stderr (`controller: apex y,z,ydot`), for supervisors.
+    pub progress: bool,
     /// Counters.
     pub stats: LinkStats,
 }
@@ -74,6 +79,7 @@ impl IpcPolicies {
             deadline,
             versions: BTreeSet::new(),
             decisions: RefCell::new(Vec::new()),
+            progress: false,
             stats: LinkStats::default(),
         }
     }
@@ -117,6 +123,26 @@ impl IpcPolicies {
         self.sub.is_stale()
     }
 
+    /// Sends the sensor's whole window and the apex to the planner. The whole
+    /// window every time: a planner restarted since the last apex has lost what
+    /// it was sent; one that has it merges nothing new.
+    fn report(&mut self, truth: Apex, measured: Apex, version: Option<u64>) {
+        if let Some(p) = self.sensor.window(truth.y) {
+            self.send_patch(&p);
+        }
+        let m = ApexMsg {
+            stamp_ns: now_ns(),
+            list_version: version.unwrap_or(0),
+            policy_id: 0,
+            y: measured.y,
+            z: measured.z,
+            ydot: measured.ydot,
+        };
+        if let Err(e) = self.link.send_apex(&m) {
+            self.stats.errors.push(e.to_string());
+        }
+    }
+
     fn send_patch(&mut self, p: &TerrainPatch) {
         // A patch travels in pieces of at most PATCH_REGIONS regions.
         let mut from = p.from;
@@ -150,24 +176,40 @@ impl Policies for IpcPolicies {
     }
 
     fn at_apex(&mut self, truth: Apex, measured: Apex) {
-        let before = self.sub.version();
-        for p in self.sensor.sense(truth.y) {
-            self.send_patch(&p);
+        if self.progress {
+            eprintln!("controller: apex {},{},{}", truth.y, truth.z, truth.ydot);
         }
-        let m = ApexMsg {
-            stamp_ns: now_ns(),
-            list_version: before.unwrap_or(0),
-            policy_id: 0,
-            y: measured.y,
-            z: measured.z,
-            ydot: measured.ydot,
-        };
-        if let Err(e) = self.link.send_apex(&m) {
-            self.stats.errors.push(e.to_string());
-        }
+        let mut before = self.sub.version();
+        self.report(truth, measured, before);
+        // Wait for a list that answers this apex: a newer version that has a
+        // policy for it (a restarted planner's first list is empty). Past the
+        // deadline the held list is used if it covers the apex (flagged stale);
+        // if it does not, nothing can be done but wait for a planner, up to five
+        // deadlines.
         let t = Instant::now();
-        if !self.wait_for_newer(before, self.deadline) {
-            self.stats.stale_waits += 1;
+        let (end, give_up) = (t + self.deadline, t + 5 * self.deadline);
+        let mut late = false;
+        loop {
+            let now = Instant::now();
+            if now >= end && !late {
+                late = true;
+                self.stats.stale_waits += 1;
+            }
+            if late && (self.select(measured, 0.0).is_some() || now >= give_up) {
+                break;
+            }
+            let until = if late { give_up } else { end };
+            // In slices: a planner that (re)starts meanwhile missed the report,
+            // which is sent again after every silent slice.
+            let left = until.saturating_duration_since(now).min(RESEND);
+            if self.wait_for_newer(before, left) {
+                if self.select(measured, 0.0).is_some() {
+                    break;
+                }
+                before = self.sub.version();
+            } else {
+                self.report(truth, measured, before);
+            }
         }
         self.stats.wait_ms.push(t.elapsed().as_secs_f64() * 1e3);
     }

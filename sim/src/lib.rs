@@ -3,8 +3,8 @@
 //! Simulators, experiments, figures and the `stride` command-line tool.
 
 pub mod bhop;
-pub mod noise;
 pub mod ipc_link;
+pub mod noise;
 pub mod online;
 pub mod outcome;
 pub mod runner;

@@ -59,24 +59,37 @@ impl PlannerCmd {
         let inbox = PlannerInbox::new(&o)?;
         let mut publisher = PolicyPublisher::new(&o)?;
         let v = publisher.publish(&build_list(&planner)?)?;
-        stderr_line(format_args!("planner: ready on prefix '{}', list version {v}", self.prefix));
+        stderr_line(format_args!(
+            "planner: ready on prefix '{}', list version {v}",
+            self.prefix
+        ));
         let mut last_heard = Instant::now();
         let mut updates = 0usize;
         loop {
             // SIGTERM / SIGINT (iceoryx2 catches them): leave cleanly, so the
             // nodes' shared memory is released.
             if publisher.node().wait(Duration::ZERO).is_err() {
-                stderr_line(format_args!("planner: termination requested, exiting after {updates} updates"));
+                stderr_line(format_args!(
+                    "planner: termination requested, exiting after {updates} updates"
+                ));
                 return Ok(());
             }
-            let inb = inbox.wait(Duration::from_millis(self.heartbeat_ms))?;
+            let inb = match inbox.wait(Duration::from_millis(self.heartbeat_ms)) {
+                Ok(inb) => inb,
+                // A signal interrupts the wait: the check above ends the loop.
+                Err(_) if publisher.node().wait(Duration::ZERO).is_err() => continue,
+                Err(e) => return Err(e.into()),
+            };
             if inb.hello {
                 publisher.update_connections()?;
             }
             if inb.apexes.is_empty() && inb.patches.is_empty() {
                 publisher.heartbeat()?;
                 if self.max_idle_s > 0 && last_heard.elapsed().as_secs() >= self.max_idle_s {
-                    stderr_line(format_args!("planner: idle for {} s, exiting after {updates} updates", self.max_idle_s));
+                    stderr_line(format_args!(
+                        "planner: idle for {} s, exiting after {updates} updates",
+                        self.max_idle_s
+                    ));
                     return Ok(());
                 }
                 continue;
@@ -95,7 +108,10 @@ impl PlannerCmd {
                 .collect();
             let t = Instant::now();
             if let Err(e) = planner.update(&patches) {
-                stderr_line(format_args!("planner: refused a batch of {} patches: {e}", patches.len()));
+                stderr_line(format_args!(
+                    "planner: refused a batch of {} patches: {e}",
+                    patches.len()
+                ));
             }
             if let Some(a) = inb.apexes.last() {
                 if let Err(e) = planner.apex(a.apex()) {
@@ -138,6 +154,9 @@ pub struct ControllerCmd {
     /// How long to wait for a first list at start, s.
     #[arg(long, default_value_t = 60)]
     startup_s: u64,
+    /// Print every apex on stderr (`controller: apex y,z,ydot`).
+    #[arg(long)]
+    progress: bool,
 }
 
 #[derive(Serialize)]
@@ -153,6 +172,8 @@ struct ControllerOut {
     decision_us_p50: f64,
     decision_us_p99: f64,
     errors: Vec<String>,
+    /// From subscribing to holding the first list, ms.
+    first_list_ms: f64,
 }
 
 fn quantile(v: &[f64], q: f64) -> f64 {
@@ -165,7 +186,9 @@ fn quantile(v: &[f64], q: f64) -> f64 {
 
 fn config_of(p: &PlanArgs) -> PlanConfig {
     PlanConfig {
-        edge_distance_cap: stride_online::OnlineConfig::default().plan.edge_distance_cap,
+        edge_distance_cap: stride_online::OnlineConfig::default()
+            .plan
+            .edge_distance_cap,
         ..plan_config(p, None)
     }
 }
@@ -194,7 +217,12 @@ impl ControllerCmd {
             goal,
             deadline,
         );
-        stderr_line(format_args!("controller: waiting for the planner on prefix '{}'", self.prefix));
+        pol.progress = self.progress;
+        stderr_line(format_args!(
+            "controller: waiting for the planner on prefix '{}'",
+            self.prefix
+        ));
+        let t_first = Instant::now();
         if !pol.wait_for_newer(None, Duration::from_secs(self.startup_s)) {
             anyhow::bail!(
                 "no policy list on prefix '{}' within {} s: is `stride planner` running?",
@@ -202,7 +230,11 @@ impl ControllerCmd {
                 self.startup_s
             );
         }
-        stderr_line(format_args!("controller: planner found, running from [{}, {}, {}]", self.start.y, self.start.z, self.start.ydot));
+        let first_list_ms = t_first.elapsed().as_secs_f64() * 1e3;
+        stderr_line(format_args!(
+            "controller: planner found, running from [{}, {}, {}]",
+            self.start.y, self.start.z, self.start.ydot
+        ));
         let world = World {
             terrain: &truth,
             geometry: &geometry,
@@ -230,6 +262,7 @@ impl ControllerCmd {
             decision_us_p50: quantile(&s.decision_us, 0.5),
             decision_us_p99: quantile(&s.decision_us, 0.99),
             errors: s.errors.iter().take(5).cloned().collect(),
+            first_list_ms,
         };
         if json {
             return super::print_json(&out);
@@ -328,7 +361,9 @@ impl DemoCmd {
             );
         }
         let mut planner = Command::new(&exe)
-            .args(["planner", "--goal", &goal, "--range", &range, "--prefix", &prefix])
+            .args([
+                "planner", "--goal", &goal, "--range", &range, "--prefix", &prefix,
+            ])
             .args(["--max-idle-s", "30"])
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
@@ -349,7 +384,12 @@ impl DemoCmd {
             .args(["--json", "controller", "--terrain"])
             .arg(&course)
             .args(["--goal", &goal, "--range", &range, "--prefix", &prefix])
-            .stderr(if json { Stdio::null() } else { Stdio::inherit() })
+            .args(["--deadline-ms", "1000"])
+            .stderr(if json {
+                Stdio::null()
+            } else {
+                Stdio::inherit()
+            })
             .output()
             .context("running the controller process")?;
         stop_gently(&mut planner);
@@ -361,8 +401,8 @@ impl DemoCmd {
                 String::from_utf8_lossy(&out.stderr)
             );
         }
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout)
-            .context("reading the controller's summary")?;
+        let v: serde_json::Value =
+            serde_json::from_slice(&out.stdout).context("reading the controller's summary")?;
         let f = |k: &str| v[k].as_f64().unwrap_or(0.0);
         let d = DemoOut {
             reached_goal: v["reached_goal"].as_bool().unwrap_or(false),
