@@ -101,7 +101,7 @@ impl PlanConfig {
             )));
         }
         if let Some(cap) = self.edge_distance_cap {
-            if !(cap > 0.0) {
+            if cap.is_nan() || cap <= 0.0 {
                 return Err(PlanError::Config(format!(
                     "edge distance cap must be positive, got {cap}"
                 )));

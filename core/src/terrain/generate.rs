@@ -135,7 +135,7 @@ mod tests {
         assert_ne!(a.terrain.regions(), b.terrain.regions());
         let (lo, hi) = a.terrain.span();
         assert_eq!(lo, -1.0);
-        assert!(hi >= 60.0 && hi < 62.5, "{hi}");
+        assert!((60.0..62.5).contains(&hi), "{hi}");
     }
 
     #[test]

@@ -233,12 +233,13 @@ impl OnlinePlanner {
     /// A planner that knows no terrain yet, planning towards `goal`.
     pub fn new(config: OnlineConfig, goal: Apex) -> Result<Self, OnlineError> {
         goal.check_finite().map_err(OnlineError::Goal)?;
-        if !(config.keep_behind >= 0.0) {
-            return Err(PlanError::Config(format!(
-                "keep_behind must be non-negative, got {}",
-                config.keep_behind
-            ))
-            .into());
+        for (what, v) in [
+            ("keep_behind", config.keep_behind),
+            ("frontier_depth", config.frontier_depth),
+        ] {
+            if v.is_nan() || v < 0.0 {
+                return Err(PlanError::Config(format!("{what} must be ≥ 0, got {v}")).into());
+            }
         }
         if let Some(c) = &config.plan.collision {
             c.validate()?;

@@ -101,7 +101,8 @@ impl BenchCmd {
 
 impl OnlineBench {
     fn run(self, json: bool) -> anyhow::Result<()> {
-        if !(self.step > 0.0) || self.known.iter().any(|l| !(*l >= 5.0)) {
+        let ok = |x: f64, min: f64| x.is_finite() && x >= min;
+        if !ok(self.step, 1e-3) || !self.known.iter().all(|l| ok(*l, 5.0)) {
             anyhow::bail!("--step must be positive and every --known length at least 5 m");
         }
         let mut lengths = self.known.clone();
