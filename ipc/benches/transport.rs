@@ -11,6 +11,10 @@
 //!   threads and between two processes (this binary re-executed as the
 //!   receiver). Printed as a table; not a criterion measurement (criterion
 //!   reports means, not percentiles).
+//! * the same, the list built straight into the loaned sample
+//!   (`PolicyPublisher::publish_from_fn`, stamped once built): what the planner
+//!   process could do (it builds a sorted `Vec` with `build_list` and copies it
+//!   in today), so that publishing copies nothing.
 //! * `select/slice` vs `select/plan`: one controller selection for an apex on
 //!   `rough-10m`, on the borrowed wire slice, against `StrideController::select`
 //!   over the plan's own index.
@@ -72,6 +76,33 @@ fn iox_send(o: &IpcOptions, list: &PolicyList, mut latency: impl FnMut() -> u64)
         }
     }
     out
+}
+
+/// The publisher's side, the list built in the loaned sample (stamped when built).
+fn iox_send_in_place(
+    o: &IpcOptions,
+    list: &PolicyList,
+    mut latency: impl FnMut() -> u64,
+) -> Vec<u64> {
+    let mut publisher = PolicyPublisher::new(o).expect("publisher");
+    let mut out = Vec::new();
+    for i in 0..WARMUP + ROUNDS {
+        publisher
+            .publish_from_fn(&list.header, list.entries.len(), |k| list.entries[k])
+            .expect("publish");
+        let l = latency();
+        if i >= WARMUP {
+            out.push(l);
+        }
+    }
+    out
+}
+
+fn iceoryx2_processes_in_place(list: &PolicyList) -> Vec<u64> {
+    let n = list.entries.len();
+    let o = iox_options(n, "q");
+    let mut c = ChildProc::spawn(&format!("iox {} {n}", o.prefix));
+    iox_send_in_place(&o, list, || c.latency())
 }
 
 fn iox_options(n: usize, mode: &str) -> IpcOptions {
@@ -376,6 +407,7 @@ fn latency_report() {
     );
     println!("| entries | bytes | between | iceoryx2 p50 | iceoryx2 p99 | UDS+manual p50 | UDS+manual p99 |");
     println!("|---|---|---|---|---|---|---|");
+    let mut in_place = Vec::new();
     for n in SIZES {
         let list = synthetic_list(n, &config).expect("list");
         let bytes =
@@ -386,6 +418,19 @@ fn latency_report() {
         let (i50, i99) = percentiles(iceoryx2_processes(&list));
         let (u50, u99) = percentiles(uds_processes(&list));
         println!("| {n} | {bytes} | processes | {i50:.1} | {i99:.1} | {u50:.1} | {u99:.1} |");
+        let (p50, p99) = percentiles(iceoryx2_processes_in_place(&list));
+        in_place.push((n, p50, p99, u50, u99));
+    }
+    println!();
+    println!("the list built in the loaned sample (publish_from_fn), between processes,");
+    println!("stamped when built, beside the socket figures above (µs):");
+    println!("| entries | iceoryx2 in place p50 | p99 | UDS+manual p50 | p99 | p50 ratio |");
+    println!("|---|---|---|---|---|---|");
+    for (n, p50, p99, u50, u99) in in_place {
+        println!(
+            "| {n} | {p50:.1} | {p99:.1} | {u50:.1} | {u99:.1} | {:.0}× |",
+            u50 / p50
+        );
     }
 }
 

@@ -357,6 +357,45 @@ impl PolicyPublisher {
         Ok(version)
     }
 
+    /// Publishes a list of `n` entries built directly in the loaned shared-memory
+    /// sample: `entry(i)` is called once for every `i < n`, in order, and writes
+    /// straight into the sample, so no list exists in process memory and nothing
+    /// is copied afterwards. The header's version and stamp are set after the
+    /// entries are written (the stamp is when the list became ready), then the
+    /// sample is sent and the subscribers woken. Returns the version.
+    pub fn publish_from_fn(
+        &mut self,
+        header: &PolicyListHeader,
+        n: usize,
+        entry: impl FnMut(usize) -> PolicyEntry,
+    ) -> Result<u64, IpcError> {
+        let count = u32::try_from(n).map_err(|_| WireError::TooManyEntries(n))?;
+        let sample = self
+            .publisher
+            .loan_slice_uninit(n)
+            .map_err(ice("loaning a list sample"))?;
+        let mut sample = sample.write_from_fn(entry);
+        let version = self.last_version.saturating_add(1).max(now_ns());
+        let h = sample.user_header_mut();
+        *h = *header;
+        h.list_version = version;
+        h.entry_count = count;
+        h.stamp_ns = now_ns();
+        sample.send().map_err(ice("sending a list"))?;
+        self.last_version = version;
+        notify(&self.ready, EVENT_LIST)?;
+        Ok(version)
+    }
+
+    /// Publishes a [`crate::wire::PreparedList`], writing its entries straight into
+    /// the loaned sample ([`PolicyPublisher::publish_from_fn`]).
+    pub fn publish_prepared(
+        &mut self,
+        list: &crate::wire::PreparedList<'_>,
+    ) -> Result<u64, IpcError> {
+        self.publish_from_fn(&list.header, list.len(), |i| list.entry(i))
+    }
+
     /// Connects subscribers that joined since the last send and delivers them the
     /// current list (history 1), then wakes them. Call on [`EVENT_HELLO`].
     pub fn update_connections(&self) -> Result<(), IpcError> {

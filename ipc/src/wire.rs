@@ -480,6 +480,171 @@ fn params_into(h: &mut Fnv, p: &Params) {
     h.f(p.g);
 }
 
+fn make_entry(e: &SourceEntry<'_>, t: &stride_core::template::PolicyTemplate) -> PolicyEntry {
+    let s = e.situated;
+    let g = e.instantiated.goal;
+    let b = s.domain_box;
+    PolicyEntry {
+        policy_id: e.policy.to_bits(),
+        situated_id: e.situated_id.to_bits(),
+        cost: e.cost,
+        segment_index: s.segment.index,
+        segment_center: s.segment.center,
+        segment_height: s.segment.height,
+        segment_half_length: s.segment.half_length,
+        segment_edge_distance: s.segment.edge_distance,
+        goal_y: g.y,
+        goal_z: g.z,
+        goal_ydot: g.ydot,
+        energy_lo: t.energy.lo,
+        energy_hi: t.energy.hi,
+        velocity_lo: t.velocity.lo,
+        velocity_hi: t.velocity.hi,
+        domain_y_lo: b.y.lo,
+        domain_y_hi: b.y.hi,
+        domain_z_lo: b.z.lo,
+        domain_z_hi: b.z.hi,
+        domain_ydot_lo: b.ydot.lo,
+        domain_ydot_hi: b.ydot.hi,
+        rank: e.rank,
+        template: s.template as u32,
+        flags: if e.instantiated.target.is_none() {
+            FLAG_GOAL_POLICY
+        } else {
+            0
+        },
+        reserved: 0,
+    }
+}
+
+/// A list laid out but not yet written: its header, and how to make entry `i` of
+/// the sorted payload from the source. [`crate::service::PolicyPublisher::publish_prepared`]
+/// writes the entries straight into the loaned shared-memory sample, so the list
+/// never exists in process memory; [`build_list`] collects them into a `Vec`.
+pub struct PreparedList<'a> {
+    /// The header (`list_version` and `stamp_ns` left for the publisher).
+    pub header: PolicyListHeader,
+    items: Vec<SourceEntry<'a>>,
+    templates: Vec<&'a stride_core::template::PolicyTemplate>,
+    /// `(item index, selectable)` in payload order.
+    order: Vec<(u32, bool)>,
+}
+
+impl PreparedList<'_> {
+    /// Number of entries.
+    pub fn len(&self) -> usize {
+        self.order.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.order.is_empty()
+    }
+
+    /// Entry `i` of the payload.
+    pub fn entry(&self, i: usize) -> PolicyEntry {
+        let (k, selectable) = self.order[i];
+        let e = &self.items[k as usize];
+        let mut out = make_entry(e, self.templates[k as usize]);
+        if selectable {
+            out.flags |= FLAG_SELECTABLE;
+        }
+        out
+    }
+}
+
+/// Lays out the list of `src` (see [`build_list`]) without writing its entries.
+pub fn prepare_list<'a>(src: &'a dyn ListSource) -> Result<PreparedList<'a>, WireError> {
+    let regions = src.regions();
+    let items: Vec<SourceEntry<'a>> = src.entries().collect();
+    let templates = items
+        .iter()
+        .map(|e| {
+            regions.get(e.situated.template).map(|r| &r.template).ok_or(
+                WireError::UnknownTemplate {
+                    template: e.situated.template,
+                    count: regions.len(),
+                },
+            )
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    // Each situated policy's lowest rank is selectable (as `index_entries`).
+    let mut by_situated: Vec<u32> = (0..items.len() as u32).collect();
+    by_situated.sort_by_key(|&k| {
+        let e = &items[k as usize];
+        (e.situated_id.to_bits(), e.rank)
+    });
+    let mut selectable = vec![false; items.len()];
+    let mut prev = None;
+    for &k in &by_situated {
+        let sid = items[k as usize].situated_id.to_bits();
+        selectable[k as usize] = prev != Some(sid);
+        prev = Some(sid);
+    }
+    let mut order: Vec<(u32, bool)> = (0..items.len() as u32)
+        .map(|k| (k, selectable[k as usize]))
+        .collect();
+    order.sort_by_key(|&(k, sel)| {
+        let e = &items[k as usize];
+        (e.situated.segment.index, !sel, e.rank)
+    });
+    let goal = src.goal();
+    let config = src.config();
+    let mut header = PolicyListHeader {
+        config_fingerprint: config_fingerprint(config),
+        goal_y: goal.y,
+        goal_z: goal.z,
+        goal_ydot: goal.ydot,
+        half_length: config.half_length,
+        ..PolicyListHeader::default()
+    };
+    let count = u32::try_from(order.len()).map_err(|_| WireError::TooManyEntries(order.len()))?;
+    header.entry_count = count;
+    header.slot_start = [count; SEGMENT_SLOTS + 1];
+    header.slot_selectable_end = [count; SEGMENT_SLOTS];
+    let seg = |i: usize| items[order[i].0 as usize].situated;
+    if !order.is_empty() {
+        let k0 = seg(0).segment.index;
+        let slots = seg(order.len() - 1)
+            .segment
+            .index
+            .saturating_sub(k0)
+            .saturating_add(1);
+        if slots > SEGMENT_SLOTS as i64 {
+            return Err(WireError::TooManySegments {
+                slots,
+                max: SEGMENT_SLOTS,
+            });
+        }
+        header.k0 = k0;
+        header.segment_slots = slots as u32;
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let mut next = 0usize;
+        for (i, &(_, sel)) in order.iter().enumerate() {
+            let s = seg(i);
+            let j = (s.segment.index - k0) as usize;
+            while next <= j {
+                header.slot_start[next] = i as u32;
+                header.slot_selectable_end[next] = i as u32;
+                next += 1;
+            }
+            if sel {
+                header.slot_selectable_end[j] = i as u32 + 1;
+            }
+            lo = lo.min(s.domain_box.y.lo - s.segment.center);
+            hi = hi.max(s.domain_box.y.hi - s.segment.center);
+        }
+        header.reach_lo = lo;
+        header.reach_hi = hi;
+    }
+    Ok(PreparedList {
+        header,
+        items,
+        templates,
+        order,
+    })
+}
+
 /// Builds the list of `src`: one entry per deployed policy, sorted by segment,
 /// then rank, with the segment table filled. `list_version` and `stamp_ns` are
 /// left 0 for the publisher to set.
@@ -487,45 +652,13 @@ pub fn build_list(src: &dyn ListSource) -> Result<PolicyList, WireError> {
     let regions = src.regions();
     let mut entries = Vec::new();
     for e in src.entries() {
-        let s = e.situated;
-        let r = regions.get(s.template).ok_or(WireError::UnknownTemplate {
-            template: s.template,
-            count: regions.len(),
-        })?;
-        let t = &r.template;
-        let g = e.instantiated.goal;
-        let b = s.domain_box;
-        entries.push(PolicyEntry {
-            policy_id: e.policy.to_bits(),
-            situated_id: e.situated_id.to_bits(),
-            cost: e.cost,
-            segment_index: s.segment.index,
-            segment_center: s.segment.center,
-            segment_height: s.segment.height,
-            segment_half_length: s.segment.half_length,
-            segment_edge_distance: s.segment.edge_distance,
-            goal_y: g.y,
-            goal_z: g.z,
-            goal_ydot: g.ydot,
-            energy_lo: t.energy.lo,
-            energy_hi: t.energy.hi,
-            velocity_lo: t.velocity.lo,
-            velocity_hi: t.velocity.hi,
-            domain_y_lo: b.y.lo,
-            domain_y_hi: b.y.hi,
-            domain_z_lo: b.z.lo,
-            domain_z_hi: b.z.hi,
-            domain_ydot_lo: b.ydot.lo,
-            domain_ydot_hi: b.ydot.hi,
-            rank: e.rank,
-            template: s.template as u32,
-            flags: if e.instantiated.target.is_none() {
-                FLAG_GOAL_POLICY
-            } else {
-                0
-            },
-            reserved: 0,
-        });
+        let r = regions
+            .get(e.situated.template)
+            .ok_or(WireError::UnknownTemplate {
+                template: e.situated.template,
+                count: regions.len(),
+            })?;
+        entries.push(make_entry(&e, &r.template));
     }
     let goal = src.goal();
     let config = src.config();

@@ -212,3 +212,29 @@ fn corrupted_headers_are_refused_or_select_without_panicking() {
         "{refused} refused, {accepted} accepted"
     );
 }
+
+/// The list laid out for writing in place has the entries and header of the
+/// list built in memory, for a static plan and for an online planner.
+#[test]
+fn a_prepared_list_writes_what_build_list_builds() {
+    use stride_ipc::wire::prepare_list;
+    let p = plan(true);
+    let check = |src: &dyn stride_ipc::wire::ListSource| {
+        let built = build_list(src).expect("build");
+        let prepared = prepare_list(src).expect("prepare");
+        assert_eq!(prepared.header, built.header);
+        let entries: Vec<_> = (0..prepared.len()).map(|i| prepared.entry(i)).collect();
+        assert_eq!(entries, built.entries);
+        assert!(!entries.is_empty());
+    };
+    check(&p);
+    let t = Terrain::builtin("rough-10m").expect("course");
+    let mut o = stride_online::OnlinePlanner::new(
+        stride_online::OnlineConfig::default(),
+        Apex::new(9.5, 1.3, 0.0),
+    )
+    .expect("planner");
+    o.update(&[stride_online::sensing::patch_of(&t, 0.0, 4.0, 1)])
+        .expect("update");
+    check(&o);
+}

@@ -16,7 +16,7 @@ use stride_core::terrain::generate::CourseSpec;
 use stride_ipc::service::{
     quiet_logs, IpcOptions, PlannerInbox, PlannerLink, PolicyPublisher, PolicySubscriber,
 };
-use stride_ipc::wire::{build_list, config_fingerprint, ListController};
+use stride_ipc::wire::{config_fingerprint, prepare_list, ListController};
 use stride_online::TerrainPatch;
 use stride_sim::bhop::Bhop;
 use stride_sim::ipc_link::IpcPolicies;
@@ -58,7 +58,7 @@ impl PlannerCmd {
         let o = IpcOptions::with_prefix(self.prefix.clone());
         let inbox = PlannerInbox::new(&o)?;
         let mut publisher = PolicyPublisher::new(&o)?;
-        let v = publisher.publish(&build_list(&planner)?)?;
+        let v = publisher.publish_prepared(&prepare_list(&planner)?)?;
         stderr_line(format_args!(
             "planner: ready on prefix '{}', list version {v}",
             self.prefix
@@ -118,12 +118,13 @@ impl PlannerCmd {
                     stderr_line(format_args!("planner: bad apex: {e}"));
                 }
             }
-            let list = build_list(&planner)?;
-            let v = publisher.publish(&list)?;
+            // Written straight into the loaned shared-memory sample.
+            let list = prepare_list(&planner)?;
+            let v = publisher.publish_prepared(&list)?;
             updates += 1;
             stderr_line(format_args!(
                 "planner: list {v}: {} entries, {} live policies, update {:.1} ms",
-                list.entries.len(),
+                list.len(),
                 planner.live_policies(),
                 t.elapsed().as_secs_f64() * 1e3
             ));
