@@ -50,7 +50,7 @@ fn planner(prefix: &str, goal: &str) -> Child {
             "--prefix",
             prefix,
             "--max-idle-s",
-            "20",
+            "2",
         ])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
@@ -118,11 +118,10 @@ fn kill9(c: &mut Child) {
     c.wait().unwrap();
 }
 
+/// Lets a planner leave by itself (two idle seconds), so its shared memory is
+/// released; kills it if it does not.
 fn stop(mut c: Child) {
-    let _ = Command::new("kill")
-        .args(["-TERM", &c.id().to_string()])
-        .status();
-    let end = Instant::now() + Duration::from_secs(3);
+    let end = Instant::now() + Duration::from_secs(6);
     while Instant::now() < end {
         if matches!(c.try_wait(), Ok(Some(_))) {
             return;
@@ -130,6 +129,7 @@ fn stop(mut c: Child) {
         std::thread::sleep(Duration::from_millis(20));
     }
     kill9(&mut c);
+    panic!("the planner did not leave after going idle");
 }
 
 #[test]

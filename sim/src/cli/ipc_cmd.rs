@@ -42,7 +42,9 @@ pub struct PlannerCmd {
     /// nothing for its deadline.
     #[arg(long, default_value_t = 100)]
     heartbeat_ms: u64,
-    /// Exit after this long without a message from the robot side, s (0: never).
+    /// Exit (cleanly, releasing the shared memory) after this long without a
+    /// message from the robot side, s (0: never). SIGTERM and SIGINT also end it
+    /// cleanly when iceoryx2's handler reports them.
     #[arg(long, default_value_t = 0)]
     max_idle_s: u64,
 }
@@ -119,6 +121,12 @@ impl PlannerCmd {
                 }
             }
             // Written straight into the loaned shared-memory sample.
+            if inb.apexes.is_empty() {
+                // Terrain without the apex that follows it: wait for the apex, so
+                // the list answers where the robot is (the cost repair stops at
+                // the robot's domains).
+                continue;
+            }
             let list = prepare_list(&planner)?;
             let v = publisher.publish_prepared(&list)?;
             updates += 1;
@@ -283,13 +291,10 @@ impl ControllerCmd {
     }
 }
 
-/// Asks a child to terminate (SIGTERM, which iceoryx2 turns into a clean exit),
-/// and kills it if it has not left within three seconds.
+/// Waits for the planner to leave by itself (it exits after two idle seconds,
+/// releasing its shared memory), and kills it if it has not within five.
 fn stop_gently(child: &mut std::process::Child) {
-    let _ = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status();
-    let end = Instant::now() + Duration::from_secs(3);
+    let end = Instant::now() + Duration::from_secs(5);
     while Instant::now() < end {
         if matches!(child.try_wait(), Ok(Some(_))) {
             return;
@@ -365,7 +370,7 @@ impl DemoCmd {
             .args([
                 "planner", "--goal", &goal, "--range", &range, "--prefix", &prefix,
             ])
-            .args(["--max-idle-s", "30"])
+            .args(["--max-idle-s", "2"])
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
             .spawn()
