@@ -647,31 +647,13 @@ pub fn prepare_list<'a>(src: &'a dyn ListSource) -> Result<PreparedList<'a>, Wir
 
 /// Builds the list of `src`: one entry per deployed policy, sorted by segment,
 /// then rank, with the segment table filled. `list_version` and `stamp_ns` are
-/// left 0 for the publisher to set.
+/// left 0 for the publisher to set. The entries of [`prepare_list`], collected.
 pub fn build_list(src: &dyn ListSource) -> Result<PolicyList, WireError> {
-    let regions = src.regions();
-    let mut entries = Vec::new();
-    for e in src.entries() {
-        let r = regions
-            .get(e.situated.template)
-            .ok_or(WireError::UnknownTemplate {
-                template: e.situated.template,
-                count: regions.len(),
-            })?;
-        entries.push(make_entry(&e, &r.template));
-    }
-    let goal = src.goal();
-    let config = src.config();
-    let mut header = PolicyListHeader {
-        config_fingerprint: config_fingerprint(config),
-        goal_y: goal.y,
-        goal_z: goal.z,
-        goal_ydot: goal.ydot,
-        half_length: config.half_length,
-        ..PolicyListHeader::default()
-    };
-    index_entries(&mut header, &mut entries)?;
-    Ok(PolicyList { header, entries })
+    let p = prepare_list(src)?;
+    Ok(PolicyList {
+        header: p.header,
+        entries: (0..p.len()).map(|i| p.entry(i)).collect(),
+    })
 }
 
 /// Marks the lowest-rank entry of each situated policy [`FLAG_SELECTABLE`] (and

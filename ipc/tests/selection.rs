@@ -213,19 +213,37 @@ fn corrupted_headers_are_refused_or_select_without_panicking() {
     );
 }
 
-/// The list laid out for writing in place has the entries and header of the
-/// list built in memory, for a static plan and for an online planner.
+/// The list laid out for writing in place (what `build_list` and
+/// `publish_prepared` write) has the header and order `index_entries` gives the
+/// same entries in another order, for a static plan and for an online planner.
 #[test]
-fn a_prepared_list_writes_what_build_list_builds() {
-    use stride_ipc::wire::prepare_list;
+fn a_prepared_list_matches_an_independent_indexing() {
+    use stride_ipc::wire::{index_entries, prepare_list, PolicyListHeader, FLAG_SELECTABLE};
     let p = plan(true);
     let check = |src: &dyn stride_ipc::wire::ListSource| {
-        let built = build_list(src).expect("build");
         let prepared = prepare_list(src).expect("prepare");
-        assert_eq!(prepared.header, built.header);
         let entries: Vec<_> = (0..prepared.len()).map(|i| prepared.entry(i)).collect();
-        assert_eq!(entries, built.entries);
         assert!(!entries.is_empty());
+        let mut shuffled: Vec<_> = entries
+            .iter()
+            .rev()
+            .map(|e| {
+                let mut e = *e;
+                e.flags &= !FLAG_SELECTABLE;
+                e
+            })
+            .collect();
+        let mut header = PolicyListHeader {
+            config_fingerprint: prepared.header.config_fingerprint,
+            goal_y: prepared.header.goal_y,
+            goal_z: prepared.header.goal_z,
+            goal_ydot: prepared.header.goal_ydot,
+            half_length: prepared.header.half_length,
+            ..PolicyListHeader::default()
+        };
+        index_entries(&mut header, &mut shuffled).expect("index");
+        assert_eq!(prepared.header, header);
+        assert_eq!(entries, shuffled);
     };
     check(&p);
     let t = Terrain::builtin("rough-10m").expect("course");

@@ -9,5 +9,6 @@ pub mod online;
 pub mod outcome;
 pub mod runner;
 pub mod slip;
+pub mod stats;
 pub mod svg;
 pub mod sweep;

@@ -64,14 +64,9 @@ impl OnlinePolicies {
 
     /// Update latencies, ms: `(p50, p99, max)` (zeros without updates).
     pub fn latency_ms(&self) -> (f64, f64, f64) {
-        let mut v: Vec<f64> = self.updates.iter().map(|u| u.seconds * 1e3).collect();
-        v.sort_by(f64::total_cmp);
-        let q = |f: f64| {
-            v.get(((v.len() as f64 - 1.0) * f).round() as usize)
-                .copied()
-                .unwrap_or(0.0)
-        };
-        (q(0.5), q(0.99), v.last().copied().unwrap_or(0.0))
+        let v: Vec<f64> = self.updates.iter().map(|u| u.seconds * 1e3).collect();
+        let q = |f: f64| crate::stats::quantile(&v, f).unwrap_or(0.0);
+        (q(0.5), q(0.99), q(1.0))
     }
 }
 

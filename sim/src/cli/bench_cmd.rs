@@ -84,11 +84,8 @@ struct OnlineBenchOut {
     peak_rss_mb: Option<f64>,
 }
 
-fn quantile(v: &mut [f64], q: f64) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v.get(((v.len() as f64 - 1.0) * q).round() as usize)
-        .copied()
-        .unwrap_or(f64::NAN)
+fn quantile(v: &[f64], q: f64) -> f64 {
+    stride_sim::stats::quantile(v, q).unwrap_or(f64::NAN)
 }
 
 impl BenchCmd {
@@ -161,11 +158,11 @@ impl OnlineBench {
                 step(&mut o, &mut edge)?;
                 bar.set_position((edge - start) as u64);
             }
-            let mut times: Vec<f64> = (0..self.samples)
+            let times: Vec<f64> = (0..self.samples)
                 .map(|_| step(&mut o, &mut edge).map(|s| s * 1e3))
                 .collect::<anyhow::Result<_>>()?;
-            let p50 = quantile(&mut times, 0.5);
-            let p90 = quantile(&mut times, 0.9);
+            let p50 = quantile(&times, 0.5);
+            let p90 = quantile(&times, 0.9);
             if len == self.rebuild_at {
                 at_rebuild = p50;
                 let known = Terrain::new(patch_of(t, start, edge, 1).regions)?;

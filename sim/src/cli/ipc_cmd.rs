@@ -186,11 +186,7 @@ struct ControllerOut {
 }
 
 fn quantile(v: &[f64], q: f64) -> f64 {
-    let mut v = v.to_vec();
-    v.sort_by(f64::total_cmp);
-    v.get(((v.len() as f64 - 1.0) * q).round() as usize)
-        .copied()
-        .unwrap_or(0.0)
+    stride_sim::stats::quantile(v, q).unwrap_or(0.0)
 }
 
 fn config_of(p: &PlanArgs) -> PlanConfig {

@@ -41,6 +41,11 @@ fn policy_boxes(plan: &Plan, r: &RunResult) -> Vec<ApexBox> {
     out
 }
 
+fn write_svg(path: &std::path::Path, pic: &RunPicture) -> anyhow::Result<()> {
+    std::fs::write(path, run_svg(pic))
+        .map_err(|err| anyhow::anyhow!("cannot write the SVG to {}: {err}", path.display()))
+}
+
 /// Arguments of `stride run`.
 #[derive(Debug, Args)]
 pub struct RunCmd {
@@ -119,9 +124,7 @@ impl RunCmd {
                 subtitle: &summary,
                 boxes: &boxes,
             };
-            std::fs::write(path, run_svg(&pic)).map_err(|err| {
-                anyhow::anyhow!("cannot write the SVG to {}: {err}", path.display())
-            })?;
+            write_svg(path, &pic)?;
         }
         if json {
             return super::print_json(&RunOut {
@@ -215,14 +218,13 @@ impl RunCmd {
             &mut run_rng(self.exp.seed, 0),
         );
         let (p50, p99, max) = pol.latency_ms();
-        let mut per_m: Vec<f64> = pol
+        let per_m: Vec<f64> = pol
             .updates
             .iter()
             .filter(|u| u.sensed_metres > 0.0)
             .map(|u| u.seconds * 1e3 / u.sensed_metres)
             .collect();
-        per_m.sort_by(f64::total_cmp);
-        let per_m_p50 = per_m.get(per_m.len() / 2).copied().unwrap_or(0.0);
+        let per_m_p50 = stride_sim::stats::quantile(&per_m, 0.5).unwrap_or(0.0);
         let peak = pol.planner().peak_policies();
         let summary = match r.failure {
             None => format!("reached the goal in {} strides", r.steps),
@@ -248,9 +250,7 @@ impl RunCmd {
                 subtitle: &summary,
                 boxes: &[],
             };
-            std::fs::write(path, run_svg(&pic)).map_err(|err| {
-                anyhow::anyhow!("cannot write the SVG to {}: {err}", path.display())
-            })?;
+            write_svg(path, &pic)?;
         }
         if json {
             return super::print_json(&OnlineRunOut {
