@@ -598,45 +598,18 @@ pub fn prepare_list<'a>(src: &'a dyn ListSource) -> Result<PreparedList<'a>, Wir
         half_length: config.half_length,
         ..PolicyListHeader::default()
     };
-    let count = u32::try_from(order.len()).map_err(|_| WireError::TooManyEntries(order.len()))?;
-    header.entry_count = count;
-    header.slot_start = [count; SEGMENT_SLOTS + 1];
-    header.slot_selectable_end = [count; SEGMENT_SLOTS];
-    let seg = |i: usize| items[order[i].0 as usize].situated;
-    if !order.is_empty() {
-        let k0 = seg(0).segment.index;
-        let slots = seg(order.len() - 1)
-            .segment
-            .index
-            .saturating_sub(k0)
-            .saturating_add(1);
-        if slots > SEGMENT_SLOTS as i64 {
-            return Err(WireError::TooManySegments {
-                slots,
-                max: SEGMENT_SLOTS,
-            });
+    fill_table(&mut header, order.len(), |i| {
+        let (k, sel) = order[i];
+        let s = items[k as usize].situated;
+        TableKey {
+            segment: s.segment.index,
+            selectable: sel,
+            reach: (
+                s.domain_box.y.lo - s.segment.center,
+                s.domain_box.y.hi - s.segment.center,
+            ),
         }
-        header.k0 = k0;
-        header.segment_slots = slots as u32;
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        let mut next = 0usize;
-        for (i, &(_, sel)) in order.iter().enumerate() {
-            let s = seg(i);
-            let j = (s.segment.index - k0) as usize;
-            while next <= j {
-                header.slot_start[next] = i as u32;
-                header.slot_selectable_end[next] = i as u32;
-                next += 1;
-            }
-            if sel {
-                header.slot_selectable_end[j] = i as u32 + 1;
-            }
-            lo = lo.min(s.domain_box.y.lo - s.segment.center);
-            hi = hi.max(s.domain_box.y.hi - s.segment.center);
-        }
-        header.reach_lo = lo;
-        header.reach_hi = hi;
-    }
+    })?;
     Ok(PreparedList {
         header,
         items,
@@ -675,20 +648,48 @@ pub fn index_entries(
         prev = Some(e.situated_id);
     }
     entries.sort_by_key(|e| (e.segment_index, !e.is_selectable(), e.rank));
-    let count =
-        u32::try_from(entries.len()).map_err(|_| WireError::TooManyEntries(entries.len()))?;
+    fill_table(header, entries.len(), |i| {
+        let e = &entries[i];
+        TableKey {
+            segment: e.segment_index,
+            selectable: e.is_selectable(),
+            reach: (
+                e.domain_y_lo - e.segment_center,
+                e.domain_y_hi - e.segment_center,
+            ),
+        }
+    })
+}
+
+/// What the segment table needs of payload entry `i`.
+struct TableKey {
+    segment: i64,
+    selectable: bool,
+    /// Its domain box's `y` extent relative to its segment centre.
+    reach: (f64, f64),
+}
+
+/// Fills the header's count, reach and segment table for `n` entries already in
+/// payload order (by segment, selectable first, then rank). Fails if they span
+/// more than [`SEGMENT_SLOTS`] slots.
+fn fill_table(
+    header: &mut PolicyListHeader,
+    n: usize,
+    key: impl Fn(usize) -> TableKey,
+) -> Result<(), WireError> {
+    let count = u32::try_from(n).map_err(|_| WireError::TooManyEntries(n))?;
     header.entry_count = count;
     header.slot_start = [count; SEGMENT_SLOTS + 1];
     header.slot_selectable_end = [count; SEGMENT_SLOTS];
-    let (Some(first), Some(last)) = (entries.first(), entries.last()) else {
+    if n == 0 {
         header.k0 = 0;
         header.segment_slots = 0;
         header.reach_lo = 0.0;
         header.reach_hi = 0.0;
         return Ok(());
-    };
-    let k0 = first.segment_index;
-    let slots = last.segment_index.saturating_sub(k0).saturating_add(1);
+    }
+    let k0 = key(0).segment;
+    let slots = key(n - 1).segment.saturating_sub(k0).saturating_add(1);
     if slots > SEGMENT_SLOTS as i64 {
         return Err(WireError::TooManySegments {
             slots,
@@ -699,18 +700,19 @@ pub fn index_entries(
     header.segment_slots = slots as u32;
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut next = 0usize; // next slot whose start is still to be written
-    for (i, e) in entries.iter().enumerate() {
-        let j = (e.segment_index - k0) as usize;
+    for i in 0..n {
+        let e = key(i);
+        let j = (e.segment - k0) as usize;
         while next <= j {
             header.slot_start[next] = i as u32;
             header.slot_selectable_end[next] = i as u32;
             next += 1;
         }
-        if e.is_selectable() {
+        if e.selectable {
             header.slot_selectable_end[j] = i as u32 + 1;
         }
-        lo = lo.min(e.domain_y_lo - e.segment_center);
-        hi = hi.max(e.domain_y_hi - e.segment_center);
+        lo = lo.min(e.reach.0);
+        hi = hi.max(e.reach.1);
     }
     header.reach_lo = lo;
     header.reach_hi = hi;
