@@ -48,6 +48,24 @@ pub fn finite(s: &str) -> Result<f64, String> {
     }
 }
 
+/// Parses a finite number ≥ 0 (a magnitude or a distance).
+pub fn nonnegative(s: &str) -> Result<f64, String> {
+    let v = finite(s)?;
+    if v < 0.0 {
+        return Err(format!("expected a number ≥ 0, got '{s}'"));
+    }
+    Ok(v)
+}
+
+/// Parses a finite number > 0.
+pub fn positive(s: &str) -> Result<f64, String> {
+    let v = finite(s)?;
+    if v <= 0.0 {
+        return Err(format!("expected a positive number, got '{s}'"));
+    }
+    Ok(v)
+}
+
 /// Parses `a,b` into an increasing pair of finite numbers.
 pub fn range(s: &str) -> Result<(f64, f64), String> {
     let parts: Vec<&str> = s.split(',').collect();

@@ -1,6 +1,6 @@
 //! Arguments shared by `run` and `sweep`: the model, the disturbances, the seed.
 
-use super::args::{finite, ModelKind, PlanArgs};
+use super::args::{finite, nonnegative, ModelKind, PlanArgs};
 use super::plan_cmd::build_on;
 use clap::Args;
 use stride_core::collision::{CollisionParams, TerrainGeometry};
@@ -41,14 +41,6 @@ fn shift_limits(s: &str) -> Result<ShiftLimits, String> {
             "expected four numbers M,C_a,C_b,w0 with M, C_a, C_b > 0, got '{s}'"
         )),
     }
-}
-
-fn nonnegative(s: &str) -> Result<f64, String> {
-    let v = finite(s)?;
-    if v < 0.0 {
-        return Err(format!("expected a magnitude ≥ 0, got '{s}'"));
-    }
-    Ok(v)
 }
 
 /// Model, disturbances and limits of an experiment.

@@ -2,8 +2,7 @@
 //! the stride controller as separate processes over iceoryx2 shared memory.
 
 use super::args::{apex, PlanArgs};
-use super::online_args::OnlineArgs;
-use super::plan_cmd::plan_config;
+use super::online_args::{online_plan_config, OnlineArgs};
 use anyhow::Context;
 use clap::Args;
 use serde::Serialize;
@@ -11,7 +10,6 @@ use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 use stride_core::model::Apex;
-use stride_core::plan::PlanConfig;
 use stride_core::terrain::generate::CourseSpec;
 use stride_ipc::service::{
     quiet_logs, IpcOptions, PlannerInbox, PlannerLink, PolicyPublisher, PolicySubscriber,
@@ -189,21 +187,12 @@ fn quantile(v: &[f64], q: f64) -> f64 {
     stride_sim::stats::quantile(v, q).unwrap_or(0.0)
 }
 
-fn config_of(p: &PlanArgs) -> PlanConfig {
-    PlanConfig {
-        edge_distance_cap: stride_online::OnlineConfig::default()
-            .plan
-            .edge_distance_cap,
-        ..plan_config(p, None)
-    }
-}
-
 impl ControllerCmd {
     pub fn run(self, json: bool) -> anyhow::Result<()> {
         quiet_logs();
         let truth = self.plan.load_terrain()?;
         let goal = self.plan.goal_on(&truth);
-        let config = config_of(&self.plan);
+        let config = online_plan_config(&self.plan, None);
         let o = IpcOptions::with_prefix(self.prefix.clone());
         let deadline = Duration::from_millis(self.deadline_ms);
         let sub = PolicySubscriber::new(&o, Some(config_fingerprint(&config)), deadline)?;

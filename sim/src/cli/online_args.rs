@@ -1,6 +1,6 @@
 //! Options of the online planner and its sensor, shared by the commands that run it.
 
-use super::args::{finite, PlanArgs};
+use super::args::{nonnegative, positive, PlanArgs};
 use super::plan_cmd::plan_config;
 use clap::{Args, ValueEnum};
 use stride_core::model::Apex;
@@ -17,22 +17,6 @@ pub enum PlannerKind {
     Static,
     /// Plan online, from what a limited-range sensor has seen (rolling horizon).
     Online,
-}
-
-fn positive(s: &str) -> Result<f64, String> {
-    let v = finite(s)?;
-    if v <= 0.0 {
-        return Err(format!("expected a positive distance, got '{s}'"));
-    }
-    Ok(v)
-}
-
-fn nonnegative(s: &str) -> Result<f64, String> {
-    let v = finite(s)?;
-    if v < 0.0 {
-        return Err(format!("expected a distance ≥ 0, got '{s}'"));
-    }
-    Ok(v)
 }
 
 /// The online planner's options.
@@ -62,10 +46,7 @@ impl OnlineArgs {
         goal: Apex,
     ) -> anyhow::Result<OnlinePlanner> {
         let cfg = OnlineConfig {
-            plan: PlanConfig {
-                edge_distance_cap: OnlineConfig::default().plan.edge_distance_cap,
-                ..plan_config(p, slip)
-            },
+            plan: online_plan_config(p, slip),
             keep_behind: self.keep_behind,
             ..OnlineConfig::default()
         };
@@ -83,6 +64,16 @@ impl OnlineArgs {
             },
             truth,
         )
+    }
+}
+
+/// The planner configuration `p` asks for, with the online planner's `d_e` cap:
+/// what the planner process plans with and the controller process checks lists
+/// against (their fingerprints must agree).
+pub fn online_plan_config(p: &PlanArgs, slip: Option<SlipAdjust>) -> PlanConfig {
+    PlanConfig {
+        edge_distance_cap: OnlineConfig::default().plan.edge_distance_cap,
+        ..plan_config(p, slip)
     }
 }
 
