@@ -537,7 +537,7 @@ fn a_generated_course_is_reproducible_and_the_online_planner_crosses_it() {
     );
     assert_eq!(ta, tb);
     assert_ne!(ta, tc);
-    let r = json(&[
+    let online_run = [
         "--json",
         "run",
         "--terrain",
@@ -548,7 +548,8 @@ fn a_generated_course_is_reproducible_and_the_online_planner_crosses_it() {
         "3",
         "--max-steps",
         "400",
-    ]);
+    ];
+    let r = json(&online_run);
     assert_eq!(r["reached_goal"], true, "{r}");
     assert_eq!(r["goal"], info["goal"]);
     let updates = r["planner_updates"].as_u64().unwrap();
@@ -566,18 +567,7 @@ fn a_generated_course_is_reproducible_and_the_online_planner_crosses_it() {
     assert!(0.0 < p50 && p50 <= p99 && p99 <= max, "{ms}");
     assert!(r["peak_policies"].as_u64().unwrap() > 1000);
     // The same run again takes the same strides (timings aside).
-    let again = json(&[
-        "--json",
-        "run",
-        "--terrain",
-        &a,
-        "--planner",
-        "online",
-        "--range",
-        "3",
-        "--max-steps",
-        "400",
-    ]);
+    let again = json(&online_run);
     assert_eq!(r["apexes"], again["apexes"]);
     for f in [a, b, c] {
         let _ = std::fs::remove_file(f);

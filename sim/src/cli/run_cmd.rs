@@ -41,6 +41,22 @@ fn policy_boxes(plan: &Plan, r: &RunResult) -> Vec<ApexBox> {
     out
 }
 
+/// One line on how a run ended.
+fn summary(r: &RunResult) -> String {
+    match r.failure {
+        None => format!("reached the goal in {} strides", r.steps),
+        Some(f) => format!("failed after {} strides: {}", r.steps, f.as_str()),
+    }
+}
+
+/// The start, the summary, and why it failed if it did.
+fn print_outcome(start: Apex, summary: &str, r: &RunResult) {
+    outln!("from [{}, {}, {}]: {summary}", start.y, start.z, start.ydot);
+    if let Some(d) = &r.failure_detail {
+        outln!("  {d}");
+    }
+}
+
 fn write_svg(path: &std::path::Path, pic: &RunPicture) -> anyhow::Result<()> {
     std::fs::write(path, run_svg(pic))
         .map_err(|err| anyhow::anyhow!("cannot write the SVG to {}: {err}", path.display()))
@@ -96,10 +112,7 @@ impl RunCmd {
             self.start,
             &mut run_rng(self.exp.seed, 0),
         );
-        let summary = match r.failure {
-            None => format!("reached the goal in {} strides", r.steps),
-            Some(f) => format!("failed after {} strides: {}", r.steps, f.as_str()),
-        };
+        let summary = summary(&r);
         if let Some(path) = &self.svg {
             let g = e.plan.goal;
             let title = format!(
@@ -146,15 +159,7 @@ impl RunCmd {
             e.plan.stats.segments,
             e.plan.stats.build_seconds
         );
-        outln!(
-            "from [{}, {}, {}]: {summary}",
-            self.start.y,
-            self.start.z,
-            self.start.ydot
-        );
-        if let Some(d) = &r.failure_detail {
-            outln!("  {d}");
-        }
+        print_outcome(self.start, &summary, &r);
         if let Some(a) = r.apexes.last() {
             outln!("  last apex [{:.3}, {:.3}, {:.3}]", a[0], a[1], a[2]);
         }
@@ -226,10 +231,7 @@ impl RunCmd {
             .collect();
         let per_m_p50 = stride_sim::stats::quantile(&per_m, 0.5).unwrap_or(0.0);
         let peak = pol.planner().peak_policies();
-        let summary = match r.failure {
-            None => format!("reached the goal in {} strides", r.steps),
-            Some(f) => format!("failed after {} strides: {}", r.steps, f.as_str()),
-        };
+        let summary = summary(&r);
         if let Some(path) = &self.svg {
             let title = format!(
                 "{} on {}, online planner, sensor range {} m",
@@ -280,15 +282,7 @@ impl RunCmd {
             goal.z,
             goal.ydot
         );
-        outln!(
-            "from [{}, {}, {}]: {summary}",
-            self.start.y,
-            self.start.z,
-            self.start.ydot
-        );
-        if let Some(d) = &r.failure_detail {
-            outln!("  {d}");
-        }
+        print_outcome(self.start, &summary, &r);
         outln!(
             "  {} planner updates: p50 {p50:.2} ms, p99 {p99:.2} ms, max {max:.2} ms ({per_m_p50:.2} ms per sensed metre, median)",
             pol.updates.len()
