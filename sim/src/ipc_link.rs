@@ -118,6 +118,20 @@ impl IpcPolicies {
         }
     }
 
+    /// Fig. 8 on the borrowed shared-memory slice.
+    fn select_on_slice(&self, z: Apex) -> Option<Selection> {
+        let view = self.sub.view()?;
+        let e = self.controller.select(&view, z)?;
+        Some(Selection {
+            policy: e.policy(),
+            rank: e.rank,
+            goal: e.goal(),
+            segment: e.segment(0),
+            template: e.template as usize,
+            is_goal_policy: e.is_goal_policy(),
+        })
+    }
+
     /// Whether the held list is stale (nothing heard for the deadline).
     pub fn is_stale(&self) -> bool {
         self.sub.is_stale()
@@ -195,7 +209,7 @@ impl Policies for IpcPolicies {
                 late = true;
                 self.stats.stale_waits += 1;
             }
-            if late && (self.select(measured, 0.0).is_some() || now >= give_up) {
+            if late && (self.select_on_slice(measured).is_some() || now >= give_up) {
                 break;
             }
             let until = if late { give_up } else { end };
@@ -203,7 +217,7 @@ impl Policies for IpcPolicies {
             // which is sent again after every silent slice.
             let left = until.saturating_duration_since(now).min(RESEND);
             if self.wait_for_newer(before, left) {
-                if self.select(measured, 0.0).is_some() {
+                if self.select_on_slice(measured).is_some() {
                     break;
                 }
                 before = self.sub.version();
@@ -216,20 +230,11 @@ impl Policies for IpcPolicies {
 
     fn select(&self, z: Apex, _recovery: f64) -> Option<Selection> {
         let t = Instant::now();
-        let view = self.sub.view()?;
-        let e = self.controller.select(&view, z)?;
-        let sel = Selection {
-            policy: e.policy(),
-            rank: e.rank,
-            goal: e.goal(),
-            segment: e.segment(0),
-            template: e.template as usize,
-            is_goal_policy: e.is_goal_policy(),
-        };
+        let sel = self.select_on_slice(z);
         self.decisions
             .borrow_mut()
             .push(t.elapsed().as_secs_f64() * 1e6);
-        Some(sel)
+        sel
     }
 
     fn flat_extent(&self, y: f64) -> Option<(f64, f64)> {

@@ -86,7 +86,9 @@ impl Policies for OnlinePolicies {
         if let Err(e) = r {
             self.error.get_or_insert(e);
         }
-        self.list = self.planner.snapshot();
+        if self.planner.version() != self.list.version {
+            self.list = self.planner.snapshot();
+        }
         self.updates.push(UpdateRecord {
             sensed_metres: sensed,
             seconds: t.elapsed().as_secs_f64(),
