@@ -15,7 +15,7 @@
 //! invalidates.
 
 use crate::patch::{PatchError, TerrainPatch};
-use stride_core::terrain::{Region, Terrain, TerrainError, TOUCH_TOLERANCE};
+use stride_core::terrain::{Region, Terrain, TerrainError};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Piece {
@@ -174,11 +174,7 @@ impl KnownTerrain {
         for p in &self.pieces {
             let Some(height) = p.ground else { continue };
             match regions.last_mut() {
-                Some(r)
-                    if p.from - r.to <= TOUCH_TOLERANCE && r.height == height && r.to == p.from =>
-                {
-                    r.to = p.to
-                }
+                Some(r) if r.to == p.from && r.height == height => r.to = p.to,
                 _ => regions.push(Region {
                     from: p.from,
                     to: p.to,

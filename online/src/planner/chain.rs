@@ -1,7 +1,7 @@
 //! The cost graph the repair runs on, the deployment keys, and the frontier's
 //! provisional goals.
 
-use super::{OnlinePlanner, UpdateReport};
+use super::OnlinePlanner;
 use crate::cost::{Chain, Costs, Node};
 use slotmap::{SecondaryMap, SlotMap};
 use std::cmp::Reverse;
@@ -228,14 +228,10 @@ impl OnlinePlanner {
     }
 
     /// Re-evaluates the frontier near the ends of the known span that moved.
-    pub(super) fn refresh_frontier(
-        &mut self,
-        before: Option<(f64, f64)>,
-        _report: &mut UpdateReport,
-    ) {
+    pub(super) fn refresh_frontier(&mut self, before: Option<(f64, f64)>) {
         let after = self.known.span();
         let (Some(b), Some(a)) = (before, after) else {
-            self.refresh_frontier_all(_report);
+            self.refresh_frontier_all();
             return;
         };
         let r = self.reach;
@@ -265,7 +261,7 @@ impl OnlinePlanner {
     }
 
     /// Re-evaluates every policy's frontier status (after a goal change).
-    pub(super) fn refresh_frontier_all(&mut self, _report: &mut UpdateReport) {
+    pub(super) fn refresh_frontier_all(&mut self) {
         let all: Vec<SituatedId> = self.situated.keys().collect();
         for s in all {
             self.set_frontier(s);

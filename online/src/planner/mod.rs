@@ -331,7 +331,7 @@ impl OnlinePlanner {
         report.changed_metres = changed.iter().map(|(a, b)| b - a).sum();
         self.rebuild_terrain()?;
         self.apply_changes(&changed, &mut report);
-        self.refresh_frontier(span_before, &mut report);
+        self.refresh_frontier(span_before);
         self.finish(&mut report);
         report.seconds = start.elapsed().as_secs_f64();
         Ok(report)
@@ -348,7 +348,7 @@ impl OnlinePlanner {
         for s in &all {
             self.check_goal_policy(*s, &mut report);
         }
-        self.refresh_frontier_all(&mut report);
+        self.refresh_frontier_all();
         self.finish(&mut report);
         report.seconds = start.elapsed().as_secs_f64();
         Ok(report)

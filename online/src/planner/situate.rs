@@ -56,7 +56,7 @@ impl OnlinePlanner {
             } else {
                 (f64::NEG_INFINITY, f64::INFINITY)
             };
-            let (lo, hi) = (lo.max(self.bound_lo()), hi.min(self.bound_hi()));
+            let lo = lo.max(self.known.floor());
             if lo > hi {
                 continue;
             }
@@ -230,15 +230,6 @@ impl OnlinePlanner {
         for s in gs {
             self.check_goal_policy(s, report);
         }
-    }
-
-    /// Lowest `y` any live result may read (the retirement line).
-    fn bound_lo(&self) -> f64 {
-        self.known.floor()
-    }
-
-    fn bound_hi(&self) -> f64 {
-        f64::INFINITY
     }
 
     fn add_slot(&mut self, seg: Segment, report: &mut UpdateReport) -> Vec<SituatedId> {
