@@ -9,15 +9,65 @@
 use crate::model::Apex;
 use crate::region::Box3;
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
-/// Bucket width, m. A quarter of a typical region's extent.
+/// A multiply-rotate hasher for the planners' small integer keys (bucket numbers,
+/// slotmap ids, pair shapes): std's SipHash was a third of a goal choice's time.
+/// Not for keys an adversary picks.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct FastHasher(u64);
+
+impl Hasher for FastHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x517c_c1b7_2722_0a95);
+    }
+
+    fn write_u32(&mut self, x: u32) {
+        self.write_u64(u64::from(x));
+    }
+
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
+
+    fn write_i64(&mut self, x: i64) {
+        self.write_u64(x as u64);
+    }
+}
+
+/// A `HashMap` with [`FastHasher`].
+pub type FastMap<K, V> = HashMap<K, V, BuildHasherDefault<FastHasher>>;
+
+/// Bucket width along `y`, m. A quarter of a typical region's extent.
 pub const DEFAULT_BUCKET: f64 = 0.25;
 
-/// Boxes keyed by `K`, bucketed along `y`.
+/// Bucket width along `ẏ` of [`BoxIndex::with_ydot_buckets`] indexes of points, m/s:
+/// a query by a domain box (one velocity band of (33), 1–1.5 m/s wide) then reads
+/// only the points of its band.
+pub const POINT_YDOT_BUCKET: f64 = 0.5;
+
+/// A bucket: its numbers along `y` and `ẏ`.
+type Cell = (i64, i64);
+
+/// Boxes keyed by `K`, bucketed along `y` and `ẏ`.
 #[derive(Debug, Clone)]
 pub struct BoxIndex<K> {
     width: f64,
-    buckets: HashMap<i64, Vec<(K, Box3)>>,
+    ydot_width: f64,
+    /// Each entry with the `(y, ẏ)` bucket of its box's lower corner.
+    buckets: FastMap<Cell, Vec<(K, Box3, Cell)>>,
+    /// The `ẏ` buckets any entry occupies, `lo..=hi`: unbounded queries read these.
+    ydot_span: (i64, i64),
     len: usize,
 }
 
@@ -28,17 +78,45 @@ impl<K: Copy + PartialEq> Default for BoxIndex<K> {
 }
 
 impl<K: Copy + PartialEq> BoxIndex<K> {
-    /// An empty index with buckets `width` metres wide.
+    /// An empty index with buckets `width` metres wide in `y`, one bucket in `ẏ`.
     pub fn new(width: f64) -> Self {
+        Self::with_ydot_buckets(width, f64::INFINITY)
+    }
+
+    /// An empty index with buckets `width` metres wide in `y` and `ydot_width` m/s
+    /// in `ẏ`. Small boxes and points gain from `ẏ` buckets; boxes spanning many
+    /// of them are visited once per bucket by box queries.
+    pub fn with_ydot_buckets(width: f64, ydot_width: f64) -> Self {
         BoxIndex {
             width,
-            buckets: HashMap::new(),
+            ydot_width,
+            buckets: FastMap::default(),
+            ydot_span: (i64::MAX, i64::MIN),
             len: 0,
         }
     }
 
+    /// Bucket number of `x` for width `w`, saturating for unbounded `x`.
+    fn cell(x: f64, w: f64) -> i64 {
+        (x / w)
+            .floor()
+            .clamp(-(1i64 << 52) as f64, (1i64 << 52) as f64) as i64
+    }
+
     fn bucket(&self, y: f64) -> i64 {
-        (y / self.width).floor() as i64
+        Self::cell(y, self.width)
+    }
+
+    fn ydot_bucket(&self, ydot: f64) -> i64 {
+        Self::cell(ydot, self.ydot_width)
+    }
+
+    /// The `ẏ` buckets a box covers, clipped to those holding entries.
+    fn ydot_range(&self, b: &Box3) -> (i64, i64) {
+        (
+            self.ydot_bucket(b.ydot.lo).max(self.ydot_span.0),
+            self.ydot_bucket(b.ydot.hi).min(self.ydot_span.1),
+        )
     }
 
     /// Number of entries.
@@ -53,8 +131,16 @@ impl<K: Copy + PartialEq> BoxIndex<K> {
 
     /// Adds an entry.
     pub fn insert(&mut self, key: K, b: Box3) {
-        for k in self.bucket(b.y.lo)..=self.bucket(b.y.hi) {
-            self.buckets.entry(k).or_default().push((key, b));
+        let (v0, v1) = (self.ydot_bucket(b.ydot.lo), self.ydot_bucket(b.ydot.hi));
+        self.ydot_span = (self.ydot_span.0.min(v0), self.ydot_span.1.max(v1));
+        let k0 = self.bucket(b.y.lo);
+        for k in k0..=self.bucket(b.y.hi) {
+            for v in v0..=v1 {
+                self.buckets
+                    .entry((k, v))
+                    .or_default()
+                    .push((key, b, (k0, v0)));
+            }
         }
         self.len += 1;
     }
@@ -62,14 +148,17 @@ impl<K: Copy + PartialEq> BoxIndex<K> {
     /// Removes the entry `key` whose box is `b` (as inserted). Returns whether it was there.
     pub fn remove(&mut self, key: K, b: &Box3) -> bool {
         let mut found = false;
+        let (v0, v1) = (self.ydot_bucket(b.ydot.lo), self.ydot_bucket(b.ydot.hi));
         for k in self.bucket(b.y.lo)..=self.bucket(b.y.hi) {
-            if let Some(v) = self.buckets.get_mut(&k) {
-                if let Some(i) = v.iter().position(|(e, _)| *e == key) {
-                    v.swap_remove(i);
-                    found = true;
-                }
-                if v.is_empty() {
-                    self.buckets.remove(&k);
+            for v in v0..=v1 {
+                if let Some(e) = self.buckets.get_mut(&(k, v)) {
+                    if let Some(i) = e.iter().position(|(x, _, _)| *x == key) {
+                        e.swap_remove(i);
+                        found = true;
+                    }
+                    if e.is_empty() {
+                        self.buckets.remove(&(k, v));
+                    }
                 }
             }
         }
@@ -81,8 +170,9 @@ impl<K: Copy + PartialEq> BoxIndex<K> {
 
     /// Calls `f` for every entry whose box contains the point.
     pub fn for_each_containing(&self, z: Apex, mut f: impl FnMut(K, &Box3)) {
-        if let Some(v) = self.buckets.get(&self.bucket(z.y)) {
-            for (k, b) in v {
+        let cell = (self.bucket(z.y), self.ydot_bucket(z.ydot));
+        if let Some(v) = self.buckets.get(&cell) {
+            for (k, b, _) in v {
                 if b.contains(z) {
                     f(*k, b);
                 }
@@ -92,13 +182,21 @@ impl<K: Copy + PartialEq> BoxIndex<K> {
 
     /// Calls `f` once for every entry whose box intersects `q`.
     pub fn for_each_intersecting(&self, q: &Box3, mut f: impl FnMut(K, &Box3)) {
-        for k in self.bucket(q.y.lo)..=self.bucket(q.y.hi) {
-            if let Some(v) = self.buckets.get(&k) {
-                for (key, b) in v {
-                    // Report each entry in one bucket only: the one holding the lower
-                    // end of the overlap.
-                    if self.bucket(b.y.lo.max(q.y.lo)) == k && b.intersects(q) {
-                        f(*key, b);
+        let (v0, v1) = self.ydot_range(q);
+        let k0 = self.bucket(q.y.lo);
+        for k in k0..=self.bucket(q.y.hi) {
+            for v in v0..=v1 {
+                if let Some(e) = self.buckets.get(&(k, v)) {
+                    for (key, b, corner) in e {
+                        // Report each entry in one bucket only: the one holding the
+                        // lower corner of the overlap (the query's first bucket, or
+                        // the entry's own first one after it).
+                        if (k == k0 || corner.0 == k)
+                            && (v == v0 || corner.1 == v)
+                            && b.intersects(q)
+                        {
+                            f(*key, b);
+                        }
                     }
                 }
             }
