@@ -25,6 +25,19 @@
 //!    ([`crate::flight::first_contact`]); if the refined best does not clear, the
 //!    remaining grid candidates are tried in order of score.
 //!
+//! # The terrain-free part, computed once per pair shape
+//! Steps 1–2 read no terrain: in the frame of segment `i` they depend only on the
+//! two templates, the segment offset `k_j − k_i` and the height step `h_i − h_j`
+//! (a [`PairShape`]). [`ChoiceTable`] keeps, per shape, the grid candidates that
+//! meet `j`'s domain, sorted by `d_g` (grid order on ties); segments on a grid
+//! repeat shapes, so the planners score each shape once. Step 4 then walks the
+//! candidates in that order and stops at the first whose `d_g` is below the best
+//! clearance-capped score found: since the cap only lowers a score, the result is
+//! the grid's best capped score, the first in grid order on ties, as scoring every
+//! candidate would give. The candidates are scored in the shape's frame (segment
+//! `i` at `y = 0`, height 0) and moved to the world frame for the terrain checks,
+//! so a choice never depends on which pair of a shape was met first.
+//!
 //! # Cost
 //! At most ~200 cheap candidate scores (a handful of flops and two square roots
 //! each) plus ~16 exact membership tests and one or two terrain walks per pair.
@@ -33,11 +46,13 @@
 
 use crate::collision::TerrainGeometry;
 use crate::flight::{edge_clearance, first_contact, BallisticArc, Contact};
+use crate::index::FastMap;
 use crate::model::Apex;
 use crate::policy::SituatedPolicy;
 use crate::region::TemplateRegions;
 use crate::terrain::Terrain;
 use std::cell::Cell;
+use std::sync::Arc;
 
 /// A chosen intermediate goal.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,65 +63,358 @@ pub struct GoalChoice {
     pub margin: f64,
 }
 
-/// The pair (policy `i`, prepared policy `j`) in the frame of `i`.
+/// The terrain-free part of a pair: which templates, and where `j` lies from `i`.
+/// Pairs of one shape have the same candidate goals in the frame of `i`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct PairShape {
+    ti: usize,
+    tj: usize,
+    /// `k_j − k_i`, segments.
+    dk: i64,
+    /// `h_i − h_j`, as bits.
+    dh: u64,
+}
+
+impl PairShape {
+    /// The shape of the pair (`i` preparing `j`).
+    pub fn of(si: &SituatedPolicy, sj: &SituatedPolicy) -> Self {
+        PairShape {
+            ti: si.template,
+            tj: sj.template,
+            dk: sj.segment.index - si.segment.index,
+            dh: (si.segment.height - sj.segment.height).to_bits(),
+        }
+    }
+
+    /// The two situated policies in the shape's frame: `i` at `y = 0`, height 0.
+    fn frame(&self, si: &SituatedPolicy, sj: &SituatedPolicy) -> (SituatedPolicy, SituatedPolicy) {
+        let (mut a, mut b) = (*si, *sj);
+        let w = 2.0 * si.segment.half_length;
+        a.segment.center = 0.0;
+        a.segment.height = 0.0;
+        b.segment.center = self.dk as f64 * w;
+        b.segment.height = -f64::from_bits(self.dh);
+        (a, b)
+    }
+}
+
+/// A grid candidate that meets the prepared domain, in its shape's frame.
+#[derive(Debug, Clone, Copy)]
+struct Scored {
+    v: [f64; 2],
+    /// Goal apex, relative to segment `i` (`y − c_i`, `z − h_i`).
+    goal: Apex,
+    /// `d_g`, before the clearance cap.
+    margin: f64,
+    /// Position on the candidate grid, for grid-order ties.
+    index: usize,
+}
+
+/// The candidates of one shape, best `d_g` first.
+#[derive(Debug, Clone, Default)]
+pub struct ShapeChoices {
+    scored: Vec<Scored>,
+    /// Grid candidates in `j`'s velocity band (for the work counters).
+    candidates: usize,
+    /// The choice where no ground edge lies under any flight it scores.
+    free: Option<FreeChoice>,
+}
+
+/// Steps 2–3 with every clearance `+∞` (no edges), in the shape's frame.
+#[derive(Debug, Clone, Copy)]
+struct FreeChoice {
+    choice: GoalChoice,
+    /// `y`-hull of every nominal flight whose clearance the search evaluated.
+    hull: (f64, f64),
+}
+
+impl ShapeChoices {
+    /// Whether no grid candidate meets the prepared domain: no pair of this shape
+    /// is instantiated, whatever the terrain.
+    pub fn is_empty(&self) -> bool {
+        self.scored.is_empty()
+    }
+
+    /// Steps 1–2 of the module docs for `shape`.
+    fn compute(
+        ri: &TemplateRegions,
+        si: &SituatedPolicy,
+        rj: &TemplateRegions,
+        sj: &SituatedPolicy,
+        shape: &PairShape,
+    ) -> Self {
+        let (fi, fj) = shape.frame(si, sj);
+        let p = &ri.params;
+        let dh = fi.segment.height - fj.segment.height;
+        // No sample can meet j's energy range or reach j's height: nothing to score.
+        // (Exactly the samples' own tests in `goal_for`, over their extremes.)
+        let (s2_lo, s2_hi, vz2_hi) = ri.goal_velocities.sample_speed2;
+        let e = |s2: f64| 0.5 * p.mass * s2 + p.mass * p.g * dh;
+        let energy = rj.template.energy;
+        if e(s2_hi) < energy.lo || e(s2_lo) > energy.hi || vz2_hi / (2.0 * p.g) + dh < 0.0 {
+            return ShapeChoices::default();
+        }
+        let vel = rj.template.velocity;
+        let cands = ri.goal_velocities.samples_with_speed_in(vel.lo, vel.hi);
+        let mut scored: Vec<Scored> = cands
+            .iter()
+            .enumerate()
+            .filter_map(|(index, &v)| {
+                goal_for(ri, &fi, rj, &fj, v).map(|c| Scored {
+                    v,
+                    goal: c.goal,
+                    margin: c.margin,
+                    index,
+                })
+            })
+            .collect();
+        scored.sort_by(|a, b| b.margin.total_cmp(&a.margin).then(a.index.cmp(&b.index)));
+        // The same search as on terrain, with no edge anywhere: it scores exactly the
+        // flights it would on ground without edges under them.
+        let hull = Cell::new((f64::INFINITY, f64::NEG_INFINITY));
+        let flight = |c: GoalChoice| {
+            let (arc, t_td) = nominal_flight(&fi, &fj, p, c.goal);
+            let (y0, _) = arc.at(0.0);
+            let (y1, _) = arc.at(t_td);
+            let (lo, hi) = hull.get();
+            hull.set((lo.min(y0.min(y1)), hi.max(y0.max(y1))));
+            c
+        };
+        let free = search(
+            &scored,
+            &ri.goal_velocities,
+            |v| goal_for(ri, &fi, rj, &fj, v),
+            |c| c,
+            flight,
+        )
+        .map(|(choice, _)| FreeChoice {
+            choice,
+            hull: hull.get(),
+        });
+        ShapeChoices {
+            scored,
+            candidates: cands.len(),
+            free,
+        }
+    }
+}
+
+/// [`ShapeChoices`] by [`PairShape`], for one template set: the terrain-free work
+/// of (31), done once per shape. Its entries are pure functions of their shape, so
+/// a table gives the same choices however it was filled.
+#[derive(Debug, Clone, Default)]
+pub struct ChoiceTable {
+    shapes: FastMap<PairShape, Arc<ShapeChoices>>,
+}
+
+/// Shapes held before a [`ChoiceTable`] starts afresh (bounds its memory on long
+/// courses with many distinct height steps).
+const TABLE_CAPACITY: usize = 1 << 17;
+
+impl ChoiceTable {
+    /// An empty table.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Shapes held.
+    pub fn len(&self) -> usize {
+        self.shapes.len()
+    }
+
+    /// Whether the table is empty.
+    pub fn is_empty(&self) -> bool {
+        self.shapes.is_empty()
+    }
+
+    /// The candidates of `shape`, if computed.
+    pub fn get(&self, shape: &PairShape) -> Option<&Arc<ShapeChoices>> {
+        self.shapes.get(shape)
+    }
+
+    /// The candidates of the pair's shape, computed now if missing.
+    pub fn entry(
+        &mut self,
+        ri: &TemplateRegions,
+        si: &SituatedPolicy,
+        rj: &TemplateRegions,
+        sj: &SituatedPolicy,
+    ) -> Arc<ShapeChoices> {
+        let shape = PairShape::of(si, sj);
+        if let Some(c) = self.shapes.get(&shape) {
+            return c.clone();
+        }
+        let c = Arc::new(ShapeChoices::compute(ri, si, rj, sj, &shape));
+        self.insert(shape, c.clone());
+        c
+    }
+
+    /// Computes the candidates of a pair's shape without storing them (for filling
+    /// a table in parallel: compute, then [`ChoiceTable::insert`]).
+    pub fn compute(
+        ri: &TemplateRegions,
+        si: &SituatedPolicy,
+        rj: &TemplateRegions,
+        sj: &SituatedPolicy,
+    ) -> (PairShape, Arc<ShapeChoices>) {
+        let shape = PairShape::of(si, sj);
+        let c = Arc::new(ShapeChoices::compute(ri, si, rj, sj, &shape));
+        (shape, c)
+    }
+
+    /// Stores computed candidates.
+    pub fn insert(&mut self, shape: PairShape, c: Arc<ShapeChoices>) {
+        if self.shapes.len() >= TABLE_CAPACITY {
+            self.shapes.clear();
+        }
+        self.shapes.insert(shape, c);
+    }
+}
+
+/// The best goal with liftoff velocity `v`, if any lies in the intersection of
+/// `G_f(i)` and `D(j)` (world or shape frame, as `si` and `sj` are given).
+fn goal_for(
+    ri: &TemplateRegions,
+    si: &SituatedPolicy,
+    rj: &TemplateRegions,
+    sj: &SituatedPolicy,
+    v: [f64; 2],
+) -> Option<GoalChoice> {
+    let p = &ri.params;
+    let l = ri.half_length;
+    let (vy, vz) = (v[0], v[1]);
+    let tj = &rj.template;
+    if !tj.velocity.contains(vy) {
+        return None;
+    }
+    let dh = si.segment.height - sj.segment.height;
+    let zeta_i = vz * vz / (2.0 * p.g);
+    let zeta_j = zeta_i + dh;
+    if zeta_j < 0.0 {
+        return None;
+    }
+    let e_j = 0.5 * p.mass * (vy * vy + vz * vz) + p.mass * p.g * dh;
+    if !tj.energy.contains(e_j) {
+        return None;
+    }
+    let (lo_a, lo_b) = ri.liftoff_interval(vy);
+    let up = vy * vz / p.g;
+    let (a1, b1) = (si.segment.center + lo_a + up, si.segment.center + lo_b + up);
+    let cj = sj.segment.center - vy * (2.0 * zeta_j / p.g).sqrt() - rj.toe_offset(vy);
+    // Keep a nanometre off both ends, so the goal passes the exact region tests
+    // after rounding.
+    let (lo, hi) = (a1.max(cj - l) + 1e-9, b1.min(cj + l) - 1e-9);
+    if lo > hi {
+        return None;
+    }
+    let goal = Apex::new(cj.clamp(lo, hi), si.segment.height + p.rho0 + zeta_i, vy);
+    let margin = sj.domain_margin(rj, goal);
+    (margin > 0.0).then_some(GoalChoice { goal, margin })
+}
+
+/// The nominal flight of the virtual foot: liftoff on `si`, through `goal`, down
+/// to `sj`'s height (world or shape frame, as given).
+fn nominal_flight(
+    si: &SituatedPolicy,
+    sj: &SituatedPolicy,
+    p: &crate::model::Params,
+    goal: Apex,
+) -> (BallisticArc, f64) {
+    let arc = si.liftoff_foot_arc(p, goal);
+    let t_td = arc.descending_time_at(sj.segment.height).unwrap_or(0.0);
+    (arc, t_td)
+}
+
+/// Steps 2–3 of the module docs: the best capped score over the sorted grid
+/// candidates (first in grid order on ties), refined by a compass search on the
+/// exact region. `goal_for` scores a liftoff velocity, `place` moves a candidate to
+/// the frame `goal_for` answers in, and `clearance` caps a score.
+fn search(
+    scored: &[Scored],
+    w: &crate::region::GoalVelocitySet,
+    goal_for: impl Fn([f64; 2]) -> Option<GoalChoice>,
+    place: impl Fn(GoalChoice) -> GoalChoice,
+    clearance: impl Fn(GoalChoice) -> GoalChoice,
+) -> Option<(GoalChoice, [f64; 2])> {
+    // The cap only lowers a score, so candidates whose d_g is below the best
+    // capped score cannot win.
+    let mut best: Option<(GoalChoice, [f64; 2], usize)> = None;
+    for sc in scored {
+        if best.is_some_and(|(b, _, _)| sc.margin < b.margin) {
+            break;
+        }
+        let c = clearance(place(GoalChoice {
+            goal: sc.goal,
+            margin: sc.margin,
+        }));
+        if best
+            .is_none_or(|(b, _, bi)| c.margin > b.margin || (c.margin == b.margin && sc.index < bi))
+        {
+            best = Some((c, sc.v, sc.index));
+        }
+    }
+    let (mut choice, mut v, _) = best?;
+    let mut step = [w.sample_step[0] / 2.0, w.sample_step[1] / 2.0];
+    for _ in 0..4 {
+        let mut improved = true;
+        while improved {
+            improved = false;
+            for dir in [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]] {
+                let cand = [v[0] + dir[0] * step[0], v[1] + dir[1] * step[1]];
+                if !w.contains(cand) {
+                    continue;
+                }
+                if let Some(c) = goal_for(cand).map(&clearance) {
+                    if c.margin > choice.margin {
+                        choice = c;
+                        v = cand;
+                        improved = true;
+                    }
+                }
+            }
+        }
+        step = [step[0] / 2.0, step[1] / 2.0];
+    }
+    Some((choice, v))
+}
+
+/// The pair (policy `i`, prepared policy `j`): world frame for the terrain checks,
+/// the shape's frame (`fi`, `fj`) for the scores.
 struct Pair<'a> {
     ri: &'a TemplateRegions,
     si: &'a SituatedPolicy,
     rj: &'a TemplateRegions,
     sj: &'a SituatedPolicy,
+    fi: SituatedPolicy,
+    fj: SituatedPolicy,
     /// The `y`-hull of the terrain read so far, `(lo, hi)`.
     read: Cell<(f64, f64)>,
 }
 
 impl Pair<'_> {
-    /// The best goal with liftoff velocity `v`, if any lies in the intersection.
+    /// The best goal with liftoff velocity `v`, world frame, with its `d_g`.
     fn goal_for(&self, v: [f64; 2]) -> Option<GoalChoice> {
-        let p = &self.ri.params;
-        let l = self.ri.half_length;
-        let (vy, vz) = (v[0], v[1]);
-        let tj = &self.rj.template;
-        if !tj.velocity.contains(vy) {
-            return None;
+        goal_for(self.ri, &self.fi, self.rj, &self.fj, v).map(|c| self.to_world(c))
+    }
+
+    /// A choice in the shape's frame, moved to the world frame.
+    fn to_world(&self, c: GoalChoice) -> GoalChoice {
+        let s = &self.si.segment;
+        GoalChoice {
+            goal: Apex::new(s.center + c.goal.y, s.height + c.goal.z, c.goal.ydot),
+            margin: c.margin,
         }
-        let dh = self.si.segment.height - self.sj.segment.height;
-        let zeta_i = vz * vz / (2.0 * p.g);
-        let zeta_j = zeta_i + dh;
-        if zeta_j < 0.0 {
-            return None;
-        }
-        let e_j = 0.5 * p.mass * (vy * vy + vz * vz) + p.mass * p.g * dh;
-        if !tj.energy.contains(e_j) {
-            return None;
-        }
-        let (lo_a, lo_b) = self.ri.liftoff_interval(vy);
-        let up = vy * vz / p.g;
-        let (a1, b1) = (
-            self.si.segment.center + lo_a + up,
-            self.si.segment.center + lo_b + up,
-        );
-        let cj = self.sj.segment.center - vy * (2.0 * zeta_j / p.g).sqrt() - self.rj.toe_offset(vy);
-        // Keep a nanometre off both ends, so the goal passes the exact region
-        // tests after rounding.
-        let (lo, hi) = (a1.max(cj - l) + 1e-9, b1.min(cj + l) - 1e-9);
-        if lo > hi {
-            return None;
-        }
-        let goal = Apex::new(
-            cj.clamp(lo, hi),
-            self.si.segment.height + p.rho0 + zeta_i,
-            vy,
-        );
-        let margin = self.sj.domain_margin(self.rj, goal);
-        (margin > 0.0).then_some(GoalChoice { goal, margin })
     }
 
     /// The nominal flight (liftoff on `i`, through the goal, down to `j`) of the virtual foot.
     fn nominal_flight(&self, goal: Apex) -> (BallisticArc, f64) {
-        let arc = self.si.liftoff_foot_arc(&self.ri.params, goal);
-        let t_td = arc
-            .descending_time_at(self.sj.segment.height)
-            .unwrap_or(0.0);
-        (arc, t_td)
+        nominal_flight(self.si, self.sj, &self.ri.params, goal)
+    }
+
+    /// Records that terrain over `[lo, hi]` was read.
+    fn read_interval(&self, lo: f64, hi: f64) {
+        let (a, b) = self.read.get();
+        self.read.set((a.min(lo), b.max(hi)));
     }
 
     /// Records that terrain along `arc` over `[0, t]`, widened by `pad`, was read.
@@ -178,6 +486,8 @@ const READ_PAD: f64 = 1e-6;
 
 /// Chooses the intermediate goal for `i` preparing `j`, or `None` when the regions
 /// do not meet (on the candidate grid) or every meeting point's flight is blocked.
+/// Scores the pair's shape afresh; planners keep a [`ChoiceTable`] and call
+/// [`choose_goal_with`].
 pub fn choose_goal(
     ri: &TemplateRegions,
     si: &SituatedPolicy,
@@ -187,79 +497,83 @@ pub fn choose_goal(
     geometry: Option<&TerrainGeometry>,
     work: &mut ChoiceWork,
 ) -> Option<GoalChoice> {
+    let (_, shape) = ChoiceTable::compute(ri, si, rj, sj);
+    choose_goal_with(&shape, ri, si, rj, sj, terrain, geometry, work)
+}
+
+/// [`choose_goal`] with the candidates of the pair's shape already scored
+/// (`shape` must be the [`ChoiceTable`] entry of [`PairShape::of`]`(si, sj)`).
+#[allow(clippy::too_many_arguments)]
+pub fn choose_goal_with(
+    shape: &ShapeChoices,
+    ri: &TemplateRegions,
+    si: &SituatedPolicy,
+    rj: &TemplateRegions,
+    sj: &SituatedPolicy,
+    terrain: &Terrain,
+    geometry: Option<&TerrainGeometry>,
+    work: &mut ChoiceWork,
+) -> Option<GoalChoice> {
+    work.read = (f64::INFINITY, f64::NEG_INFINITY);
+    if shape.scored.is_empty() {
+        work.candidates += shape.candidates;
+        return None;
+    }
+    let (fi, fj) = PairShape::of(si, sj).frame(si, sj);
     let pair = Pair {
         ri,
         si,
         rj,
         sj,
+        fi,
+        fj,
         read: Cell::new((f64::INFINITY, f64::NEG_INFINITY)),
     };
-    let found = choose(&pair, terrain, geometry, work);
+    let found = choose(&pair, shape, terrain, geometry, work);
     work.read = pair.read.get();
     found
 }
 
 fn choose(
     pair: &Pair,
+    shape: &ShapeChoices,
     terrain: &Terrain,
     geometry: Option<&TerrainGeometry>,
     work: &mut ChoiceWork,
 ) -> Option<GoalChoice> {
-    let (ri, rj) = (pair.ri, pair.rj);
-    let vel = rj.template.velocity;
-    // No sample can meet j's energy range or reach j's height: nothing to score.
-    // (Exactly the samples' own tests in `goal_for`, over their extremes.)
-    let p = &ri.params;
-    let dh = pair.si.segment.height - pair.sj.segment.height;
-    let (s2_lo, s2_hi, vz2_hi) = ri.goal_velocities.sample_speed2;
-    let e = |s2: f64| 0.5 * p.mass * s2 + p.mass * p.g * dh;
-    let energy = rj.template.energy;
-    if e(s2_hi) < energy.lo || e(s2_lo) > energy.hi || vz2_hi / (2.0 * p.g) + dh < 0.0 {
-        return None;
-    }
-    let cands = ri.goal_velocities.samples_with_speed_in(vel.lo, vel.hi);
-    work.candidates += cands.len();
+    work.candidates += shape.candidates;
     // Without collision pruning the hopper is the paper's point: no terrain checks.
     let clearance = |c: GoalChoice| match geometry {
         Some(_) => pair.with_clearance(terrain, c),
         None => c,
     };
-    let mut best: Option<(GoalChoice, [f64; 2])> = None;
-    for &v in cands {
-        if let Some(c) = pair.goal_for(v) {
-            // The clearance walk costs more than the score: only for contenders.
-            if best.is_none_or(|(b, _)| c.margin > b.margin) {
-                let c = clearance(c);
-                if best.is_none_or(|(b, _)| c.margin > b.margin) {
-                    best = Some((c, v));
-                }
-            }
+    let free = shape.free.map(|f| {
+        let c = pair.si.segment.center;
+        (
+            pair.to_world(f.choice),
+            (c + f.hull.0 - READ_PAD, c + f.hull.1 + READ_PAD),
+        )
+    });
+    let choice = match (free, geometry) {
+        (None, _) => return None,
+        (Some((choice, _)), None) => return Some(choice),
+        // No ground edge under any flight the search scores: every clearance is
+        // +∞ and the search on terrain is the terrain-free one.
+        (Some((choice, (lo, hi))), Some(_)) if terrain.is_flat_over(lo, hi) => {
+            pair.read_interval(lo, hi);
+            choice
         }
-    }
-    let (mut choice, mut v) = best?;
-    // Compass search on the exact region.
-    let w = &ri.goal_velocities;
-    let mut step = [w.sample_step[0] / 2.0, w.sample_step[1] / 2.0];
-    for _ in 0..4 {
-        let mut improved = true;
-        while improved {
-            improved = false;
-            for dir in [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]] {
-                let cand = [v[0] + dir[0] * step[0], v[1] + dir[1] * step[1]];
-                if !w.contains(cand) {
-                    continue;
-                }
-                if let Some(c) = pair.goal_for(cand).map(clearance) {
-                    if c.margin > choice.margin {
-                        choice = c;
-                        v = cand;
-                        improved = true;
-                    }
-                }
-            }
+        (Some(_), Some(_)) => {
+            search(
+                &shape.scored,
+                &pair.ri.goal_velocities,
+                |v| pair.goal_for(v),
+                |c| pair.to_world(c),
+                clearance,
+            )?
+            .0
         }
-        step = [step[0] / 2.0, step[1] / 2.0];
-    }
+    };
     let Some(geometry) = geometry else {
         return Some(choice);
     };
@@ -267,15 +581,27 @@ fn choose(
         return Some(choice);
     }
     work.blocked = true;
-    let mut all: Vec<GoalChoice> = cands
+    // The grid candidates by capped score, grid order on ties.
+    let mut all: Vec<(GoalChoice, usize)> = shape
+        .scored
         .iter()
-        .filter_map(|&v| pair.goal_for(v))
-        .map(clearance)
+        .map(|sc| {
+            let c = pair.to_world(GoalChoice {
+                goal: sc.goal,
+                margin: sc.margin,
+            });
+            (clearance(c), sc.index)
+        })
         .collect();
-    all.sort_by(|a, b| b.margin.total_cmp(&a.margin));
+    all.sort_by(|a, b| b.0.margin.total_cmp(&a.0.margin).then(a.1.cmp(&b.1)));
     let found = all
         .into_iter()
+        .map(|(c, _)| c)
         .find(|c| c.margin > 0.0 && pair.flight_is_clear(terrain, geometry, c.goal));
     work.pruned = found.is_none();
     found
 }
+
+#[cfg(test)]
+#[path = "instantiate_tests.rs"]
+mod tests;

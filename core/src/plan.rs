@@ -5,7 +5,7 @@
 use crate::collision::{CollisionError, CollisionParams, TerrainGeometry};
 use crate::deploy::{Deployment, PickBest};
 use crate::index::BoxIndex;
-use crate::instantiate::{choose_goal, ChoiceWork};
+use crate::instantiate::{choose_goal_with, ChoiceTable, ChoiceWork};
 use crate::model::{Apex, ModelError, Params};
 use crate::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use crate::prepares::PreparesGraph;
@@ -289,6 +289,7 @@ impl Plan {
 
         // instantiatePolicies (31): one instance per pair i ⪰_c j (Def. 1).
         let mut work = ChoiceWork::default();
+        let mut table = ChoiceTable::new();
         let ids: Vec<SituatedId> = situated.keys().collect();
         for &i in &ids {
             let si = situated[i];
@@ -306,7 +307,17 @@ impl Plan {
                 let sj = situated[j];
                 let rj = &regions[sj.template];
                 let mut wk = ChoiceWork::default();
-                let choice = choose_goal(ri, &si, rj, &sj, &terrain, geometry.as_ref(), &mut wk);
+                let shape = table.entry(ri, &si, rj, &sj);
+                let choice = choose_goal_with(
+                    &shape,
+                    ri,
+                    &si,
+                    rj,
+                    &sj,
+                    &terrain,
+                    geometry.as_ref(),
+                    &mut wk,
+                );
                 stats.pruned.pairs += usize::from(wk.pruned);
                 if let Some(c) = choice.filter(|c| c.margin >= config.min_goal_margin) {
                     instantiated.insert(InstantiatedPolicy {

@@ -178,6 +178,15 @@ impl Terrain {
         self.region_index_at(y).map(|i| self.regions[i].height)
     }
 
+    /// Whether one region holds `[y_min, y_max]` with both ends strictly inside:
+    /// no ground edge lies over the interval.
+    pub fn is_flat_over(&self, y_min: f64, y_max: f64) -> bool {
+        match self.regions_overlapping(y_min, y_max) {
+            [r] => r.from < y_min && y_max < r.to,
+            _ => false,
+        }
+    }
+
     /// The contiguous slice of regions whose closed `[from, to]` intersects the
     /// closed `[y_min, y_max]`. O(log n); empty if `y_min > y_max`.
     pub fn regions_overlapping(&self, y_min: f64, y_max: f64) -> &[Region] {
