@@ -22,6 +22,12 @@
 //! inconsistent; popping in key order settles exactly the nodes whose cost changes
 //! (lowered ones once, raised ones twice), as in LPA* without a start state, and
 //! leaves every node consistent, so the result equals a from-scratch computation.
+//!
+//! Two things keep a settle cheap. Costs are whole strides, so the queue is an
+//! array of buckets, one per cost. And each node counts the successors attaining
+//! its `rhs` (its *support*): with unit steps, ties are the rule, and a raised
+//! successor changes a predecessor's `rhs` only if it was the last of them, so
+//! only then is the predecessor's lookahead scanned again.
 
 use slotmap::SecondaryMap;
 use std::cmp::Reverse;
@@ -39,8 +45,9 @@ pub enum Node {
 
 /// What the repair needs to know of the graph.
 pub trait Chain {
-    /// The lookahead `rhs(n)` from the current costs `g`.
-    fn lookahead(&self, n: Node, g: &Costs) -> f64;
+    /// The lookahead `rhs(n)` from the current costs `g`, and its support: how many
+    /// successors (or provisional costs) attain it.
+    fn lookahead(&self, n: Node, g: &Costs) -> (f64, u32);
     /// The nodes whose lookahead reads `g(n)`.
     fn predecessors(&self, n: Node, out: &mut Vec<Node>);
     /// The cost of the step from predecessor `p` to `n`: `rhs(p) ≤ weight + g(n)`.
@@ -53,111 +60,204 @@ fn key(c: f64) -> u64 {
     c.to_bits()
 }
 
+/// Costs are whole strides (every step costs 1, provisional costs are whole
+/// numbers): the queue is an array of buckets, one per cost, with O(1) push and
+/// pop. A key that is not a whole number below [`BUCKETS`] goes to an ordered
+/// overflow heap, so any cost stays correct.
+#[derive(Debug, Clone, Default)]
+struct BucketQueue {
+    buckets: Vec<Vec<Node>>,
+    /// Lowest bucket that may be non-empty.
+    low: usize,
+    in_buckets: usize,
+    overflow: BinaryHeap<Reverse<(u64, Node)>>,
+}
+
+/// Whole-stride costs held in buckets; costs of more strides than this (a course
+/// of thousands of kilometres) go to the overflow heap.
+const BUCKETS: usize = 1 << 16;
+
+impl BucketQueue {
+    fn bucket(k: u64) -> Option<usize> {
+        let c = f64::from_bits(k);
+        (c.fract() == 0.0 && c < BUCKETS as f64).then_some(c as usize)
+    }
+
+    fn len(&self) -> usize {
+        self.in_buckets + self.overflow.len()
+    }
+
+    fn push(&mut self, k: u64, n: Node) {
+        match Self::bucket(k) {
+            Some(b) => {
+                if b >= self.buckets.len() {
+                    self.buckets.resize_with(b + 1, Vec::new);
+                }
+                self.buckets[b].push(n);
+                self.low = self.low.min(b);
+                self.in_buckets += 1;
+            }
+            None => self.overflow.push(Reverse((k, n))),
+        }
+    }
+
+    /// The lowest entry, without removing it.
+    fn peek(&mut self) -> Option<(u64, Node)> {
+        while self.low < self.buckets.len() && self.buckets[self.low].is_empty() {
+            self.low += 1;
+        }
+        let from_buckets = self
+            .buckets
+            .get(self.low)
+            .and_then(|b| b.last())
+            .map(|&n| ((self.low as f64).to_bits(), n));
+        let from_overflow = self.overflow.peek().map(|Reverse(e)| *e);
+        match (from_buckets, from_overflow) {
+            (Some(a), Some(b)) if b.0 < a.0 => Some(b),
+            (Some(a), _) => Some(a),
+            (None, b) => b,
+        }
+    }
+
+    /// Removes the entry [`BucketQueue::peek`] returned.
+    fn pop(&mut self, k: u64) {
+        match Self::bucket(k) {
+            Some(b) => {
+                self.buckets[b].pop();
+                self.in_buckets -= 1;
+            }
+            None => {
+                self.overflow.pop();
+            }
+        }
+    }
+
+    fn rebuild(&mut self, live: impl Iterator<Item = (u64, Node)>) {
+        for b in &mut self.buckets {
+            b.clear();
+        }
+        self.in_buckets = 0;
+        self.low = 0;
+        self.overflow.clear();
+        for (k, n) in live {
+            self.push(k, n);
+        }
+    }
+}
+
+/// One node's costs and queue key, kept together (the repair reads all three).
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    g: f64,
+    rhs: f64,
+    /// Successors attaining `rhs`: a raised successor changes `rhs` only when it
+    /// was the last of them.
+    support: u32,
+    queued: Option<u64>,
+}
+
+const UNKNOWN: Entry = Entry {
+    g: f64::INFINITY,
+    rhs: f64::INFINITY,
+    support: 0,
+    queued: None,
+};
+
 /// Costs and the queue of inconsistent nodes.
 #[derive(Debug, Clone, Default)]
 pub struct Costs {
-    g_s: SecondaryMap<SituatedId, f64>,
-    g_i: SecondaryMap<PolicyId, f64>,
-    rhs_s: SecondaryMap<SituatedId, f64>,
-    rhs_i: SecondaryMap<PolicyId, f64>,
-    queue: BinaryHeap<Reverse<(u64, Node)>>,
-    queued_s: SecondaryMap<SituatedId, u64>,
-    queued_i: SecondaryMap<PolicyId, u64>,
+    situated: SecondaryMap<SituatedId, Entry>,
+    instances: SecondaryMap<PolicyId, Entry>,
+    queue: BucketQueue,
     queued_len: usize,
 }
 
 impl Costs {
-    fn queued(&self, n: Node) -> Option<u64> {
+    fn entry(&self, n: Node) -> Entry {
         match n {
-            Node::Situated(s) => self.queued_s.get(s),
-            Node::Instance(a) => self.queued_i.get(a),
+            Node::Situated(s) => self.situated.get(s),
+            Node::Instance(a) => self.instances.get(a),
         }
         .copied()
+        .unwrap_or(UNKNOWN)
+    }
+
+    fn entry_mut(&mut self, n: Node) -> &mut Entry {
+        match n {
+            Node::Situated(s) => {
+                if !self.situated.contains_key(s) {
+                    self.situated.insert(s, UNKNOWN);
+                }
+                &mut self.situated[s]
+            }
+            Node::Instance(a) => {
+                if !self.instances.contains_key(a) {
+                    self.instances.insert(a, UNKNOWN);
+                }
+                &mut self.instances[a]
+            }
+        }
+    }
+
+    fn queued(&self, n: Node) -> Option<u64> {
+        self.entry(n).queued
     }
 
     fn enqueue(&mut self, n: Node, k: u64) -> Option<u64> {
-        let old = match n {
-            Node::Situated(s) => self.queued_s.insert(s, k),
-            Node::Instance(a) => self.queued_i.insert(a, k),
-        };
+        let old = self.entry_mut(n).queued.replace(k);
         self.queued_len += usize::from(old.is_none());
         old
     }
 
     fn dequeue(&mut self, n: Node) {
         let old = match n {
-            Node::Situated(s) => self.queued_s.remove(s),
-            Node::Instance(a) => self.queued_i.remove(a),
+            Node::Situated(s) => self.situated.get_mut(s).and_then(|e| e.queued.take()),
+            Node::Instance(a) => self.instances.get_mut(a).and_then(|e| e.queued.take()),
         };
         self.queued_len -= usize::from(old.is_some());
     }
 
     /// The settled cost of `n` (`INFINITY` if unknown or unreachable).
     pub fn g(&self, n: Node) -> f64 {
-        match n {
-            Node::Situated(s) => self.g_s.get(s),
-            Node::Instance(a) => self.g_i.get(a),
-        }
-        .copied()
-        .unwrap_or(f64::INFINITY)
+        self.entry(n).g
     }
 
     fn rhs(&self, n: Node) -> f64 {
-        match n {
-            Node::Situated(s) => self.rhs_s.get(s),
-            Node::Instance(a) => self.rhs_i.get(a),
-        }
-        .copied()
-        .unwrap_or(f64::INFINITY)
+        self.entry(n).rhs
     }
 
     fn set(&mut self, n: Node, g: Option<f64>, rhs: Option<f64>) {
-        match n {
-            Node::Situated(s) => {
-                if let Some(g) = g {
-                    self.g_s.insert(s, g);
-                }
-                if let Some(r) = rhs {
-                    self.rhs_s.insert(s, r);
-                }
-            }
-            Node::Instance(a) => {
-                if let Some(g) = g {
-                    self.g_i.insert(a, g);
-                }
-                if let Some(r) = rhs {
-                    self.rhs_i.insert(a, r);
-                }
-            }
+        let e = self.entry_mut(n);
+        if let Some(g) = g {
+            e.g = g;
+        }
+        if let Some(r) = rhs {
+            e.rhs = r;
         }
     }
 
     /// Forgets a removed node (its neighbours must be [`Costs::touch`]ed).
     pub fn remove(&mut self, n: Node) {
-        match n {
-            Node::Situated(s) => {
-                self.g_s.remove(s);
-                self.rhs_s.remove(s);
-            }
-            Node::Instance(a) => {
-                self.g_i.remove(a);
-                self.rhs_i.remove(a);
-            }
-        }
-        self.dequeue(n);
+        let old = match n {
+            Node::Situated(s) => self.situated.remove(s),
+            Node::Instance(a) => self.instances.remove(a),
+        };
+        self.queued_len -= usize::from(old.is_some_and(|e| e.queued.is_some()));
     }
 
     /// Recomputes `rhs(n)` and queues `n` if it became inconsistent (UpdateVertex).
     pub fn touch(&mut self, chain: &impl Chain, n: Node) {
-        let rhs = chain.lookahead(n, self);
-        self.set(n, None, Some(rhs));
-        let g = self.g(n);
+        let (rhs, support) = chain.lookahead(n, self);
+        let e = self.entry_mut(n);
+        e.rhs = rhs;
+        e.support = support;
+        let g = e.g;
         if g == rhs {
             self.dequeue(n);
         } else {
             let k = key(g.min(rhs));
             if self.enqueue(n, k) != Some(k) {
-                self.queue.push(Reverse((k, n)));
+                self.queue.push(k, n);
                 self.compact();
             }
         }
@@ -165,13 +265,18 @@ impl Costs {
 
     /// `rhs(n) = min(rhs(n), candidate)`, queued if that makes `n` inconsistent.
     fn lower(&mut self, n: Node, candidate: f64) {
-        if candidate < self.rhs(n) {
-            self.set(n, None, Some(candidate));
-            let g = self.g(n);
+        let e = self.entry_mut(n);
+        if candidate == e.rhs && candidate.is_finite() {
+            e.support += 1; // the lowered successor now attains it too
+        }
+        if candidate < e.rhs {
+            e.rhs = candidate;
+            e.support = 1;
+            let g = e.g;
             if g != candidate {
                 let k = key(g.min(candidate));
                 if self.enqueue(n, k) != Some(k) {
-                    self.queue.push(Reverse((k, n)));
+                    self.queue.push(k, n);
                     self.compact();
                 }
             } else {
@@ -197,9 +302,9 @@ impl Costs {
         let mut preds = Vec::new();
         let mut settled = 0;
         let mut bound = 0u64;
-        while let Some(&Reverse((k, n))) = self.queue.peek() {
+        while let Some((k, n)) = self.queue.peek() {
             if self.queued(n) != Some(k) {
-                self.queue.pop();
+                self.queue.pop(k);
                 continue; // stale entry: re-queued with another key, or removed
             }
             if let Some(starts) = starts {
@@ -217,7 +322,7 @@ impl Costs {
                     }
                 }
             }
-            self.queue.pop();
+            self.queue.pop(k);
             self.dequeue(n);
             settled += 1;
             let (g, rhs) = (self.g(n), self.rhs(n));
@@ -232,13 +337,23 @@ impl Costs {
                     self.lower(p, rhs + chain.weight(p, n));
                 }
                 continue;
-            } else {
-                // Raised: forget the old cost and look again.
-                self.set(n, Some(f64::INFINITY), None);
-                self.touch(chain, n);
             }
+            // Raised: forget the old cost and look again.
+            self.set(n, Some(f64::INFINITY), None);
+            self.touch(chain, n);
             changed(n);
             for &p in &preds {
+                // rhs is always exact, so n attained a predecessor's rhs iff the
+                // old step through n equals it; it changes only if n was the last.
+                let step = g + chain.weight(p, n);
+                let e = self.entry_mut(p);
+                if e.rhs < step {
+                    continue;
+                }
+                if e.rhs == step && e.support > 1 {
+                    e.support -= 1;
+                    continue;
+                }
                 self.touch(chain, p);
             }
         }
@@ -250,17 +365,17 @@ impl Costs {
     /// behind it would otherwise pile up for the length of the course.
     fn compact(&mut self) {
         if self.queue.len() > 2 * self.queued_len + 4096 {
-            let live: Vec<Reverse<(u64, Node)>> = self
-                .queued_s
+            let live: Vec<(u64, Node)> = self
+                .situated
                 .iter()
-                .map(|(s, &k)| Reverse((k, Node::Situated(s))))
+                .filter_map(|(s, e)| e.queued.map(|k| (k, Node::Situated(s))))
                 .chain(
-                    self.queued_i
+                    self.instances
                         .iter()
-                        .map(|(a, &k)| Reverse((k, Node::Instance(a)))),
+                        .filter_map(|(a, e)| e.queued.map(|k| (k, Node::Instance(a)))),
                 )
                 .collect();
-            self.queue = BinaryHeap::from(live);
+            self.queue.rebuild(live.into_iter());
         }
     }
 

@@ -37,27 +37,37 @@ struct View<'a> {
 }
 
 impl Chain for View<'_> {
-    fn lookahead(&self, n: Node, g: &Costs) -> f64 {
+    fn lookahead(&self, n: Node, g: &Costs) -> (f64, u32) {
+        // The minimum and how many attain it.
+        let min_count = |acc: (f64, u32), c: f64| {
+            if c < acc.0 {
+                (c, 1)
+            } else if c == acc.0 && c.is_finite() {
+                (acc.0, acc.1 + 1)
+            } else {
+                acc
+            }
+        };
         match n {
             Node::Instance(a) => match self.instantiated.get(a) {
-                Some(i) if i.target.is_none() => 0.0,
+                Some(i) if i.target.is_none() => (0.0, 1),
                 Some(_) => {
-                    1.0 + self
+                    let (m, k) = self
                         .graph
                         .prepared_by(a)
                         .map(|s| g.g(Node::Situated(s)))
-                        .fold(f64::INFINITY, f64::min)
+                        .fold((f64::INFINITY, 0), min_count);
+                    (1.0 + m, k)
                 }
-                None => f64::INFINITY,
+                None => (f64::INFINITY, 0),
             },
-            Node::Situated(s) => self
-                .graph
-                .instances_of(s)
-                .map(|b| g.g(Node::Instance(b)))
-                .fold(
-                    self.frontier.get(s).copied().unwrap_or(f64::INFINITY),
-                    f64::min,
-                ),
+            Node::Situated(s) => {
+                let h = self.frontier.get(s).copied().unwrap_or(f64::INFINITY);
+                self.graph
+                    .instances_of(s)
+                    .map(|b| g.g(Node::Instance(b)))
+                    .fold(min_count((f64::INFINITY, 0), h), min_count)
+            }
         }
     }
 
@@ -124,6 +134,7 @@ impl OnlinePlanner {
                 changed.push(a);
             }
         });
+
         for a in changed {
             if let Some(i) = self.instantiated.get(a) {
                 self.dirty.insert(i.situated, ());
