@@ -39,11 +39,12 @@ use crate::patch::{PatchError, TerrainPatch};
 use crate::snapshot::{ListEntry, PolicyList};
 use serde::Serialize;
 use slotmap::{SecondaryMap, SlotMap};
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::time::Instant;
 use stride_core::collision::{CollisionError, TerrainGeometry};
-use stride_core::index::BoxIndex;
+use stride_core::index::{BoxIndex, FastMap, DEFAULT_BUCKET, POINT_YDOT_BUCKET};
+use stride_core::instantiate::ChoiceTable;
 use stride_core::model::{Apex, ModelError};
 use stride_core::plan::{PlanConfig, PlanError};
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
@@ -174,6 +175,15 @@ struct Slot {
     situated: Vec<SituatedId>,
 }
 
+/// Where the choices of the pairs `(i, j)` of one `i` read the ground.
+#[derive(Debug, Clone, Default)]
+struct PairReads {
+    /// `(j, lo, hi)` for each pair whose choice read ground.
+    pairs: Vec<(SituatedId, f64, f64)>,
+    /// Hull of the intervals: a change outside it concerns none of them.
+    hull: (f64, f64),
+}
+
 /// Distances, derived from the templates' boxes, that bound what a result reads.
 #[derive(Debug, Clone, Copy)]
 struct Reach {
@@ -209,11 +219,13 @@ pub struct OnlinePlanner {
     /// Instances whose goal was chosen in the key's domain (31).
     targeted_by: SecondaryMap<SituatedId, Vec<PolicyId>>,
     /// The instance of each pair `(i, j)`.
-    pair_instance: HashMap<(SituatedId, SituatedId), PolicyId>,
+    pair_instance: FastMap<(SituatedId, SituatedId), PolicyId>,
     /// For each `i`, the pairs `(i, j)` whose choice read terrain, and where.
-    pair_reads: SecondaryMap<SituatedId, Vec<(SituatedId, f64, f64)>>,
+    pair_reads: SecondaryMap<SituatedId, PairReads>,
     goal_instance: SecondaryMap<SituatedId, PolicyId>,
     costs: Costs,
+    /// The terrain-free part of (31), per pair shape.
+    table: ChoiceTable,
     /// Provisional cost-to-go of frontier policies.
     frontier: SecondaryMap<SituatedId, f64>,
     first_instance: SecondaryMap<SituatedId, (DeployKey, PolicyId)>,
@@ -287,12 +299,13 @@ impl OnlinePlanner {
             graph: PreparesGraph::new(),
             domains: BoxIndex::default(),
             goal_boxes: BoxIndex::default(),
-            goal_points: BoxIndex::default(),
+            goal_points: BoxIndex::with_ydot_buckets(DEFAULT_BUCKET, POINT_YDOT_BUCKET),
             targeted_by: SecondaryMap::new(),
-            pair_instance: HashMap::new(),
+            pair_instance: FastMap::default(),
             pair_reads: SecondaryMap::new(),
             goal_instance: SecondaryMap::new(),
             costs: Costs::default(),
+            table: ChoiceTable::new(),
             frontier: SecondaryMap::new(),
             first_instance: SecondaryMap::new(),
             deployed: BTreeMap::new(),

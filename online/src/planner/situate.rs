@@ -10,11 +10,14 @@
 //!
 //! Results whose interval meets a changed interval are recomputed; the rest stay.
 
-use super::{OnlinePlanner, Slot, UpdateReport};
+use super::{OnlinePlanner, PairReads, Slot, UpdateReport};
 use crate::cost::Node;
 use rayon::prelude::*;
-use std::collections::BTreeSet;
-use stride_core::instantiate::{choose_goal, ChoiceWork, GoalChoice};
+use std::collections::{BTreeSet, HashMap, HashSet};
+use std::sync::Arc;
+use stride_core::instantiate::{
+    choose_goal_with, ChoiceTable, ChoiceWork, GoalChoice, PairShape, ShapeChoices,
+};
 use stride_core::model::Apex;
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use stride_core::region::Box3;
@@ -144,7 +147,10 @@ impl OnlinePlanner {
                     return;
                 }
                 if let Some(reads) = self.pair_reads.get(i) {
-                    for &(j, lo, hi) in reads {
+                    if reads.hull.0 > b || a > reads.hull.1 {
+                        return;
+                    }
+                    for &(j, lo, hi) in &reads.pairs {
                         if self.situated.contains_key(j)
                             && !is_fresh(j, &fresh_situated)
                             && lo <= b
@@ -160,12 +166,28 @@ impl OnlinePlanner {
         pairs.dedup();
         // The choices are independent: computed in parallel, applied in order.
         let t = std::time::Instant::now();
-        let choices = self.choose_all(&pairs);
+        let shapes = self.shapes_of(&pairs);
+        let choices = self.choose_all(&pairs, &shapes);
         report.choose_seconds += t.elapsed().as_secs_f64();
         report.pairs_evaluated += pairs.len();
         let mut fresh_instances: Vec<PolicyId> = Vec::new();
-        for ((i, j), (choice, read)) in pairs.into_iter().zip(choices) {
-            self.apply_choice(i, j, choice, read, &mut fresh_instances, report);
+        // Pairs are sorted: each `i`'s reads are rewritten once.
+        let mut k0 = 0;
+        for group in pairs.chunk_by(|p, q| p.0 == q.0) {
+            let reads: Vec<(SituatedId, f64, f64)> = group
+                .iter()
+                .zip(&choices[k0..k0 + group.len()])
+                .map(|(&(_, j), (_, r))| (j, r.0, r.1))
+                .collect();
+            self.record_reads(group[0].0, &reads);
+            k0 += group.len();
+        }
+        for ((i, j), (choice, _)) in pairs.into_iter().zip(choices) {
+            // A pair with a new policy has no instance yet.
+            let new = is_fresh(i, &fresh_situated) || is_fresh(j, &fresh_situated);
+            if !(new && choice.is_none()) {
+                self.apply_choice(i, j, choice, new, &mut fresh_instances, report);
+            }
         }
 
         let t = std::time::Instant::now();
@@ -179,45 +201,58 @@ impl OnlinePlanner {
             self.touched.push(Node::Instance(a));
         }
         fresh_instances.sort();
+        // Facts to test again: surviving instances into new domains, and facts whose
+        // fall reads changed ground.
+        let mut recheck: Vec<(PolicyId, SituatedId)> = Vec::new();
         for &s in &fresh_situated {
             let db = self.situated[s].domain_box;
-            let mut aa = Vec::new();
-            self.goal_points
-                .for_each_intersecting(&db, |a, _| aa.push(a));
-            for a in aa {
+            self.goal_points.for_each_intersecting(&db, |a, _| {
                 if fresh_instances.binary_search(&a).is_err() {
-                    self.set_fact(a, s);
+                    recheck.push((a, s));
                 }
-            }
+            });
         }
         if self.config.plan.collision.is_some() {
-            let fact_reach = self.reach.dom_hi.max(-self.reach.dom_lo) + l;
             for &(a, b) in changed {
-                let band = y_band(a - fact_reach, b + fact_reach);
+                let (lo, hi) = self.fall_band(a, b, &fresh_situated);
                 let mut aa = Vec::new();
                 self.goal_points
-                    .for_each_intersecting(&band, |x, _| aa.push(x));
+                    .for_each_intersecting(&y_band(lo, hi), |x, _| aa.push(x));
                 for x in aa {
                     if fresh_instances.binary_search(&x).is_ok() {
                         continue;
                     }
                     let goal = self.instantiated[x].goal;
-                    let mut ss = Vec::new();
-                    self.domains.for_each_containing(goal, |s, _| ss.push(s));
-                    for s in ss {
+                    self.domains.for_each_containing(goal, |s, _| {
                         if is_fresh(s, &fresh_situated) {
-                            continue;
+                            return;
                         }
                         let seg = self.situated[s].segment;
                         let (lo, hi) = (goal.y.min(seg.left()), goal.y.max(seg.right()));
                         if lo <= b && a <= hi {
-                            self.set_fact(x, s);
+                            recheck.push((x, s));
                         }
-                    }
+                    });
                 }
             }
         }
-
+        recheck.sort();
+        recheck.dedup();
+        let holds: Vec<bool> = if recheck.len() < PARALLEL_PAIRS / 4 {
+            recheck
+                .iter()
+                .map(|&(a, s)| self.fact_holds(a, s))
+                .collect()
+        } else {
+            recheck
+                .par_iter()
+                .with_min_len(32)
+                .map(|&(a, s)| self.fact_holds(a, s))
+                .collect()
+        };
+        for (&(a, s), h) in recheck.iter().zip(holds) {
+            self.set_fact(a, s, h);
+        }
         report.facts_seconds += t.elapsed().as_secs_f64();
         // 4. Goal policies: new policies, and the few whose goal region holds the
         // goal (their ascent may read changed ground).
@@ -335,30 +370,104 @@ impl OnlinePlanner {
         a
     }
 
+    /// The scored candidates of each pair's shape, scoring the shapes missing from
+    /// the choice table first, in parallel.
+    fn shapes_of(&mut self, pairs: &[(SituatedId, SituatedId)]) -> Vec<Option<Arc<ShapeChoices>>> {
+        let mut out: Vec<Option<Arc<ShapeChoices>>> = Vec::with_capacity(pairs.len());
+        let mut missing: Vec<(PairShape, SituatedId, SituatedId)> = Vec::new();
+        for &(i, j) in pairs {
+            let shape = PairShape::of(&self.situated[i], &self.situated[j]);
+            let got = self.table.get(&shape).cloned();
+            if got.is_none() {
+                missing.push((shape, i, j));
+            }
+            out.push(got);
+        }
+        if missing.is_empty() {
+            return out;
+        }
+        let mut seen = HashSet::new();
+        missing.retain(|m| seen.insert(m.0));
+        let (situated, regions) = (&self.situated, &self.regions);
+        let one = |&(_, i, j): &(PairShape, SituatedId, SituatedId)| {
+            let (si, sj) = (&situated[i], &situated[j]);
+            ChoiceTable::compute(&regions[si.template], si, &regions[sj.template], sj)
+        };
+        let computed: Vec<_> = if missing.len() < PARALLEL_PAIRS / 8 {
+            missing.iter().map(one).collect()
+        } else {
+            missing.par_iter().with_min_len(8).map(one).collect()
+        };
+        let fresh: HashMap<PairShape, Arc<ShapeChoices>> = computed.iter().cloned().collect();
+        for (shape, c) in computed {
+            self.table.insert(shape, c);
+        }
+        for (slot, &(i, j)) in out.iter_mut().zip(pairs) {
+            if slot.is_none() {
+                *slot = fresh
+                    .get(&PairShape::of(&self.situated[i], &self.situated[j]))
+                    .cloned();
+            }
+        }
+        out
+    }
+
     /// The intermediate goal (31) of every pair, as the static planner chooses it,
     /// with the interval of ground each choice read.
     fn choose_all(
         &self,
         pairs: &[(SituatedId, SituatedId)],
+        shapes: &[Option<Arc<ShapeChoices>>],
     ) -> Vec<(Option<GoalChoice>, (f64, f64))> {
+        const NOTHING: (Option<GoalChoice>, (f64, f64)) =
+            (None, (f64::INFINITY, f64::NEG_INFINITY));
         let Some(terrain) = self.terrain.as_deref() else {
-            return vec![(None, (f64::INFINITY, f64::NEG_INFINITY)); pairs.len()];
+            return vec![NOTHING; pairs.len()];
         };
         let (situated, regions) = (&self.situated, &self.regions);
         let (geometry, min_margin) = (self.geometry.as_ref(), self.config.plan.min_goal_margin);
-        let one = |&(i, j): &(SituatedId, SituatedId)| {
+        // Most shapes meet no domain: those pairs need no terrain and no thread.
+        let live: Vec<usize> = (0..pairs.len())
+            .filter(|&k| shapes[k].as_ref().is_some_and(|s| !s.is_empty()))
+            .collect();
+        let one = |&k: &usize| {
+            let (i, j) = pairs[k];
             let (si, sj) = (&situated[i], &situated[j]);
             let (ri, rj) = (&regions[si.template], &regions[sj.template]);
+            let shape = shapes[k].as_deref().expect("live pairs have a shape");
             let mut wk = ChoiceWork::default();
-            let c = choose_goal(ri, si, rj, sj, terrain, geometry, &mut wk)
+            let c = choose_goal_with(shape, ri, si, rj, sj, terrain, geometry, &mut wk)
                 .filter(|c| c.margin >= min_margin);
             (c, wk.read)
         };
-        if pairs.len() < PARALLEL_PAIRS {
-            pairs.iter().map(one).collect()
+        let chosen: Vec<(Option<GoalChoice>, (f64, f64))> = if live.len() < PARALLEL_PAIRS / 4 {
+            live.iter().map(one).collect()
         } else {
-            pairs.par_iter().with_min_len(64).map(one).collect()
+            live.par_iter().with_min_len(16).map(one).collect()
+        };
+        let mut out = vec![NOTHING; pairs.len()];
+        for (k, c) in live.into_iter().zip(chosen) {
+            out[k] = c;
         }
+        out
+    }
+
+    /// Remembers where the choices of pairs `(i, j)` for the `j`s of `reads` (sorted
+    /// by `j`) read the ground, for later changes; empty reads are dropped.
+    fn record_reads(&mut self, i: SituatedId, reads: &[(SituatedId, f64, f64)]) {
+        if self.pair_reads.get(i).is_none() {
+            self.pair_reads.insert(i, PairReads::default());
+        }
+        let r = &mut self.pair_reads[i];
+        r.pairs
+            .retain(|(x, _, _)| reads.binary_search_by(|p| p.0.cmp(x)).is_err());
+        r.pairs.extend(reads.iter().filter(|(_, lo, hi)| lo <= hi));
+        r.hull = r
+            .pairs
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |h, p| {
+                (h.0.min(p.1), h.1.max(p.2))
+            });
     }
 
     /// Replaces the instance of pair `(i, j)` if its choice changed.
@@ -367,24 +476,16 @@ impl OnlinePlanner {
         i: SituatedId,
         j: SituatedId,
         choice: Option<GoalChoice>,
-        read: (f64, f64),
+        new: bool,
         fresh: &mut Vec<PolicyId>,
         report: &mut UpdateReport,
     ) {
         let si = self.situated[i];
-        // Remember where it read, for later changes.
-        let reads = match self.pair_reads.get_mut(i) {
-            Some(v) => v,
-            None => {
-                self.pair_reads.insert(i, Vec::new());
-                &mut self.pair_reads[i]
-            }
+        let old = if new {
+            None
+        } else {
+            self.pair_instance.get(&(i, j)).copied()
         };
-        reads.retain(|&(x, _, _)| x != j);
-        if read.0 <= read.1 {
-            reads.push((j, read.0, read.1));
-        }
-        let old = self.pair_instance.get(&(i, j)).copied();
         if let (Some(a), Some(c)) = (old, choice) {
             let o = &self.instantiated[a];
             if o.goal == c.goal && o.goal_margin == c.margin {
@@ -446,10 +547,41 @@ impl OnlinePlanner {
         }
     }
 
-    /// Sets or withdraws the fact `goal(a) ∈ D(s)` (Def. 2) from the exact domain
-    /// test and, with collision pruning, a fall from the goal that lands on `s`.
-    fn set_fact(&mut self, a: PolicyId, s: SituatedId) {
-        let holds = self.fact_holds(a, s);
+    /// The `y`-band of goals whose fall onto a surviving (not `fresh`) segment can
+    /// cross `[a, b]`: the fall spans the goal and the segment, so a goal left of
+    /// `a` needs a surviving segment reaching `a`, and one right of `b` a segment
+    /// reaching back to `b`; a domain holds goals at most `dom_lo`/`dom_hi` from
+    /// its segment's centre.
+    fn fall_band(&self, a: f64, b: f64, fresh: &[SituatedId]) -> (f64, f64) {
+        let w = 2.0 * self.config.plan.half_length;
+        let survives = |slot: &&Slot| {
+            slot.situated
+                .first()
+                .is_some_and(|s| fresh.binary_search(s).is_err())
+        };
+        let reach = self.reach.dom_hi.max(-self.reach.dom_lo) + w;
+        let k = |y: f64| (y / w).floor() as i64;
+        // The leftmost surviving segment with right end ≥ a, within reach of a.
+        let lo = self
+            .slots
+            .range(k(a - w)..=k(a + reach))
+            .map(|(_, s)| s)
+            .find(|s| survives(s) && s.segment.right() >= a)
+            .map_or(a, |s| a.min(s.segment.center + self.reach.dom_lo));
+        // The rightmost surviving segment with left end ≤ b, within reach of b.
+        let hi = self
+            .slots
+            .range(k(b - reach)..=k(b + w))
+            .map(|(_, s)| s)
+            .rev()
+            .find(|s| survives(s) && s.segment.left() <= b)
+            .map_or(b, |s| b.max(s.segment.center + self.reach.dom_hi));
+        (lo, hi)
+    }
+
+    /// Sets or withdraws the fact `goal(a) ∈ D(s)` (Def. 2), as `holds` says
+    /// ([`OnlinePlanner::fact_holds`]).
+    fn set_fact(&mut self, a: PolicyId, s: SituatedId, holds: bool) {
         if holds != self.graph.prepares(a, s) {
             if holds {
                 self.graph.add_prepares(a, s);
