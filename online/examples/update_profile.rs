@@ -1,0 +1,88 @@
+//! Profiling harness for the incremental update: reveals a generated course in
+//! 0.5 m steps with the robot 3 m behind the sensed edge, and prints where the
+//! time of the last `--samples` updates went, phase by phase.
+//!
+//! `cargo run --release -p stride-online --example update_profile -- [known_m] [samples]`
+
+use std::time::Instant;
+use stride_core::model::Apex;
+use stride_core::terrain::generate::CourseSpec;
+use stride_online::sensing::patch_of;
+use stride_online::{OnlineConfig, OnlinePlanner};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut args = std::env::args().skip(1);
+    let known: f64 = args.next().map_or(Ok(100.0), |s| s.parse())?;
+    let samples: usize = args.next().map_or(Ok(100), |s| s.parse())?;
+    let (step, range) = (0.5, 3.0);
+    let course = CourseSpec {
+        length: known + step * samples as f64 + 10.0,
+        seed: 1,
+        difficulty: 0.5,
+    }
+    .generate()?;
+    let t = &course.terrain;
+    let cfg = OnlineConfig {
+        retire: false,
+        ..OnlineConfig::default()
+    };
+    let mut o = OnlinePlanner::new(cfg, course.goal)?;
+    let (start, _) = t.span();
+    let mut edge = start;
+    let robot = |y: f64| {
+        t.height_at(y)
+            .map(|h| Apex::new(y, h + 1.3, 0.5))
+            .unwrap_or(Apex::new(y, 1.5, 0.5))
+    };
+    let mut phases: Vec<Vec<f64>> = vec![Vec::new(); 6];
+    let mut n = 0usize;
+    let mut totals = Vec::new();
+    while edge - start < known + step * samples as f64 {
+        let measuring = edge - start >= known;
+        let t0 = Instant::now();
+        o.apex(robot(edge - range))?;
+        let apex_s = t0.elapsed().as_secs_f64();
+        let r = o.update(&[patch_of(t, edge, edge + step, 1)])?;
+        edge += step;
+        if measuring {
+            let all = t0.elapsed().as_secs_f64();
+            totals.push(all * 1e3);
+            let other = r.seconds - r.choose_seconds - r.facts_seconds - r.repair_seconds;
+            for (v, x) in phases.iter_mut().zip([
+                apex_s,
+                r.choose_seconds,
+                r.facts_seconds,
+                r.repair_seconds,
+                other,
+                r.settled as f64 / 1e3,
+            ]) {
+                v.push(x * 1e3);
+            }
+            n += 1;
+        }
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    println!(
+        "{n} updates at {known} m known, {} live policies: total median {:.2} ms, mean {:.2} ms",
+        o.live_policies(),
+        median(&mut totals),
+        mean(&totals)
+    );
+    for (name, v) in ["apex", "choose", "facts", "repair", "other", "settled"]
+        .iter()
+        .zip(phases.iter_mut())
+    {
+        let m = mean(v);
+        println!(
+            "  {name:>7}: median {:8.2}  mean {:8.2}  max {:8.2}",
+            median(v),
+            m,
+            v[v.len() - 1]
+        );
+    }
+    Ok(())
+}
