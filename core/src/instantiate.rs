@@ -118,6 +118,10 @@ pub struct ShapeChoices {
     candidates: usize,
     /// The choice where no ground edge lies under any flight it scores.
     free: Option<FreeChoice>,
+    /// The goals whose clearance that search evaluated, with their `d_g`: where
+    /// every one's clearance is at least its `d_g`, no cap binds and the search
+    /// on terrain is the terrain-free one.
+    free_flights: Vec<GoalChoice>,
 }
 
 /// Steps 2–3 with every clearance `+∞` (no edges), in the shape's frame.
@@ -145,13 +149,7 @@ impl ShapeChoices {
     ) -> Self {
         let (fi, fj) = shape.frame(si, sj);
         let p = &ri.params;
-        let dh = fi.segment.height - fj.segment.height;
-        // No sample can meet j's energy range or reach j's height: nothing to score.
-        // (Exactly the samples' own tests in `goal_for`, over their extremes.)
-        let (s2_lo, s2_hi, vz2_hi) = ri.goal_velocities.sample_speed2;
-        let e = |s2: f64| 0.5 * p.mass * s2 + p.mass * p.g * dh;
-        let energy = rj.template.energy;
-        if e(s2_hi) < energy.lo || e(s2_lo) > energy.hi || vz2_hi / (2.0 * p.g) + dh < 0.0 {
+        if !can_meet(ri, rj, fi.segment.height - fj.segment.height) {
             return ShapeChoices::default();
         }
         let vel = rj.template.velocity;
@@ -172,12 +170,14 @@ impl ShapeChoices {
         // The same search as on terrain, with no edge anywhere: it scores exactly the
         // flights it would on ground without edges under them.
         let hull = Cell::new((f64::INFINITY, f64::NEG_INFINITY));
+        let flights = std::cell::RefCell::new(Vec::new());
         let flight = |c: GoalChoice| {
             let (arc, t_td) = nominal_flight(&fi, &fj, p, c.goal);
             let (y0, _) = arc.at(0.0);
             let (y1, _) = arc.at(t_td);
             let (lo, hi) = hull.get();
             hull.set((lo.min(y0.min(y1)), hi.max(y0.max(y1))));
+            flights.borrow_mut().push(c);
             c
         };
         let free = search(
@@ -194,6 +194,7 @@ impl ShapeChoices {
         ShapeChoices {
             scored,
             candidates: cands.len(),
+            free_flights: flights.into_inner(),
             free,
         }
     }
@@ -269,6 +270,18 @@ impl ChoiceTable {
         }
         self.shapes.insert(shape, c);
     }
+}
+
+/// Whether any grid candidate of `ri` can meet `rj`'s energy band and reach its
+/// height across a step `dh = h_i − h_j`: exactly the candidates' own tests in
+/// [`goal_for`], over the grid's extremes. A pair failing it is never
+/// instantiated, on any terrain.
+pub fn can_meet(ri: &TemplateRegions, rj: &TemplateRegions, dh: f64) -> bool {
+    let p = &ri.params;
+    let (s2_lo, s2_hi, vz2_hi) = ri.goal_velocities.sample_speed2;
+    let e = |s2: f64| 0.5 * p.mass * s2 + p.mass * p.g * dh;
+    let energy = rj.template.energy;
+    !(e(s2_hi) < energy.lo || e(s2_lo) > energy.hi || vz2_hi / (2.0 * p.g) + dh < 0.0)
 }
 
 /// The best goal with liftoff velocity `v`, if any lies in the intersection of
@@ -426,6 +439,16 @@ impl Pair<'_> {
             .set((lo.min(y0.min(y1) - pad), hi.max(y0.max(y1) + pad)));
     }
 
+    /// Whether every one of `flights` (shape frame) clears the ground edges under
+    /// it by at least its `d_g`, so the clearance caps none of their scores.
+    /// Records the flights read, as [`Pair::with_clearance`] does.
+    fn caps_nothing(&self, terrain: &Terrain, flights: &[GoalChoice]) -> bool {
+        flights.iter().all(|&f| {
+            let c = self.to_world(f);
+            self.with_clearance(terrain, c).margin == c.margin
+        })
+    }
+
     /// `c` with its margin reduced to the nominal flight's clearance over ground edges.
     fn with_clearance(&self, terrain: &Terrain, c: GoalChoice) -> GoalChoice {
         let (arc, t_td) = self.nominal_flight(c.goal);
@@ -561,6 +584,10 @@ fn choose(
         // +∞ and the search on terrain is the terrain-free one.
         (Some((choice, (lo, hi))), Some(_)) if terrain.is_flat_over(lo, hi) => {
             pair.read_interval(lo, hi);
+            choice
+        }
+        // Edges under the flights, but none caps a score: the same search again.
+        (Some((choice, _)), Some(_)) if pair.caps_nothing(terrain, &shape.free_flights) => {
             choice
         }
         (Some(_), Some(_)) => {

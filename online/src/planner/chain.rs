@@ -96,7 +96,10 @@ impl OnlinePlanner {
     /// Touches every node queued by the change, repairs the costs, and re-deploys
     /// the situated policies whose instances changed cost. Returns the nodes settled.
     pub(super) fn repair_costs(&mut self) -> usize {
-        let touched = std::mem::take(&mut self.touched);
+        let mut touched = std::mem::take(&mut self.touched);
+        // A situated policy is touched once per instance added or removed.
+        touched.sort_unstable();
+        touched.dedup();
         let view = View {
             graph: &self.graph,
             instantiated: &self.instantiated,

@@ -16,7 +16,7 @@ use rayon::prelude::*;
 use std::collections::{BTreeSet, HashMap, HashSet};
 use std::sync::Arc;
 use stride_core::instantiate::{
-    choose_goal_with, ChoiceTable, ChoiceWork, GoalChoice, PairShape, ShapeChoices,
+    can_meet, choose_goal_with, ChoiceTable, ChoiceWork, GoalChoice, PairShape, ShapeChoices,
 };
 use stride_core::model::Apex;
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
@@ -127,15 +127,28 @@ impl OnlinePlanner {
         // 2. Pairs: every pair with a new policy, and surviving pairs whose choice
         // read changed ground.
         let mut pairs: Vec<(SituatedId, SituatedId)> = Vec::new();
+        // Pairs whose energies cannot meet (never instantiated, and a pair's height
+        // step is fixed for its life) are left out.
+        let regions = &self.regions;
+        let can = |si: &SituatedPolicy, sj: &SituatedPolicy| {
+            can_meet(
+                &regions[si.template],
+                &regions[sj.template],
+                si.segment.height - sj.segment.height,
+            )
+        };
         for &i in &fresh_situated {
-            let gb = self.situated[i].goal_box;
-            self.domains
-                .for_each_intersecting(&gb, |j, _| pairs.push((i, j)));
+            let si = &self.situated[i];
+            self.domains.for_each_intersecting(&si.goal_box, |j, _| {
+                if can(si, &self.situated[j]) {
+                    pairs.push((i, j));
+                }
+            });
         }
         for &j in &fresh_situated {
-            let db = self.situated[j].domain_box;
-            self.goal_boxes.for_each_intersecting(&db, |i, _| {
-                if !is_fresh(i, &fresh_situated) {
+            let sj = &self.situated[j];
+            self.goal_boxes.for_each_intersecting(&sj.domain_box, |i, _| {
+                if !is_fresh(i, &fresh_situated) && can(&self.situated[i], sj) {
                     pairs.push((i, j));
                 }
             });
@@ -162,7 +175,7 @@ impl OnlinePlanner {
                 }
             });
         }
-        pairs.sort();
+        pairs.sort_unstable();
         pairs.dedup();
         // The choices are independent: computed in parallel, applied in order.
         let t = std::time::Instant::now();
@@ -236,7 +249,7 @@ impl OnlinePlanner {
                 }
             }
         }
-        recheck.sort();
+        recheck.sort_unstable();
         recheck.dedup();
         let holds: Vec<bool> = if recheck.len() < PARALLEL_PAIRS / 4 {
             recheck
