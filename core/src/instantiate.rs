@@ -463,7 +463,10 @@ impl Pair<'_> {
     /// Whether the nominal flight from liftoff on `i` through `goal` lands on `j` first.
     fn flight_is_clear(&self, terrain: &Terrain, geometry: &TerrainGeometry, goal: Apex) -> bool {
         let (arc, t_td) = self.nominal_flight(goal);
-        self.reads(&arc, t_td, geometry.params().body_radius + READ_PAD);
+        let c = geometry.params();
+        // The body sweep inflates the ball by up to a chord's sagitta.
+        let reach = c.body_radius * (1.0 + c.sagitta_fraction.max(0.0));
+        self.reads(&arc, t_td, reach + READ_PAD);
         let foot_clear = matches!(first_contact(terrain, &arc, 0.0),
             Contact::Touchdown { y, height, .. }
                 if (height - self.sj.segment.height).abs() < 1e-12 && self.sj.segment.contains(y));
@@ -473,9 +476,17 @@ impl Pair<'_> {
         // The body (a ball ρ0 above the virtual foot) and the vertical leg at liftoff
         // and at touchdown, against the terrain's solid geometry.
         let rho0 = self.ri.params.rho0;
-        let body = arc.shifted(0.0, rho0);
         let (y_lo, _) = arc.at(0.0);
         let (y_td, _) = arc.at(t_td);
+        if body_clears_flat_ground(c, rho0, arc.g, t_td)
+            && terrain.is_flat_over(
+                y_lo.min(y_td) - reach - READ_PAD,
+                y_lo.max(y_td) + reach + READ_PAD,
+            )
+        {
+            return true;
+        }
+        let body = arc.shifted(0.0, rho0);
         geometry.body_arc_collides(&body, 0.0, t_td).is_none()
             && !geometry.leg_collides(
                 (y_lo, self.si.segment.height + rho0),
@@ -486,6 +497,32 @@ impl Pair<'_> {
                 (y_td, self.sj.segment.height),
             )
     }
+}
+
+/// Whether, over one flat region holding the flight with the body's reach to
+/// spare, the body and leg checks of a flight of `t_td` seconds under gravity `g`
+/// must come out clear, so they need not run. The body's centre stays at least
+/// `ρ0` above the ground (the foot's arc is concave and both its ends are on the
+/// ground), the sweep's chords lie at most their sagitta below the arc and inflate
+/// the ball by it, and the sagitta is at most `sagitta_fraction · r` unless the
+/// chord count is capped; the leg ends `toe_tolerance` above the ground. Margins of
+/// a millimetre cover parry's tolerances.
+fn body_clears_flat_ground(
+    c: &crate::collision::CollisionParams,
+    rho0: f64,
+    g: f64,
+    t_td: f64,
+) -> bool {
+    let r = c.body_radius;
+    let target = c.sagitta_fraction * r;
+    if !(target > 0.0 && t_td.is_finite() && t_td >= 0.0) {
+        return false;
+    }
+    let chords = t_td * (g.abs() / (8.0 * target)).sqrt();
+    chords <= c.max_chords as f64
+        && rho0 - r - target > 1e-3
+        && c.toe_tolerance > 1e-3
+        && c.toe_tolerance < rho0
 }
 
 /// Statistics of one call, for the planner's counters.
@@ -587,9 +624,7 @@ fn choose(
             choice
         }
         // Edges under the flights, but none caps a score: the same search again.
-        (Some((choice, _)), Some(_)) if pair.caps_nothing(terrain, &shape.free_flights) => {
-            choice
-        }
+        (Some((choice, _)), Some(_)) if pair.caps_nothing(terrain, &shape.free_flights) => choice,
         (Some(_), Some(_)) => {
             search(
                 &shape.scored,

@@ -748,3 +748,80 @@ fn ground_outside_the_read_interval_does_not_change_the_choice() {
     // Teeth: ground the choice did read does matter.
     assert!(changed >= 50, "{changed} of {inside_checks}");
 }
+
+/// The shortcut of [`Pair::flight_is_clear`] over flat ground: wherever
+/// `body_clears_flat_ground` and the flatness test let it skip the body and leg
+/// checks, running those checks finds them clear. Flights of many speeds and
+/// heights from liftoff points across every region of the test courses, the
+/// skipped ones and a count of how many there were.
+#[test]
+fn flat_ground_shortcut_only_skips_clear_checks() {
+    let params = crate::model::Params::default();
+    let c = CollisionParams::default();
+    let reach = c.body_radius * (1.0 + c.sagitta_fraction) + READ_PAD;
+    let (mut skipped, mut checked) = (0usize, 0usize);
+    for terrain in [
+        handmade(),
+        Terrain::builtin("rough-10m").unwrap(),
+        Terrain::builtin("well-14m").unwrap(),
+    ] {
+        let geometry = TerrainGeometry::new(&terrain, c).unwrap();
+        let (a, b) = terrain.span();
+        let mut y0 = a;
+        while y0 < b {
+            y0 += 0.013;
+            let Some(h) = terrain.height_at(y0) else {
+                continue;
+            };
+            for vy in [-2.4, -1.1, -0.3, 0.0, 0.4, 1.2, 2.4] {
+                for vz in [0.5, 1.5, 2.5, 3.5] {
+                    let arc = BallisticArc::new(y0, h, vy, vz, params.g);
+                    let t_td = arc.descending_time_at(h).unwrap_or(0.0);
+                    let (y1, _) = arc.at(t_td);
+                    let flat = terrain.is_flat_over(y0.min(y1) - reach, y0.max(y1) + reach);
+                    checked += 1;
+                    if !(flat && body_clears_flat_ground(&c, params.rho0, arc.g, t_td)) {
+                        continue;
+                    }
+                    skipped += 1;
+                    let body = arc.shifted(0.0, params.rho0);
+                    assert!(
+                        geometry.body_arc_collides(&body, 0.0, t_td).is_none(),
+                        "body hits flat ground: y0 {y0}, v ({vy}, {vz})"
+                    );
+                    for y in [y0, y1] {
+                        assert!(
+                            !geometry.leg_collides((y, h + params.rho0), (y, h)),
+                            "leg hits flat ground at {y}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        skipped > 5_000 && skipped < checked,
+        "{skipped} of {checked}"
+    );
+}
+
+/// The shortcut refuses parameters under which the checks could find a contact:
+/// a body as large as the leg, or chords too few for the sagitta bound.
+#[test]
+fn flat_ground_shortcut_refuses_unsafe_parameters() {
+    let c = CollisionParams::default();
+    let rho0 = crate::model::Params::default().rho0;
+    assert!(body_clears_flat_ground(&c, rho0, 9.81, 1.0));
+    let big = CollisionParams {
+        body_radius: rho0,
+        ..c
+    };
+    assert!(!body_clears_flat_ground(&big, rho0, 9.81, 1.0));
+    let few = CollisionParams { max_chords: 1, ..c };
+    assert!(!body_clears_flat_ground(&few, rho0, 9.81, 1.0));
+    let no_toe = CollisionParams {
+        toe_tolerance: 0.0,
+        ..c
+    };
+    assert!(!body_clears_flat_ground(&no_toe, rho0, 9.81, 1.0));
+}
