@@ -138,9 +138,31 @@ impl OnlinePlanner {
             }
         });
 
+        // Policies whose instances were added, removed or changed safety are
+        // re-deployed in full; for an instance whose cost alone changed, comparing
+        // it with the deployed first instance suffices, unless it was that one and
+        // got worse.
         for a in changed {
-            if let Some(i) = self.instantiated.get(a) {
-                self.dirty.insert(i.situated, ());
+            let Some(s) = self.instantiated.get(a).map(|i| i.situated) else {
+                continue;
+            };
+            if self.dirty.contains_key(s) {
+                continue;
+            }
+            let k = self
+                .costs
+                .g(Node::Instance(a))
+                .is_finite()
+                .then(|| self.key(a));
+            match (self.first_instance.get(s).copied(), k) {
+                (Some((fk, b)), Some(k)) if b == a && k <= fk => self.deploy_first(s, Some((k, a))),
+                (Some((_, b)), _) if b == a => {
+                    self.dirty.insert(s, ());
+                }
+                (first, Some(k)) if first.is_none_or(|(fk, _)| k < fk) => {
+                    self.deploy_first(s, Some((k, a)))
+                }
+                _ => {}
             }
         }
         let dirty: Vec<SituatedId> = self.dirty.keys().collect();
@@ -177,6 +199,11 @@ impl OnlinePlanner {
             .filter(|&a| self.costs.g(Node::Instance(a)).is_finite())
             .map(|a| (self.key(a), a))
             .min();
+        self.deploy_first(s, best);
+    }
+
+    /// Makes `best` the deployed first instance of `s` (none: `s` is not deployed).
+    fn deploy_first(&mut self, s: SituatedId, best: Option<(DeployKey, PolicyId)>) {
         let old = self.first_instance.get(s).copied();
         if old == best {
             return;
