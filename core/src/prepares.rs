@@ -133,6 +133,41 @@ impl PreparesGraph {
                 PreparesNode::Instantiated(_) => None,
             })
     }
+    /// Calls `f` for each situated policy whose domain holds `a`'s goal: the loop
+    /// form of [`PreparesGraph::prepared_by`], for the cost repair's hot paths.
+    pub fn for_each_prepared(&self, a: PolicyId, mut f: impl FnMut(SituatedId)) {
+        if let Some(&n) = self.instantiated.get(a) {
+            for m in self.graph.neighbors_directed(n, Direction::Outgoing) {
+                if let PreparesNode::Situated(s) = self.graph[m] {
+                    f(s);
+                }
+            }
+        }
+    }
+
+    /// Calls `f` for each instance of `s`: the loop form of
+    /// [`PreparesGraph::instances_of`].
+    pub fn for_each_instance(&self, s: SituatedId, mut f: impl FnMut(PolicyId)) {
+        if let Some(&n) = self.situated.get(s) {
+            for m in self.graph.neighbors_directed(n, Direction::Outgoing) {
+                if let PreparesNode::Instantiated(a) = self.graph[m] {
+                    f(a);
+                }
+            }
+        }
+    }
+
+    /// Calls `f` for each instance whose goal lies in `s`'s domain: the loop form
+    /// of [`PreparesGraph::preparers_of`].
+    pub fn for_each_preparer(&self, s: SituatedId, mut f: impl FnMut(PolicyId)) {
+        if let Some(&n) = self.situated.get(s) {
+            for m in self.graph.neighbors_directed(n, Direction::Incoming) {
+                if let PreparesNode::Instantiated(a) = self.graph[m] {
+                    f(a);
+                }
+            }
+        }
+    }
 
     /// Whether instance `a` prepares instance `b` of situated policy `sb` (Def. 2).
     pub fn prepares(&self, a: PolicyId, sb: SituatedId) -> bool {

@@ -84,5 +84,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             v[v.len() - 1]
         );
     }
+    println!("  stats: {:?}", o.stats());
     Ok(())
 }

@@ -30,64 +30,77 @@ fn ordered(x: f64) -> i64 {
     b ^ ((((b >> 63) as u64) >> 1) as i64)
 }
 
+/// The cost graph over situated policies. An instance's cost is fixed by those of
+/// the domains its goal lies in, `c(a) = 1 + min c(t)` (0 for a goal policy), so the
+/// repair queues situated policies only, `c(s) = min(h(s), min_a c(a))`, and reads
+/// instance costs through [`View::instance_cost`]: about 26 instances share each
+/// situated policy, and settling them one by one was most of the repair.
 struct View<'a> {
     graph: &'a PreparesGraph,
     instantiated: &'a SlotMap<PolicyId, InstantiatedPolicy>,
     frontier: &'a SecondaryMap<SituatedId, f64>,
 }
 
+/// Folds a cost into (minimum, how many attain it).
+fn min_count(acc: (f64, u32), c: f64) -> (f64, u32) {
+    if c < acc.0 {
+        (c, 1)
+    } else if c == acc.0 && c.is_finite() {
+        (acc.0, acc.1 + 1)
+    } else {
+        acc
+    }
+}
+
+impl View<'_> {
+    /// `c(a)` from the situated costs `g`, with how many prepared domains attain it.
+    fn instance_cost(&self, a: PolicyId, g: &Costs) -> (f64, u32) {
+        match self.instantiated.get(a) {
+            Some(i) if i.target.is_none() => (0.0, 1),
+            Some(_) => {
+                let mut acc = (f64::INFINITY, 0);
+                self.graph
+                    .for_each_prepared(a, |s| acc = min_count(acc, g.g(Node::Situated(s))));
+                (1.0 + acc.0, acc.1)
+            }
+            None => (f64::INFINITY, 0),
+        }
+    }
+}
+
 impl Chain for View<'_> {
     fn lookahead(&self, n: Node, g: &Costs) -> (f64, u32) {
-        // The minimum and how many attain it.
-        let min_count = |acc: (f64, u32), c: f64| {
-            if c < acc.0 {
-                (c, 1)
-            } else if c == acc.0 && c.is_finite() {
-                (acc.0, acc.1 + 1)
-            } else {
-                acc
-            }
-        };
         match n {
-            Node::Instance(a) => match self.instantiated.get(a) {
-                Some(i) if i.target.is_none() => (0.0, 1),
-                Some(_) => {
-                    let (m, k) = self
-                        .graph
-                        .prepared_by(a)
-                        .map(|s| g.g(Node::Situated(s)))
-                        .fold((f64::INFINITY, 0), min_count);
-                    (1.0 + m, k)
-                }
-                None => (f64::INFINITY, 0),
-            },
             Node::Situated(s) => {
                 let h = self.frontier.get(s).copied().unwrap_or(f64::INFINITY);
-                self.graph
-                    .instances_of(s)
-                    .map(|b| g.g(Node::Instance(b)))
-                    .fold(min_count((f64::INFINITY, 0), h), min_count)
+                // Support counts (instance, domain) pairs, as predecessors list them.
+                let mut acc = min_count((f64::INFINITY, 0), h);
+                self.graph.for_each_instance(s, |b| {
+                    let (c, k) = self.instance_cost(b, g);
+                    if c < acc.0 {
+                        acc = (c, k);
+                    } else if c == acc.0 && c.is_finite() {
+                        acc.1 += k;
+                    }
+                });
+                acc
             }
+            Node::Instance(_) => (f64::INFINITY, 0),
         }
     }
 
-    fn weight(&self, p: Node, _n: Node) -> f64 {
-        match p {
-            // An instance's lookahead is one stride more than the domain's cost…
-            Node::Instance(_) => 1.0,
-            // …a situated policy's, its cheapest instance's.
-            Node::Situated(_) => 0.0,
-        }
+    fn weight(&self, _p: Node, _n: Node) -> f64 {
+        1.0 // one stride: an instance of p whose goal lies in n's domain
     }
 
     fn predecessors(&self, n: Node, out: &mut Vec<Node>) {
-        match n {
-            Node::Situated(s) => out.extend(self.graph.preparers_of(s).map(Node::Instance)),
-            Node::Instance(a) => {
+        if let Node::Situated(t) = n {
+            // Once per (instance, domain) fact, as the support counts them.
+            self.graph.for_each_preparer(t, |a| {
                 if let Some(i) = self.instantiated.get(a) {
                     out.push(Node::Situated(i.situated));
                 }
-            }
+            });
         }
     }
 }
@@ -96,23 +109,28 @@ impl OnlinePlanner {
     /// Touches every node queued by the change, repairs the costs, and re-deploys
     /// the situated policies whose instances changed cost. Returns the nodes settled.
     pub(super) fn repair_costs(&mut self) -> usize {
-        let mut touched = std::mem::take(&mut self.touched);
-        // A situated policy is touched once per instance added or removed.
-        touched.sort_unstable();
-        touched.dedup();
+        let touched = std::mem::take(&mut self.touched);
         let view = View {
             graph: &self.graph,
             instantiated: &self.instantiated,
             frontier: &self.frontier,
         };
-        for n in touched {
-            let alive = match n {
-                Node::Situated(s) => self.situated.contains_key(s),
-                Node::Instance(a) => self.instantiated.contains_key(a),
-            };
-            if alive {
-                self.costs.touch(&view, n);
-            }
+        // An instance's facts or existence feed its situated policy's lookahead.
+        let mut fresh_costs: Vec<PolicyId> = Vec::new();
+        let mut owners: Vec<Node> = touched
+            .into_iter()
+            .filter_map(|n| match n {
+                Node::Situated(s) => self.situated.contains_key(s).then_some(n),
+                Node::Instance(a) => self.instantiated.get(a).map(|i| {
+                    fresh_costs.push(a);
+                    Node::Situated(i.situated)
+                }),
+            })
+            .collect();
+        owners.sort_unstable();
+        owners.dedup();
+        for n in owners {
+            self.costs.touch(&view, n);
         }
         let mut starts = Vec::new();
         if let (Some(z), true) = (self.robot, self.focus) {
@@ -131,12 +149,25 @@ impl OnlinePlanner {
             });
         }
         let starts = (!starts.is_empty()).then_some(&starts[..]);
-        let mut changed = Vec::new();
+        let mut changed_domains = Vec::new();
         let settled = self.costs.repair(&view, starts, |n| {
-            if let Node::Instance(a) = n {
-                changed.push(a);
+            if let Node::Situated(t) = n {
+                changed_domains.push(t);
             }
         });
+        // The instances whose goal lies in a domain whose cost changed, and those
+        // whose facts changed: their costs, kept for the deployment keys.
+        changed_domains.sort_unstable();
+        changed_domains.dedup();
+        let mut changed = fresh_costs;
+        for &t in &changed_domains {
+            self.graph.for_each_preparer(t, |a| changed.push(a));
+        }
+        // (Repeats are cheaper to recompute than to sort away.)
+        for &a in &changed {
+            let c = view.instance_cost(a, &self.costs).0;
+            self.inst_cost.insert(a, c);
+        }
 
         // Policies whose instances were added, removed or changed safety are
         // re-deployed in full; for an instance whose cost alone changed, comparing
@@ -149,11 +180,7 @@ impl OnlinePlanner {
             if self.dirty.contains_key(s) {
                 continue;
             }
-            let k = self
-                .costs
-                .g(Node::Instance(a))
-                .is_finite()
-                .then(|| self.key(a));
+            let k = self.instance_cost(a).is_finite().then(|| self.key(a));
             match (self.first_instance.get(s).copied(), k) {
                 (Some((fk, b)), Some(k)) if b == a && k <= fk => self.deploy_first(s, Some((k, a))),
                 (Some((_, b)), _) if b == a => {
@@ -173,6 +200,11 @@ impl OnlinePlanner {
         settled
     }
 
+    /// The cost-to-goal of instance `a` (strides), as of the last repair.
+    pub(super) fn instance_cost(&self, a: PolicyId) -> f64 {
+        self.inst_cost.get(a).copied().unwrap_or(f64::INFINITY)
+    }
+
     fn key(&self, a: PolicyId) -> DeployKey {
         let i = &self.instantiated[a];
         let s = &self.situated[i.situated];
@@ -182,7 +214,7 @@ impl OnlinePlanner {
             .map(|t| (t.segment.index, t.template))
             .unwrap_or((i64::MIN, usize::MAX));
         DeployKey {
-            cost: self.costs.g(Node::Instance(a)).to_bits(),
+            cost: self.instance_cost(a).to_bits(),
             safety: Reverse(ordered(i.safety)),
             tie: (s.segment.index, s.template, ts, tt),
         }
@@ -196,7 +228,7 @@ impl OnlinePlanner {
         let best = self
             .graph
             .instances_of(s)
-            .filter(|&a| self.costs.g(Node::Instance(a)).is_finite())
+            .filter(|&a| self.instance_cost(a).is_finite())
             .map(|a| (self.key(a), a))
             .min();
         self.deploy_first(s, best);

@@ -224,6 +224,9 @@ pub struct OnlinePlanner {
     pair_reads: SecondaryMap<SituatedId, PairReads>,
     goal_instance: SecondaryMap<SituatedId, PolicyId>,
     costs: Costs,
+    /// Each instance's cost `1 + min c(domain)`, refreshed after each repair for the
+    /// instances whose domains' costs or facts changed.
+    inst_cost: SecondaryMap<PolicyId, f64>,
     /// The terrain-free part of (31), per pair shape.
     table: ChoiceTable,
     /// Provisional cost-to-go of frontier policies.
@@ -305,6 +308,7 @@ impl OnlinePlanner {
             pair_reads: SecondaryMap::new(),
             goal_instance: SecondaryMap::new(),
             costs: Costs::default(),
+            inst_cost: SecondaryMap::new(),
             table: ChoiceTable::new(),
             frontier: SecondaryMap::new(),
             first_instance: SecondaryMap::new(),
@@ -450,7 +454,7 @@ impl OnlinePlanner {
 
     /// The cost-to-goal of an instance (strides; `INFINITY` when it leads nowhere).
     pub fn cost(&self, a: PolicyId) -> f64 {
-        self.costs.g(Node::Instance(a))
+        self.instance_cost(a)
     }
 
     /// The cost-to-goal of a situated policy.

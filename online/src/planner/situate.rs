@@ -13,8 +13,9 @@
 use super::{OnlinePlanner, PairReads, Slot, UpdateReport};
 use crate::cost::Node;
 use rayon::prelude::*;
-use std::collections::{BTreeSet, HashMap, HashSet};
+use std::collections::BTreeSet;
 use std::sync::Arc;
+use stride_core::index::FastMap;
 use stride_core::instantiate::{
     can_meet, choose_goal_with, ChoiceTable, ChoiceWork, GoalChoice, PairShape, ShapeChoices,
 };
@@ -147,11 +148,12 @@ impl OnlinePlanner {
         }
         for &j in &fresh_situated {
             let sj = &self.situated[j];
-            self.goal_boxes.for_each_intersecting(&sj.domain_box, |i, _| {
-                if !is_fresh(i, &fresh_situated) && can(&self.situated[i], sj) {
-                    pairs.push((i, j));
-                }
-            });
+            self.goal_boxes
+                .for_each_intersecting(&sj.domain_box, |i, _| {
+                    if !is_fresh(i, &fresh_situated) && can(&self.situated[i], sj) {
+                        pairs.push((i, j));
+                    }
+                });
         }
         for &(a, b) in changed {
             let band = y_band(a - self.reach.pair, b + self.reach.pair);
@@ -351,6 +353,7 @@ impl OnlinePlanner {
             }
         }
         self.costs.remove(Node::Instance(a));
+        self.inst_cost.remove(a);
         if self.situated.contains_key(inst.situated) {
             self.touched.push(Node::Situated(inst.situated));
             self.dirty.insert(inst.situated, ());
@@ -399,8 +402,8 @@ impl OnlinePlanner {
         if missing.is_empty() {
             return out;
         }
-        let mut seen = HashSet::new();
-        missing.retain(|m| seen.insert(m.0));
+        let mut seen: FastMap<PairShape, ()> = FastMap::default();
+        missing.retain(|m| seen.insert(m.0, ()).is_none());
         let (situated, regions) = (&self.situated, &self.regions);
         let one = |&(_, i, j): &(PairShape, SituatedId, SituatedId)| {
             let (si, sj) = (&situated[i], &situated[j]);
@@ -411,7 +414,7 @@ impl OnlinePlanner {
         } else {
             missing.par_iter().with_min_len(8).map(one).collect()
         };
-        let fresh: HashMap<PairShape, Arc<ShapeChoices>> = computed.iter().cloned().collect();
+        let fresh: FastMap<PairShape, Arc<ShapeChoices>> = computed.iter().cloned().collect();
         for (shape, c) in computed {
             self.table.insert(shape, c);
         }
