@@ -379,9 +379,9 @@ impl OnlinePlanner {
                 self.goal_instance.insert(inst.situated, a);
             }
         }
+        // Touching the instance touches its situated policy, and the repair compares
+        // it with the deployed first instance.
         self.touched.push(Node::Instance(a));
-        self.touched.push(Node::Situated(inst.situated));
-        self.dirty.insert(inst.situated, ());
         report.instances_added += 1;
         a
     }
