@@ -178,6 +178,25 @@ fn whole_terrain_at_once_matches_the_static_planner() {
     assert!(o.goal_policies().count() > 0);
 }
 
+/// With `d_e` not capped (as the static planner), a patch changes the edge
+/// distance of every segment on its flat run: the update must reach them all (and
+/// keep its slot range finite) to end as the static plan.
+#[test]
+fn uncapped_edge_distance_in_patches_matches_the_static_planner() {
+    let t = course(5.0);
+    let mut cfg = config(false);
+    cfg.plan.edge_distance_cap = None;
+    let plan = Plan::build(cfg.plan.clone(), t.clone(), GOAL).unwrap();
+    let (want, _) = picture(&plan.situated, &plan.instantiated, |a| {
+        plan.graph.prepared_by(a).collect()
+    });
+    let o = reveal(cfg, &patches(&t, &[0.3, 0.55, 0.8], &[2, 0, 3, 1], &[true]));
+    let (got, _) = online_picture(&o);
+    assert_eq!(got.situated, want.situated);
+    assert_eq!(got.instances, want.instances);
+    assert_eq!(got.facts, want.facts);
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
 

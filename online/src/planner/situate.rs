@@ -54,12 +54,19 @@ impl OnlinePlanner {
         let cap = self.config.plan.edge_distance_cap.unwrap_or(f64::INFINITY);
         // 1. Segment slots whose existence, height or capped d_e may have changed.
         let mut ks: BTreeSet<i64> = BTreeSet::new();
+        // Without a cap a change moves d_e along its whole flat run: every slot of
+        // the known span may change (clamped there, so the slot numbers stay finite).
+        let (span_lo, span_hi) = self
+            .known
+            .span()
+            .map_or((f64::NEG_INFINITY, f64::INFINITY), |(a, b)| (a - w, b + w));
         for &(a, b) in changed {
             let (lo, hi) = if cap.is_finite() {
                 (a - cap - w, b + cap + w)
             } else {
                 (f64::NEG_INFINITY, f64::INFINITY)
             };
+            let (lo, hi) = (lo.max(span_lo).min(a - w), hi.min(span_hi).max(b + w));
             let lo = lo.max(self.known.floor());
             if lo > hi {
                 continue;
