@@ -194,7 +194,11 @@ impl ShapeChoices {
         ShapeChoices {
             scored,
             candidates: cands.len(),
-            free_flights: flights.into_inner(),
+            free_flights: {
+                let mut f = flights.into_inner();
+                f.shrink_to_fit();
+                f
+            },
             free,
         }
     }
@@ -202,35 +206,85 @@ impl ShapeChoices {
 
 /// [`ShapeChoices`] by [`PairShape`], for one template set: the terrain-free work
 /// of (31), done once per shape. Its entries are pure functions of their shape, so
-/// a table gives the same choices however it was filled.
-#[derive(Debug, Clone, Default)]
+/// a table gives the same choices however it was filled and whatever it forgot.
+///
+/// Memory is bounded by two generations: when the current one outgrows its byte
+/// budget it becomes the old one (the previous old one is dropped), and shapes
+/// read from the old one through [`ChoiceTable::lookup`] move back to the current.
+/// Shapes in use near the robot stay; those of terrain left behind go.
+#[derive(Debug, Clone)]
 pub struct ChoiceTable {
     shapes: FastMap<PairShape, Arc<ShapeChoices>>,
+    old: FastMap<PairShape, Arc<ShapeChoices>>,
+    /// Approximate heap bytes of the current generation.
+    bytes: usize,
+    budget: usize,
 }
 
-/// Shapes held before a [`ChoiceTable`] starts afresh (bounds its memory on long
-/// courses with many distinct height steps).
-const TABLE_CAPACITY: usize = 1 << 17;
+/// Bytes per generation of a [`ChoiceTable::new`] table (two generations at most).
+pub const TABLE_BUDGET: usize = 16 << 20;
+
+impl Default for ChoiceTable {
+    fn default() -> Self {
+        Self::with_budget(TABLE_BUDGET)
+    }
+}
+
+impl ShapeChoices {
+    /// Approximate heap bytes held, with the table's entry for it.
+    fn bytes(&self) -> usize {
+        std::mem::size_of::<ShapeChoices>()
+            + std::mem::size_of::<(PairShape, Arc<ShapeChoices>)>()
+            + 16
+            + self.scored.capacity() * std::mem::size_of::<Scored>()
+            + self.free_flights.capacity() * std::mem::size_of::<GoalChoice>()
+    }
+}
 
 impl ChoiceTable {
-    /// An empty table.
+    /// An empty table with the default budget.
     pub fn new() -> Self {
         Self::default()
     }
 
-    /// Shapes held.
+    /// An empty table whose current generation holds about `bytes` bytes.
+    pub fn with_budget(bytes: usize) -> Self {
+        ChoiceTable {
+            shapes: FastMap::default(),
+            old: FastMap::default(),
+            bytes: 0,
+            budget: bytes,
+        }
+    }
+
+    /// Shapes held (both generations).
     pub fn len(&self) -> usize {
-        self.shapes.len()
+        self.shapes.len() + self.old.len()
     }
 
     /// Whether the table is empty.
     pub fn is_empty(&self) -> bool {
-        self.shapes.is_empty()
+        self.len() == 0
     }
 
-    /// The candidates of `shape`, if computed.
+    /// Approximate heap bytes held (both generations' entries).
+    pub fn bytes(&self) -> usize {
+        self.bytes + self.old.values().map(|c| c.bytes()).sum::<usize>()
+    }
+
+    /// The candidates of `shape`, if held.
     pub fn get(&self, shape: &PairShape) -> Option<&Arc<ShapeChoices>> {
-        self.shapes.get(shape)
+        self.shapes.get(shape).or_else(|| self.old.get(shape))
+    }
+
+    /// The candidates of `shape`, if held, moved to the current generation.
+    pub fn lookup(&mut self, shape: &PairShape) -> Option<Arc<ShapeChoices>> {
+        if let Some(c) = self.shapes.get(shape) {
+            return Some(c.clone());
+        }
+        let c = self.old.remove(shape)?;
+        self.insert(*shape, c.clone());
+        Some(c)
     }
 
     /// The candidates of the pair's shape, computed now if missing.
@@ -242,8 +296,8 @@ impl ChoiceTable {
         sj: &SituatedPolicy,
     ) -> Arc<ShapeChoices> {
         let shape = PairShape::of(si, sj);
-        if let Some(c) = self.shapes.get(&shape) {
-            return c.clone();
+        if let Some(c) = self.lookup(&shape) {
+            return c;
         }
         let c = Arc::new(ShapeChoices::compute(ri, si, rj, sj, &shape));
         self.insert(shape, c.clone());
@@ -263,12 +317,17 @@ impl ChoiceTable {
         (shape, c)
     }
 
-    /// Stores computed candidates.
+    /// Stores computed candidates in the current generation.
     pub fn insert(&mut self, shape: PairShape, c: Arc<ShapeChoices>) {
-        if self.shapes.len() >= TABLE_CAPACITY {
-            self.shapes.clear();
+        let b = c.bytes();
+        if self.bytes + b > self.budget && !self.shapes.is_empty() {
+            self.old = std::mem::take(&mut self.shapes);
+            self.bytes = 0;
         }
-        self.shapes.insert(shape, c);
+        self.bytes += b;
+        if let Some(prev) = self.shapes.insert(shape, c) {
+            self.bytes -= prev.bytes();
+        }
     }
 }
 

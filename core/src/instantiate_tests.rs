@@ -825,3 +825,41 @@ fn flat_ground_shortcut_refuses_unsafe_parameters() {
     };
     assert!(!body_clears_flat_ground(&no_toe, rho0, 9.81, 1.0));
 }
+
+/// A table with a small budget forgets shapes but never answers differently, and
+/// holds at most two generations' worth.
+#[test]
+fn a_small_table_stays_small_and_answers_as_a_large_one() {
+    let course = Course::builtin("rough-10m");
+    let budget = 256 << 10;
+    let mut small = ChoiceTable::with_budget(budget);
+    let mut large = ChoiceTable::with_budget(usize::MAX);
+    let (terrain, geometry) = (&course.terrain, Some(&course.geometry));
+    let mut largest = 0;
+    for &(i, j) in strided(&course.pairs(), 2, 0).iter() {
+        let (si, sj) = (&course.situated[i], &course.situated[j]);
+        let (ri, rj) = (course.ri(i), course.ri(j));
+        let (a, b) = (small.entry(ri, si, rj, sj), large.entry(ri, si, rj, sj));
+        largest = largest.max(a.bytes());
+        assert!(same_shape(&a, &b), "{}", course.describe(i, j));
+        let (mut wa, mut wb) = (ChoiceWork::default(), ChoiceWork::default());
+        assert_eq!(
+            choice_bits(choose_goal_with(
+                &a, ri, si, rj, sj, terrain, geometry, &mut wa
+            )),
+            choice_bits(choose_goal_with(
+                &b, ri, si, rj, sj, terrain, geometry, &mut wb
+            )),
+        );
+        assert!(
+            small.bytes() <= 2 * budget + largest,
+            "{} bytes",
+            small.bytes()
+        );
+    }
+    assert!(
+        large.bytes() > 4 * budget,
+        "the course must overflow the small table"
+    );
+    assert!(small.len() < large.len());
+}

@@ -3,13 +3,18 @@
 //!
 //! # Costs
 //! The cost is the number of strides to the goal; the safety measure (34) is only
-//! the tie-break of the deployment order (see [`crate::planner`]). Over the two
-//! kinds of node of [`stride_core::prepares::PreparesGraph`]:
+//! the tie-break of the deployment order (see [`crate::planner`]). Over the
+//! factored [`stride_core::prepares::PreparesGraph`]:
 //!
 //! * instance `a`: `c(a) = 0` for a goal policy, else `1 + min { c(s) : goal(a) ∈ D(s) }`;
 //! * situated `s`: `c(s) = min { c(b) : b instantiates s }`, and, for a policy at the
 //!   frontier of the known ground (it may prepare domains not yet sensed), also
 //!   its provisional cost-to-go, an admissible (never too high) estimate.
+//!
+//! The planner queues situated policies only: substituting the first line in the
+//! second, `c(s) = min(h(s), min_b [goal policy ? 0 : 1 + min_{goal(b) ∈ D(t)} c(t)])`,
+//! a graph on situated policies with unit steps, whose instance costs are read off
+//! their domains' ([`crate::planner`] keeps them for the deployment keys).
 //!
 //! Every stride costs 1, so the fixed point is unique and a selected instance's goal
 //! lies in the domain of a situated policy of cost exactly one less: the stride

@@ -400,7 +400,7 @@ impl OnlinePlanner {
         let mut missing: Vec<(PairShape, SituatedId, SituatedId)> = Vec::new();
         for &(i, j) in pairs {
             let shape = PairShape::of(&self.situated[i], &self.situated[j]);
-            let got = self.table.get(&shape).cloned();
+            let got = self.table.lookup(&shape);
             if got.is_none() {
                 missing.push((shape, i, j));
             }
