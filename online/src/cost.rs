@@ -11,7 +11,7 @@
 //!   frontier of the known ground (it may prepare domains not yet sensed), also
 //!   its provisional cost-to-go, an admissible (never too high) estimate.
 //!
-//! The planner queues situated policies only: substituting the first line in the
+//! The repair's nodes are situated policies only: substituting the first line in the
 //! second, `c(s) = min(h(s), min_b [goal policy ? 0 : 1 + min_{goal(b) ∈ D(t)} c(t)])`,
 //! a graph on situated policies with unit steps, whose instance costs are read off
 //! their domains' ([`crate::planner`] keeps them for the deployment keys).
@@ -37,26 +37,21 @@
 use slotmap::SecondaryMap;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
-use stride_core::policy::{PolicyId, SituatedId};
+use stride_core::policy::SituatedId;
 
-/// A node of the cost graph.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Node {
-    /// A situated policy.
-    Situated(SituatedId),
-    /// An instantiated policy.
-    Instance(PolicyId),
-}
+/// A node of the cost graph: a situated policy.
+pub type Node = SituatedId;
+
+/// Every step (one stride) costs this: `rhs(p) ≤ STEP + g(n)` for a successor `n`.
+const STEP: f64 = 1.0;
 
 /// What the repair needs to know of the graph.
 pub trait Chain {
     /// The lookahead `rhs(n)` from the current costs `g`, and its support: how many
-    /// successors (or provisional costs) attain it.
+    /// (instance, successor) pairs, or provisional costs, attain it.
     fn lookahead(&self, n: Node, g: &Costs) -> (f64, u32);
-    /// The nodes whose lookahead reads `g(n)`.
+    /// The nodes whose lookahead reads `g(n)`, once per pair counted in its support.
     fn predecessors(&self, n: Node, out: &mut Vec<Node>);
-    /// The cost of the step from predecessor `p` to `n`: `rhs(p) ≤ weight + g(n)`.
-    fn weight(&self, p: Node, n: Node) -> f64;
 }
 
 /// Order-preserving key of a non-negative cost (`f64::INFINITY` included).
@@ -171,37 +166,21 @@ const UNKNOWN: Entry = Entry {
 /// Costs and the queue of inconsistent nodes.
 #[derive(Debug, Clone, Default)]
 pub struct Costs {
-    situated: SecondaryMap<SituatedId, Entry>,
-    instances: SecondaryMap<PolicyId, Entry>,
+    nodes: SecondaryMap<SituatedId, Entry>,
     queue: BucketQueue,
     queued_len: usize,
 }
 
 impl Costs {
     fn entry(&self, n: Node) -> Entry {
-        match n {
-            Node::Situated(s) => self.situated.get(s),
-            Node::Instance(a) => self.instances.get(a),
-        }
-        .copied()
-        .unwrap_or(UNKNOWN)
+        self.nodes.get(n).copied().unwrap_or(UNKNOWN)
     }
 
     fn entry_mut(&mut self, n: Node) -> &mut Entry {
-        match n {
-            Node::Situated(s) => {
-                if !self.situated.contains_key(s) {
-                    self.situated.insert(s, UNKNOWN);
-                }
-                &mut self.situated[s]
-            }
-            Node::Instance(a) => {
-                if !self.instances.contains_key(a) {
-                    self.instances.insert(a, UNKNOWN);
-                }
-                &mut self.instances[a]
-            }
+        if !self.nodes.contains_key(n) {
+            self.nodes.insert(n, UNKNOWN);
         }
+        &mut self.nodes[n]
     }
 
     fn queued(&self, n: Node) -> Option<u64> {
@@ -215,10 +194,7 @@ impl Costs {
     }
 
     fn dequeue(&mut self, n: Node) {
-        let old = match n {
-            Node::Situated(s) => self.situated.get_mut(s).and_then(|e| e.queued.take()),
-            Node::Instance(a) => self.instances.get_mut(a).and_then(|e| e.queued.take()),
-        };
+        let old = self.nodes.get_mut(n).and_then(|e| e.queued.take());
         self.queued_len -= usize::from(old.is_some());
     }
 
@@ -243,10 +219,7 @@ impl Costs {
 
     /// Forgets a removed node (its neighbours must be [`Costs::touch`]ed).
     pub fn remove(&mut self, n: Node) {
-        let old = match n {
-            Node::Situated(s) => self.situated.remove(s),
-            Node::Instance(a) => self.instances.remove(a),
-        };
+        let old = self.nodes.remove(n);
         self.queued_len -= usize::from(old.is_some_and(|e| e.queued.is_some()));
     }
 
@@ -339,7 +312,7 @@ impl Costs {
                 // Lowered: a predecessor's lookahead can only fall to this value
                 // plus its step; no need to rescan its other successors.
                 for &p in &preds {
-                    self.lower(p, rhs + chain.weight(p, n));
+                    self.lower(p, rhs + STEP);
                 }
                 continue;
             }
@@ -350,7 +323,7 @@ impl Costs {
             for &p in &preds {
                 // rhs is always exact, so n attained a predecessor's rhs iff the
                 // old step through n equals it; it changes only if n was the last.
-                let step = g + chain.weight(p, n);
+                let step = g + STEP;
                 let e = self.entry_mut(p);
                 if e.rhs < step {
                     continue;
@@ -371,14 +344,9 @@ impl Costs {
     fn compact(&mut self) {
         if self.queue.len() > 2 * self.queued_len + 4096 {
             let live: Vec<(u64, Node)> = self
-                .situated
+                .nodes
                 .iter()
-                .filter_map(|(s, e)| e.queued.map(|k| (k, Node::Situated(s))))
-                .chain(
-                    self.instances
-                        .iter()
-                        .filter_map(|(a, e)| e.queued.map(|k| (k, Node::Instance(a)))),
-                )
+                .filter_map(|(s, e)| e.queued.map(|k| (k, s)))
                 .collect();
             self.queue.rebuild(live.into_iter());
         }

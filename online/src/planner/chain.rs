@@ -2,6 +2,7 @@
 //! provisional goals.
 
 use super::OnlinePlanner;
+use super::Touched;
 use crate::cost::{Chain, Costs, Node};
 use slotmap::{SecondaryMap, SlotMap};
 use std::cmp::Reverse;
@@ -33,7 +34,7 @@ fn ordered(x: f64) -> i64 {
 /// The cost graph over situated policies. An instance's cost is fixed by those of
 /// the domains its goal lies in, `c(a) = 1 + min c(t)` (0 for a goal policy), so the
 /// repair queues situated policies only, `c(s) = min(h(s), min_a c(a))`, and reads
-/// instance costs through [`View::instance_cost`]: about 26 instances share each
+/// instance costs through [`View::instance_rhs`]: about 26 instances share each
 /// situated policy, and settling them one by one was most of the repair.
 struct View<'a> {
     graph: &'a PreparesGraph,
@@ -41,12 +42,12 @@ struct View<'a> {
     frontier: &'a SecondaryMap<SituatedId, f64>,
 }
 
-/// Folds a cost into (minimum, how many attain it).
-fn min_count(acc: (f64, u32), c: f64) -> (f64, u32) {
+/// Folds `(cost, how many attain it)` into a running (minimum, how many attain it).
+fn min_count(acc: (f64, u32), (c, k): (f64, u32)) -> (f64, u32) {
     if c < acc.0 {
-        (c, 1)
+        (c, k)
     } else if c == acc.0 && c.is_finite() {
-        (acc.0, acc.1 + 1)
+        (acc.0, acc.1 + k)
     } else {
         acc
     }
@@ -54,13 +55,13 @@ fn min_count(acc: (f64, u32), c: f64) -> (f64, u32) {
 
 impl View<'_> {
     /// `c(a)` from the situated costs `g`, with how many prepared domains attain it.
-    fn instance_cost(&self, a: PolicyId, g: &Costs) -> (f64, u32) {
+    fn instance_rhs(&self, a: PolicyId, g: &Costs) -> (f64, u32) {
         match self.instantiated.get(a) {
             Some(i) if i.target.is_none() => (0.0, 1),
             Some(_) => {
                 let mut acc = (f64::INFINITY, 0);
                 self.graph
-                    .for_each_prepared(a, |s| acc = min_count(acc, g.g(Node::Situated(s))));
+                    .for_each_prepared(a, |s| acc = min_count(acc, (g.g(s), 1)));
                 (1.0 + acc.0, acc.1)
             }
             None => (f64::INFINITY, 0),
@@ -69,39 +70,22 @@ impl View<'_> {
 }
 
 impl Chain for View<'_> {
-    fn lookahead(&self, n: Node, g: &Costs) -> (f64, u32) {
-        match n {
-            Node::Situated(s) => {
-                let h = self.frontier.get(s).copied().unwrap_or(f64::INFINITY);
-                // Support counts (instance, domain) pairs, as predecessors list them.
-                let mut acc = min_count((f64::INFINITY, 0), h);
-                self.graph.for_each_instance(s, |b| {
-                    let (c, k) = self.instance_cost(b, g);
-                    if c < acc.0 {
-                        acc = (c, k);
-                    } else if c == acc.0 && c.is_finite() {
-                        acc.1 += k;
-                    }
-                });
-                acc
+    fn lookahead(&self, s: Node, g: &Costs) -> (f64, u32) {
+        let h = self.frontier.get(s).copied().unwrap_or(f64::INFINITY);
+        // Support counts (instance, domain) pairs, as predecessors list them.
+        let mut acc = min_count((f64::INFINITY, 0), (h, 1));
+        self.graph
+            .for_each_instance(s, |b| acc = min_count(acc, self.instance_rhs(b, g)));
+        acc
+    }
+
+    fn predecessors(&self, t: Node, out: &mut Vec<Node>) {
+        // Once per (instance, domain) fact, as the support counts them.
+        self.graph.for_each_preparer(t, |a| {
+            if let Some(i) = self.instantiated.get(a) {
+                out.push(i.situated);
             }
-            Node::Instance(_) => (f64::INFINITY, 0),
-        }
-    }
-
-    fn weight(&self, _p: Node, _n: Node) -> f64 {
-        1.0 // one stride: an instance of p whose goal lies in n's domain
-    }
-
-    fn predecessors(&self, n: Node, out: &mut Vec<Node>) {
-        if let Node::Situated(t) = n {
-            // Once per (instance, domain) fact, as the support counts them.
-            self.graph.for_each_preparer(t, |a| {
-                if let Some(i) = self.instantiated.get(a) {
-                    out.push(Node::Situated(i.situated));
-                }
-            });
-        }
+        });
     }
 }
 
@@ -120,10 +104,10 @@ impl OnlinePlanner {
         let mut owners: Vec<Node> = touched
             .into_iter()
             .filter_map(|n| match n {
-                Node::Situated(s) => self.situated.contains_key(s).then_some(n),
-                Node::Instance(a) => self.instantiated.get(a).map(|i| {
+                Touched::Situated(s) => self.situated.contains_key(s).then_some(s),
+                Touched::Instance(a) => self.instantiated.get(a).map(|i| {
                     fresh_costs.push(a);
-                    Node::Situated(i.situated)
+                    i.situated
                 }),
             })
             .collect();
@@ -144,17 +128,15 @@ impl OnlinePlanner {
                     _ => sp.domain_contains(r, z),
                 };
                 if holds {
-                    starts.push(Node::Situated(s));
+                    starts.push(s);
                 }
             });
         }
         let starts = (!starts.is_empty()).then_some(&starts[..]);
         let mut changed_domains = Vec::new();
-        let settled = self.costs.repair(&view, starts, |n| {
-            if let Node::Situated(t) = n {
-                changed_domains.push(t);
-            }
-        });
+        let settled = self
+            .costs
+            .repair(&view, starts, |t| changed_domains.push(t));
         // The instances whose goal lies in a domain whose cost changed, and those
         // whose facts changed: their costs, kept for the deployment keys.
         changed_domains.sort_unstable();
@@ -165,7 +147,7 @@ impl OnlinePlanner {
         }
         // (Repeats are cheaper to recompute than to sort away.)
         for &a in &changed {
-            let c = view.instance_cost(a, &self.costs).0;
+            let c = view.instance_rhs(a, &self.costs).0;
             self.inst_cost.insert(a, c);
         }
 
@@ -296,7 +278,7 @@ impl OnlinePlanner {
                 Some(h) => self.frontier.insert(s, h),
                 None => self.frontier.remove(s),
             };
-            self.touched.push(Node::Situated(s));
+            self.touched.push(Touched::Situated(s));
         }
     }
 

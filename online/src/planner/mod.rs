@@ -33,7 +33,7 @@ mod chain;
 mod retire;
 mod situate;
 
-use crate::cost::{Costs, Node};
+use crate::cost::Costs;
 use crate::known::KnownTerrain;
 use crate::patch::{PatchError, TerrainPatch};
 use crate::snapshot::{ListEntry, PolicyList};
@@ -175,6 +175,15 @@ struct Slot {
     situated: Vec<SituatedId>,
 }
 
+/// A policy whose cost's inputs changed: a situated policy (its instances or
+/// provisional cost), or an instance (its facts, or itself new); the repair
+/// touches the instance's situated policy and refreshes the instance's cost.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Touched {
+    Situated(SituatedId),
+    Instance(PolicyId),
+}
+
 /// Where the choices of the pairs `(i, j)` of one `i` read the ground.
 #[derive(Debug, Clone, Default)]
 struct PairReads {
@@ -233,8 +242,8 @@ pub struct OnlinePlanner {
     frontier: SecondaryMap<SituatedId, f64>,
     first_instance: SecondaryMap<SituatedId, (DeployKey, PolicyId)>,
     deployed: BTreeMap<DeployKey, PolicyId>,
-    /// Nodes whose lookahead may have changed, to touch before the repair.
-    touched: Vec<Node>,
+    /// Policies whose costs' inputs may have changed, to touch before the repair.
+    touched: Vec<Touched>,
     /// Situated policies whose instances changed, to re-deploy after the repair.
     dirty: SecondaryMap<SituatedId, ()>,
     robot: Option<Apex>,
@@ -459,7 +468,7 @@ impl OnlinePlanner {
 
     /// The cost-to-goal of a situated policy.
     pub fn situated_cost(&self, s: SituatedId) -> f64 {
-        self.costs.g(Node::Situated(s))
+        self.costs.g(s)
     }
 
     /// The provisional cost-to-go of a frontier policy, if it is one.

@@ -10,8 +10,7 @@
 //!
 //! Results whose interval meets a changed interval are recomputed; the rest stay.
 
-use super::{OnlinePlanner, PairReads, Slot, UpdateReport};
-use crate::cost::Node;
+use super::{OnlinePlanner, PairReads, Slot, Touched, UpdateReport};
 use rayon::prelude::*;
 use std::collections::BTreeSet;
 use std::sync::Arc;
@@ -220,7 +219,7 @@ impl OnlinePlanner {
             for s in ss {
                 self.graph.add_prepares(a, s);
             }
-            self.touched.push(Node::Instance(a));
+            self.touched.push(Touched::Instance(a));
         }
         fresh_instances.sort();
         // Facts to test again: surviving instances into new domains, and facts whose
@@ -297,7 +296,7 @@ impl OnlinePlanner {
             self.domains.insert(id, s.domain_box);
             self.goal_boxes.insert(id, s.goal_box);
             self.graph.add_situated(id);
-            self.touched.push(Node::Situated(id));
+            self.touched.push(Touched::Situated(id));
             ids.push(id);
         }
         report.situated_added += ids.len();
@@ -331,12 +330,12 @@ impl OnlinePlanner {
         if let Some((k, _)) = self.first_instance.remove(s) {
             self.deployed.remove(&k);
         }
-        self.costs.remove(Node::Situated(s));
+        self.costs.remove(s);
         self.situated.remove(s);
         self.dirty.remove(s);
         for a in preparers {
             if self.instantiated.contains_key(a) {
-                self.touched.push(Node::Instance(a));
+                self.touched.push(Touched::Instance(a));
             }
         }
         report.situated_removed += 1;
@@ -359,10 +358,9 @@ impl OnlinePlanner {
                 self.goal_instance.remove(inst.situated);
             }
         }
-        self.costs.remove(Node::Instance(a));
         self.inst_cost.remove(a);
         if self.situated.contains_key(inst.situated) {
-            self.touched.push(Node::Situated(inst.situated));
+            self.touched.push(Touched::Situated(inst.situated));
             self.dirty.insert(inst.situated, ());
         }
         report.instances_removed += 1;
@@ -388,7 +386,7 @@ impl OnlinePlanner {
         }
         // Touching the instance touches its situated policy, and the repair compares
         // it with the deployed first instance.
-        self.touched.push(Node::Instance(a));
+        self.touched.push(Touched::Instance(a));
         report.instances_added += 1;
         a
     }
@@ -611,7 +609,7 @@ impl OnlinePlanner {
             } else {
                 self.graph.remove_prepares(a, s);
             }
-            self.touched.push(Node::Instance(a));
+            self.touched.push(Touched::Instance(a));
         }
     }
 
