@@ -395,40 +395,42 @@ impl OnlinePlanner {
     /// the choice table first, in parallel.
     fn shapes_of(&mut self, pairs: &[(SituatedId, SituatedId)]) -> Vec<Option<Arc<ShapeChoices>>> {
         let mut out: Vec<Option<Arc<ShapeChoices>>> = Vec::with_capacity(pairs.len());
-        let mut missing: Vec<(PairShape, SituatedId, SituatedId)> = Vec::new();
-        for &(i, j) in pairs {
+        // The slots still empty, and the first pair of each missing shape.
+        let mut empty: Vec<(usize, PairShape)> = Vec::new();
+        let mut missing: FastMap<PairShape, (SituatedId, SituatedId)> = FastMap::default();
+        for (k, &(i, j)) in pairs.iter().enumerate() {
             let shape = PairShape::of(&self.situated[i], &self.situated[j]);
             let got = self.table.lookup(&shape);
             if got.is_none() {
-                missing.push((shape, i, j));
+                empty.push((k, shape));
+                missing.entry(shape).or_insert((i, j));
             }
             out.push(got);
         }
-        if missing.is_empty() {
+        if empty.is_empty() {
             return out;
         }
-        let mut seen: FastMap<PairShape, ()> = FastMap::default();
-        missing.retain(|m| seen.insert(m.0, ()).is_none());
+        let mut missing: Vec<(PairShape, (SituatedId, SituatedId))> = missing.into_iter().collect();
+        // A fixed order, so that the table fills the same way on every run.
+        missing.sort_unstable_by_key(|m| m.1);
         let (situated, regions) = (&self.situated, &self.regions);
-        let one = |&(_, i, j): &(PairShape, SituatedId, SituatedId)| {
+        let one = |&(_, (i, j)): &(PairShape, (SituatedId, SituatedId))| {
             let (si, sj) = (&situated[i], &situated[j]);
-            ChoiceTable::compute(&regions[si.template], si, &regions[sj.template], sj)
+            ChoiceTable::compute(&regions[si.template], si, &regions[sj.template], sj).1
         };
-        let computed: Vec<_> = if missing.len() < PARALLEL_PAIRS / 8 {
+        let computed: Vec<Arc<ShapeChoices>> = if missing.len() < PARALLEL_PAIRS / 8 {
             missing.iter().map(one).collect()
         } else {
             missing.par_iter().with_min_len(8).map(one).collect()
         };
-        let fresh: FastMap<PairShape, Arc<ShapeChoices>> = computed.iter().cloned().collect();
-        for (shape, c) in computed {
-            self.table.insert(shape, c);
+        // Kept here as well: inserting may retire the table's older generation.
+        let mut fresh: FastMap<PairShape, Arc<ShapeChoices>> = FastMap::default();
+        for ((shape, _), c) in missing.into_iter().zip(computed) {
+            self.table.insert(shape, c.clone());
+            fresh.insert(shape, c);
         }
-        for (slot, &(i, j)) in out.iter_mut().zip(pairs) {
-            if slot.is_none() {
-                *slot = fresh
-                    .get(&PairShape::of(&self.situated[i], &self.situated[j]))
-                    .cloned();
-            }
+        for (k, shape) in empty {
+            out[k] = fresh.get(&shape).cloned();
         }
         out
     }
