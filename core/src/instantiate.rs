@@ -661,42 +661,32 @@ fn choose(
     work: &mut ChoiceWork,
 ) -> Option<GoalChoice> {
     work.candidates += shape.candidates;
+    let free = shape.free?;
+    let choice = pair.to_world(free.choice);
     // Without collision pruning the hopper is the paper's point: no terrain checks.
-    let clearance = |c: GoalChoice| match geometry {
-        Some(_) => pair.with_clearance(terrain, c),
-        None => c,
-    };
-    let free = shape.free.map(|f| {
-        let c = pair.si.segment.center;
-        (
-            pair.to_world(f.choice),
-            (c + f.hull.0 - READ_PAD, c + f.hull.1 + READ_PAD),
-        )
-    });
-    let choice = match (free, geometry) {
-        (None, _) => return None,
-        (Some((choice, _)), None) => return Some(choice),
-        // No ground edge under any flight the search scores: every clearance is
-        // +∞ and the search on terrain is the terrain-free one.
-        (Some((choice, (lo, hi))), Some(_)) if terrain.is_flat_over(lo, hi) => {
-            pair.read_interval(lo, hi);
-            choice
-        }
-        // Edges under the flights, but none caps a score: the same search again.
-        (Some((choice, _)), Some(_)) if pair.caps_nothing(terrain, &shape.free_flights) => choice,
-        (Some(_), Some(_)) => {
-            search(
-                &shape.scored,
-                &pair.ri.goal_velocities,
-                |v| pair.goal_for(v),
-                |c| pair.to_world(c),
-                clearance,
-            )?
-            .0
-        }
-    };
     let Some(geometry) = geometry else {
         return Some(choice);
+    };
+    let clearance = |c: GoalChoice| pair.with_clearance(terrain, c);
+    let ci = pair.si.segment.center;
+    let (lo, hi) = (ci + free.hull.0 - READ_PAD, ci + free.hull.1 + READ_PAD);
+    let choice = if terrain.is_flat_over(lo, hi) {
+        // No ground edge under any flight the search scores: every clearance is
+        // +∞ and the search on terrain is the terrain-free one.
+        pair.read_interval(lo, hi);
+        choice
+    } else if pair.caps_nothing(terrain, &shape.free_flights) {
+        // Edges under the flights, but none caps a score: the same search again.
+        choice
+    } else {
+        search(
+            &shape.scored,
+            &pair.ri.goal_velocities,
+            |v| pair.goal_for(v),
+            |c| pair.to_world(c),
+            clearance,
+        )?
+        .0
     };
     if pair.flight_is_clear(terrain, geometry, choice.goal) {
         return Some(choice);
