@@ -10,6 +10,20 @@ use stride_core::terrain::generate::CourseSpec;
 use stride_online::sensing::patch_of;
 use stride_online::{OnlineConfig, OnlinePlanner};
 
+/// One measured update, apart so that `valgrind --tool=callgrind
+/// --toggle-collect='*measured_step*'` counts these alone.
+#[inline(never)]
+fn measured_step(
+    o: &mut OnlinePlanner,
+    robot: Apex,
+    patch: &stride_online::TerrainPatch,
+) -> Result<(f64, stride_online::UpdateReport), stride_online::OnlineError> {
+    let t0 = Instant::now();
+    o.apex(robot)?;
+    let apex_s = t0.elapsed().as_secs_f64();
+    Ok((apex_s, o.update(std::slice::from_ref(patch))?))
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let known: f64 = args.next().map_or(Ok(100.0), |s| s.parse())?;
@@ -40,9 +54,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     while edge - start < known + step * samples as f64 {
         let measuring = edge - start >= known;
         let t0 = Instant::now();
-        o.apex(robot(edge - range))?;
-        let apex_s = t0.elapsed().as_secs_f64();
-        let r = o.update(&[patch_of(t, edge, edge + step, 1)])?;
+        let patch = patch_of(t, edge, edge + step, 1);
+        let (apex_s, r) = if measuring {
+            measured_step(&mut o, robot(edge - range), &patch)?
+        } else {
+            o.apex(robot(edge - range))?;
+            (0.0, o.update(&[patch])?)
+        };
         edge += step;
         if measuring {
             let all = t0.elapsed().as_secs_f64();
@@ -59,6 +77,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 v.push(x * 1e3);
             }
             n += 1;
+            if std::env::var_os("STRIDE_PROFILE_REPORTS").is_some() {
+                eprintln!("{r:?}");
+            }
         }
     }
     let median = |v: &mut Vec<f64>| {
