@@ -225,7 +225,14 @@ impl Costs {
 
     /// Recomputes `rhs(n)` and queues `n` if it became inconsistent (UpdateVertex).
     pub fn touch(&mut self, chain: &impl Chain, n: Node) {
-        let (rhs, support) = chain.lookahead(n, self);
+        let la = chain.lookahead(n, self);
+        self.touch_with(n, la);
+    }
+
+    /// [`Costs::touch`] with the lookahead `(rhs, support)` of `n` already computed
+    /// (against the current costs): touches of many nodes can compute theirs in
+    /// parallel first, as a touch changes no `g`.
+    pub fn touch_with(&mut self, n: Node, (rhs, support): (f64, u32)) {
         let e = self.entry_mut(n);
         e.rhs = rhs;
         e.support = support;

@@ -4,6 +4,7 @@
 use super::OnlinePlanner;
 use super::Touched;
 use crate::cost::{Chain, Costs, Node};
+use rayon::prelude::*;
 use slotmap::{SecondaryMap, SlotMap};
 use std::cmp::Reverse;
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
@@ -89,6 +90,22 @@ impl Chain for View<'_> {
     }
 }
 
+/// Below this many items a map runs on the calling thread.
+const PARALLEL_ITEMS: usize = 512;
+
+/// `f` on every item, in parallel for many; results in item order.
+fn par_map<I: Sync, T: Send>(items: &[I], f: impl Fn(&I) -> T + Sync) -> Vec<T> {
+    if items.len() < PARALLEL_ITEMS {
+        items.iter().map(&f).collect()
+    } else {
+        items
+            .par_iter()
+            .with_min_len(PARALLEL_ITEMS / 4)
+            .map(&f)
+            .collect()
+    }
+}
+
 impl OnlinePlanner {
     /// Touches every node queued by the change, repairs the costs, and re-deploys
     /// the situated policies whose instances changed cost. Returns the nodes settled.
@@ -113,8 +130,10 @@ impl OnlinePlanner {
             .collect();
         owners.sort_unstable();
         owners.dedup();
-        for n in owners {
-            self.costs.touch(&view, n);
+        // Touches change no g: their lookaheads can be read in parallel first.
+        let las = par_map(&owners, |&n| view.lookahead(n, &self.costs));
+        for (n, la) in owners.into_iter().zip(las) {
+            self.costs.touch_with(n, la);
         }
         let mut starts = Vec::new();
         if let (Some(z), true) = (self.robot, self.focus) {
@@ -146,8 +165,8 @@ impl OnlinePlanner {
             self.graph.for_each_preparer(t, |a| changed.push(a));
         }
         // (Repeats are cheaper to recompute than to sort away.)
-        for &a in &changed {
-            let c = view.instance_rhs(a, &self.costs).0;
+        let cs = par_map(&changed, |&a| view.instance_rhs(a, &self.costs).0);
+        for (&a, c) in changed.iter().zip(cs) {
             self.inst_cost.insert(a, c);
         }
 
@@ -155,14 +174,18 @@ impl OnlinePlanner {
         // re-deployed in full; for an instance whose cost alone changed, comparing
         // it with the deployed first instance suffices, unless it was that one and
         // got worse.
-        for a in changed {
-            let Some(s) = self.instantiated.get(a).map(|i| i.situated) else {
+        // The keys depend on the instance costs, fixed from here on.
+        let keys = par_map(&changed, |&a| {
+            let s = self.instantiated.get(a).map(|i| i.situated)?;
+            Some((s, self.instance_cost(a).is_finite().then(|| self.key(a))))
+        });
+        for (a, sk) in changed.into_iter().zip(keys) {
+            let Some((s, k)) = sk else {
                 continue;
             };
             if self.dirty.contains_key(s) {
                 continue;
             }
-            let k = self.instance_cost(a).is_finite().then(|| self.key(a));
             match (self.first_instance.get(s).copied(), k) {
                 (Some((fk, b)), Some(k)) if b == a && k <= fk => self.deploy_first(s, Some((k, a))),
                 (Some((_, b)), _) if b == a => {
@@ -176,8 +199,11 @@ impl OnlinePlanner {
         }
         let dirty: Vec<SituatedId> = self.dirty.keys().collect();
         self.dirty.clear();
-        for s in dirty {
-            self.redeploy(s);
+        let best = par_map(&dirty, |&s| self.first_of(s));
+        for (s, b) in dirty.into_iter().zip(best) {
+            if self.situated.contains_key(s) {
+                self.deploy_first(s, b);
+            }
         }
         settled
     }
@@ -202,18 +228,16 @@ impl OnlinePlanner {
         }
     }
 
-    /// Re-selects the first instance of `s` (the lowest key of finite cost).
-    fn redeploy(&mut self, s: SituatedId) {
+    /// The first instance of `s`: the lowest key of finite cost.
+    fn first_of(&self, s: SituatedId) -> Option<(DeployKey, PolicyId)> {
         if !self.situated.contains_key(s) {
-            return;
+            return None;
         }
-        let best = self
-            .graph
+        self.graph
             .instances_of(s)
             .filter(|&a| self.instance_cost(a).is_finite())
             .map(|a| (self.key(a), a))
-            .min();
-        self.deploy_first(s, best);
+            .min()
     }
 
     /// Makes `best` the deployed first instance of `s` (none: `s` is not deployed).

@@ -336,6 +336,10 @@ impl OnlinePlanner {
     /// place. Many patches in one call cost one update: the runtime coalesces
     /// bursts this way.
     pub fn update(&mut self, patches: &[TerrainPatch]) -> Result<UpdateReport, OnlineError> {
+        on_pool(|| self.update_here(patches))
+    }
+
+    fn update_here(&mut self, patches: &[TerrainPatch]) -> Result<UpdateReport, OnlineError> {
         let start = Instant::now();
         for p in patches {
             p.validate()?;
@@ -366,6 +370,10 @@ impl OnlinePlanner {
     /// Changes the goal: goal policies and frontier costs are recomputed for all
     /// policies and the costs re-chained from the new goal. `O(policies)`.
     pub fn set_goal(&mut self, goal: Apex) -> Result<UpdateReport, OnlineError> {
+        on_pool(|| self.set_goal_here(goal))
+    }
+
+    fn set_goal_here(&mut self, goal: Apex) -> Result<UpdateReport, OnlineError> {
         let start = Instant::now();
         goal.check_finite().map_err(OnlineError::Goal)?;
         self.goal = goal;
@@ -541,6 +549,14 @@ impl OnlinePlanner {
             self.geometry.is_some(),
         )
     }
+}
+
+/// Runs `f` on a thread of rayon's pool (this one, if it is one of them): the
+/// update's parallel parts then share work with the pool's other threads by
+/// stealing, instead of waking them from outside for each part, which on two
+/// cores cost more than the parts gained.
+pub(super) fn on_pool<T: Send>(f: impl FnOnce() -> T + Send) -> T {
+    rayon::scope(|_| f())
 }
 
 /// Sorts and joins overlapping or touching intervals.

@@ -12,6 +12,7 @@
 
 use super::{OnlinePlanner, PairReads, Slot, Touched, UpdateReport};
 use rayon::prelude::*;
+use slotmap::Key;
 use std::collections::BTreeSet;
 use std::sync::Arc;
 use stride_core::index::FastMap;
@@ -36,6 +37,48 @@ pub(super) fn y_band(lo: f64, hi: f64) -> Box3 {
         z: all,
         ydot: all,
     }
+}
+
+/// Below this many items an enumeration runs on the calling thread.
+const PARALLEL_ITEMS: usize = 16;
+
+/// `f` run on every item (in parallel for many), each pushing its results; the
+/// results in item order, so the outcome does not depend on the threads.
+fn flat_map_par<I: Sync, T: Send>(items: &[I], f: impl Fn(&I, &mut Vec<T>) + Sync) -> Vec<T> {
+    if items.len() < PARALLEL_ITEMS {
+        let mut out = Vec::new();
+        for x in items {
+            f(x, &mut out);
+        }
+        return out;
+    }
+    let parts: Vec<Vec<T>> = items
+        .par_iter()
+        .with_min_len(4)
+        .map(|x| {
+            let mut out = Vec::new();
+            f(x, &mut out);
+            out
+        })
+        .collect();
+    parts.into_iter().flatten().collect()
+}
+
+/// A slotmap id as a `u64` ordered as the id is (index, then version).
+fn ordinal<K: Key>(k: K) -> u64 {
+    k.data().as_ffi().rotate_left(32)
+}
+
+/// Sorts id pairs (in their `Ord` order, by packed keys: one comparison each)
+/// and drops repeats.
+fn sort_dedup<A: Key + Send, B: Key + Send>(v: &mut Vec<(A, B)>) {
+    let key = |&(a, b): &(A, B)| (u128::from(ordinal(a)) << 64) | u128::from(ordinal(b));
+    if v.len() >= PARALLEL_PAIRS * 16 {
+        v.par_sort_unstable_by_key(key);
+    } else {
+        v.sort_unstable_by_key(key);
+    }
+    v.dedup();
 }
 
 fn point_box(z: Apex) -> Box3 {
@@ -144,23 +187,24 @@ impl OnlinePlanner {
                 si.segment.height - sj.segment.height,
             )
         };
-        for &i in &fresh_situated {
-            let si = &self.situated[i];
-            self.domains.for_each_intersecting(&si.goal_box, |j, _| {
-                if can(si, &self.situated[j]) {
-                    pairs.push((i, j));
+        // The enumeration only reads: one task per new policy.
+        let (situated, domains, goal_boxes) = (&self.situated, &self.domains, &self.goal_boxes);
+        pairs.extend(flat_map_par(&fresh_situated, |&i, out| {
+            let si = &situated[i];
+            domains.for_each_intersecting(&si.goal_box, |j, _| {
+                if can(si, &situated[j]) {
+                    out.push((i, j));
                 }
             });
-        }
-        for &j in &fresh_situated {
-            let sj = &self.situated[j];
-            self.goal_boxes
-                .for_each_intersecting(&sj.domain_box, |i, _| {
-                    if !is_fresh(i, &fresh_situated) && can(&self.situated[i], sj) {
-                        pairs.push((i, j));
-                    }
-                });
-        }
+        }));
+        pairs.extend(flat_map_par(&fresh_situated, |&j, out| {
+            let sj = &situated[j];
+            goal_boxes.for_each_intersecting(&sj.domain_box, |i, _| {
+                if !is_fresh(i, &fresh_situated) && can(&situated[i], sj) {
+                    out.push((i, j));
+                }
+            });
+        }));
         for &(a, b) in changed {
             let band = y_band(a - self.reach.pair, b + self.reach.pair);
             self.domains.for_each_intersecting(&band, |i, _| {
@@ -183,8 +227,7 @@ impl OnlinePlanner {
                 }
             });
         }
-        pairs.sort_unstable();
-        pairs.dedup();
+        sort_dedup(&mut pairs);
         // The choices are independent: computed in parallel, applied in order.
         let t = std::time::Instant::now();
         let shapes = self.shapes_of(&pairs);
@@ -224,41 +267,38 @@ impl OnlinePlanner {
         fresh_instances.sort();
         // Facts to test again: surviving instances into new domains, and facts whose
         // fall reads changed ground.
-        let mut recheck: Vec<(PolicyId, SituatedId)> = Vec::new();
-        for &s in &fresh_situated {
-            let db = self.situated[s].domain_box;
-            self.goal_points.for_each_intersecting(&db, |a, _| {
-                if fresh_instances.binary_search(&a).is_err() {
-                    recheck.push((a, s));
+        let (goal_points, fresh_inst) = (&self.goal_points, &fresh_instances);
+        let mut recheck: Vec<(PolicyId, SituatedId)> = flat_map_par(&fresh_situated, |&s, out| {
+            goal_points.for_each_intersecting(&&self.situated[s].domain_box, |a, _| {
+                if fresh_inst.binary_search(&a).is_err() {
+                    out.push((a, s));
                 }
             });
-        }
+        });
         if self.config.plan.collision.is_some() {
             for &(a, b) in changed {
                 let (lo, hi) = self.fall_band(a, b, &fresh_situated);
                 let mut aa = Vec::new();
                 self.goal_points
                     .for_each_intersecting(&y_band(lo, hi), |x, _| aa.push(x));
-                for x in aa {
-                    if fresh_instances.binary_search(&x).is_ok() {
-                        continue;
-                    }
-                    let goal = self.instantiated[x].goal;
+                aa.retain(|x| fresh_instances.binary_search(x).is_err());
+                let (instantiated, situated) = (&self.instantiated, &self.situated);
+                recheck.extend(flat_map_par(&aa, |&x, out| {
+                    let goal = instantiated[x].goal;
                     self.domains.for_each_containing(goal, |s, _| {
                         if is_fresh(s, &fresh_situated) {
                             return;
                         }
-                        let seg = self.situated[s].segment;
+                        let seg = situated[s].segment;
                         let (lo, hi) = (goal.y.min(seg.left()), goal.y.max(seg.right()));
                         if lo <= b && a <= hi {
-                            recheck.push((x, s));
+                            out.push((x, s));
                         }
                     });
-                }
+                }));
             }
         }
-        recheck.sort_unstable();
-        recheck.dedup();
+        sort_dedup(&mut recheck);
         let holds: Vec<bool> = if recheck.len() < PARALLEL_PAIRS / 4 {
             recheck
                 .iter()
