@@ -167,7 +167,9 @@ impl OnlinePlanner {
         // (Repeats are cheaper to recompute than to sort away.)
         let cs = par_map(&changed, |&a| view.instance_rhs(a, &self.costs).0);
         for (&a, c) in changed.iter().zip(cs) {
-            self.inst_cost.insert(a, c);
+            if let Some(k) = self.inst_key.get_mut(a) {
+                k.cost = c.to_bits();
+            }
         }
 
         // Policies whose instances were added, removed or changed safety are
@@ -210,10 +212,18 @@ impl OnlinePlanner {
 
     /// The cost-to-goal of instance `a` (strides), as of the last repair.
     pub(super) fn instance_cost(&self, a: PolicyId) -> f64 {
-        self.inst_cost.get(a).copied().unwrap_or(f64::INFINITY)
+        self.inst_key.get(a).map_or(f64::INFINITY, DeployKey::cost)
     }
 
     fn key(&self, a: PolicyId) -> DeployKey {
+        self.inst_key
+            .get(a)
+            .copied()
+            .unwrap_or_else(|| self.fresh_key(a, f64::INFINITY))
+    }
+
+    /// The key of instance `a` at `cost`, from its safety and content.
+    pub(super) fn fresh_key(&self, a: PolicyId, cost: f64) -> DeployKey {
         let i = &self.instantiated[a];
         let s = &self.situated[i.situated];
         let (ts, tt) = i
@@ -222,7 +232,7 @@ impl OnlinePlanner {
             .map(|t| (t.segment.index, t.template))
             .unwrap_or((i64::MIN, usize::MAX));
         DeployKey {
-            cost: self.instance_cost(a).to_bits(),
+            cost: cost.to_bits(),
             safety: Reverse(ordered(i.safety)),
             tie: (s.segment.index, s.template, ts, tt),
         }

@@ -233,9 +233,10 @@ pub struct OnlinePlanner {
     pair_reads: SecondaryMap<SituatedId, PairReads>,
     goal_instance: SecondaryMap<SituatedId, PolicyId>,
     costs: Costs,
-    /// Each instance's cost `1 + min c(domain)`, refreshed after each repair for the
-    /// instances whose domains' costs or facts changed.
-    inst_cost: SecondaryMap<PolicyId, f64>,
+    /// Each instance's deployment key: its cost `1 + min c(domain)`, refreshed
+    /// after each repair for the instances whose domains' costs or facts changed,
+    /// with its safety and content, kept so that a key costs one lookup.
+    inst_key: SecondaryMap<PolicyId, DeployKey>,
     /// The terrain-free part of (31), per pair shape.
     table: ChoiceTable,
     /// Provisional cost-to-go of frontier policies.
@@ -317,7 +318,7 @@ impl OnlinePlanner {
             pair_reads: SecondaryMap::new(),
             goal_instance: SecondaryMap::new(),
             costs: Costs::default(),
-            inst_cost: SecondaryMap::new(),
+            inst_key: SecondaryMap::new(),
             table: ChoiceTable::new(),
             frontier: SecondaryMap::new(),
             first_instance: SecondaryMap::new(),

@@ -52,16 +52,18 @@ fn flat_map_par<I: Sync, T: Send>(items: &[I], f: impl Fn(&I, &mut Vec<T>) + Syn
         }
         return out;
     }
-    let parts: Vec<Vec<T>> = items
+    // Folded per task and appended in order: few allocations, item order kept.
+    items
         .par_iter()
         .with_min_len(4)
-        .map(|x| {
-            let mut out = Vec::new();
+        .fold(Vec::new, |mut out, x| {
             f(x, &mut out);
             out
         })
-        .collect();
-    parts.into_iter().flatten().collect()
+        .reduce(Vec::new, |mut a, mut b| {
+            a.append(&mut b);
+            a
+        })
 }
 
 /// A slotmap id as a `u64` ordered as the id is (index, then version).
@@ -167,6 +169,8 @@ impl OnlinePlanner {
                 for a in ids {
                     let inst = &mut self.instantiated[a];
                     inst.safety = safety(&w, seg.edge_distance, inst.goal_margin);
+                    let k = self.fresh_key(a, self.instance_cost(a));
+                    self.inst_key.insert(a, k);
                 }
                 self.dirty.insert(s, ());
             }
@@ -398,7 +402,7 @@ impl OnlinePlanner {
                 self.goal_instance.remove(inst.situated);
             }
         }
-        self.inst_cost.remove(a);
+        self.inst_key.remove(a);
         if self.situated.contains_key(inst.situated) {
             self.touched.push(Touched::Situated(inst.situated));
             self.dirty.insert(inst.situated, ());
@@ -408,6 +412,8 @@ impl OnlinePlanner {
 
     fn add_instance(&mut self, inst: InstantiatedPolicy, report: &mut UpdateReport) -> PolicyId {
         let a = self.instantiated.insert(inst);
+        let k = self.fresh_key(a, f64::INFINITY);
+        self.inst_key.insert(a, k);
         self.graph.add_instantiated(a, inst.situated);
         self.goal_points.insert(a, point_box(inst.goal));
         match inst.target {
