@@ -273,7 +273,7 @@ impl OnlinePlanner {
         // fall reads changed ground.
         let (goal_points, fresh_inst) = (&self.goal_points, &fresh_instances);
         let mut recheck: Vec<(PolicyId, SituatedId)> = flat_map_par(&fresh_situated, |&s, out| {
-            goal_points.for_each_intersecting(&&self.situated[s].domain_box, |a, _| {
+            goal_points.for_each_intersecting(&self.situated[s].domain_box, |a, _| {
                 if fresh_inst.binary_search(&a).is_err() {
                     out.push((a, s));
                 }
