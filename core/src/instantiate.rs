@@ -436,12 +436,16 @@ fn search(
                 if !w.contains(cand) {
                     continue;
                 }
-                if let Some(c) = goal_for(cand).map(&clearance) {
-                    if c.margin > choice.margin {
-                        choice = c;
-                        v = cand;
-                        improved = true;
-                    }
+                // The cap only lowers a score: a candidate whose d_g does not beat
+                // the best cannot, and its flight need not be read.
+                let Some(c) = goal_for(cand).filter(|c| c.margin > choice.margin) else {
+                    continue;
+                };
+                let c = clearance(c);
+                if c.margin > choice.margin {
+                    choice = c;
+                    v = cand;
+                    improved = true;
                 }
             }
         }

@@ -210,14 +210,26 @@ impl OnlinePlanner {
             });
         }));
         for &(a, b) in changed {
-            let band = y_band(a - self.reach.pair, b + self.reach.pair);
-            self.domains.for_each_intersecting(&band, |i, _| {
+            // The policies whose domain meets the band within the pairs' reach of
+            // the change: those on segments with centres in it, widened by the
+            // domains' extent (slots are cheaper to walk than the box index here,
+            // which holds each box in several buckets).
+            let (lo, hi) = (
+                a - self.reach.pair - self.reach.dom_hi,
+                b + self.reach.pair - self.reach.dom_lo,
+            );
+            let slot = |y: f64| (y / w).floor() as i64;
+            let ids = self
+                .slots
+                .range(slot(lo) - 1..=slot(hi) + 1)
+                .flat_map(|(_, s)| s.situated.iter().copied());
+            for i in ids {
                 if is_fresh(i, &fresh_situated) {
-                    return;
+                    continue;
                 }
                 if let Some(reads) = self.pair_reads.get(i) {
                     if reads.hull.0 > b || a > reads.hull.1 {
-                        return;
+                        continue;
                     }
                     for &(j, lo, hi) in &reads.pairs {
                         if self.situated.contains_key(j)
@@ -229,7 +241,7 @@ impl OnlinePlanner {
                         }
                     }
                 }
-            });
+            }
         }
         sort_dedup(&mut pairs);
         // The choices are independent: computed in parallel, applied in order.
