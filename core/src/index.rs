@@ -204,6 +204,96 @@ impl<K: Copy + PartialEq> BoxIndex<K> {
     }
 }
 
+/// Boxes keyed by `K`, each lying in one of a fixed set of `ẏ` bands, bucketed
+/// along `y` and by band: for point queries over boxes that are short in `y` and
+/// whose `ẏ` extents come in a few classes (the templates' domain boxes: a point
+/// lies in one band's boxes of a bucket, a quarter of them).
+#[derive(Debug, Clone)]
+pub struct BandIndex<K> {
+    width: f64,
+    bands: Vec<crate::template::Interval>,
+    buckets: FastMap<(i64, usize), Vec<(K, Box3)>>,
+    len: usize,
+}
+
+impl<K: Copy + PartialEq> BandIndex<K> {
+    /// An empty index with buckets `width` metres wide in `y`, over `bands`.
+    pub fn new(width: f64, bands: Vec<crate::template::Interval>) -> Self {
+        BandIndex {
+            width,
+            bands,
+            buckets: FastMap::default(),
+            len: 0,
+        }
+    }
+
+    /// The band holding `ẏ` interval `i` (the first such), if any.
+    pub fn band_of(&self, i: crate::template::Interval) -> Option<usize> {
+        self.bands.iter().position(|b| b.lo <= i.lo && i.hi <= b.hi)
+    }
+
+    fn buckets_of(&self, b: &Box3) -> std::ops::RangeInclusive<i64> {
+        BoxIndex::<K>::cell(b.y.lo, self.width)..=BoxIndex::<K>::cell(b.y.hi, self.width)
+    }
+
+    /// Number of entries.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether the index is empty.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Adds an entry in band `band` (which must hold the box's `ẏ` extent).
+    pub fn insert(&mut self, key: K, band: usize, b: Box3) {
+        debug_assert!(self.bands[band].lo <= b.ydot.lo && b.ydot.hi <= self.bands[band].hi);
+        for k in self.buckets_of(&b) {
+            self.buckets.entry((k, band)).or_default().push((key, b));
+        }
+        self.len += 1;
+    }
+
+    /// Removes the entry `key` of band `band` whose box is `b` (as inserted).
+    /// Returns whether it was there.
+    pub fn remove(&mut self, key: K, band: usize, b: &Box3) -> bool {
+        let mut found = false;
+        for k in self.buckets_of(b) {
+            if let Some(e) = self.buckets.get_mut(&(k, band)) {
+                if let Some(i) = e.iter().position(|(x, _)| *x == key) {
+                    e.swap_remove(i);
+                    found = true;
+                }
+                if e.is_empty() {
+                    self.buckets.remove(&(k, band));
+                }
+            }
+        }
+        if found {
+            self.len -= 1;
+        }
+        found
+    }
+
+    /// Calls `f` for every entry whose box contains the point.
+    pub fn for_each_containing(&self, z: Apex, mut f: impl FnMut(K, &Box3)) {
+        let k = BoxIndex::<K>::cell(z.y, self.width);
+        for (band, i) in self.bands.iter().enumerate() {
+            if !i.contains(z.ydot) {
+                continue;
+            }
+            if let Some(v) = self.buckets.get(&(k, band)) {
+                for (key, b) in v {
+                    if b.contains(z) {
+                        f(*key, b);
+                    }
+                }
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -239,5 +329,51 @@ mod tests {
         let mut got = vec![];
         idx.for_each_containing(Apex::new(0.5, 0.5, 0.0), |k, _| got.push(k));
         assert!(!got.contains(&5) && got.contains(&4));
+    }
+
+    #[test]
+    fn band_index_finds_exactly_the_boxes_holding_a_point() {
+        let bands = vec![
+            Interval::new(-2.5, -1.0),
+            Interval::new(-1.0, 0.0),
+            Interval::new(0.0, 1.0),
+            Interval::new(1.0, 2.5),
+        ];
+        let mut idx = BandIndex::new(0.25, bands.clone());
+        let mut boxes = Vec::new();
+        for i in 0..400 {
+            let f = i as f64;
+            let band = i % 4;
+            let y0 = (f * 0.29) % 8.0;
+            let b = Box3 {
+                y: Interval::new(y0, y0 + 0.3 + (f * 0.13) % 0.6),
+                z: Interval::new(1.0 + (f * 0.07) % 0.5, 1.6 + (f * 0.11) % 0.8),
+                ydot: bands[band],
+            };
+            assert_eq!(idx.band_of(b.ydot), Some(band));
+            idx.insert(i, band, b);
+            boxes.push((band, b));
+        }
+        assert!(idx.remove(7, boxes[7].0, &boxes[7].1));
+        assert!(!idx.remove(7, boxes[7].0, &boxes[7].1));
+        let mut hits = 0;
+        for q in 0..300 {
+            let f = q as f64;
+            // Points on band boundaries (ẏ = −1, 0, 1) included.
+            let z = Apex::new(
+                (f * 0.041) % 8.5,
+                1.0 + (f * 0.017) % 1.5,
+                -2.0 + (q % 9) as f64 * 0.5,
+            );
+            let mut got = vec![];
+            idx.for_each_containing(z, |k, _| got.push(k));
+            got.sort();
+            let want: Vec<usize> = (0..400)
+                .filter(|&i| i != 7 && boxes[i].1.contains(z))
+                .collect();
+            hits += want.len();
+            assert_eq!(got, want, "point {z:?}");
+        }
+        assert!(hits > 100);
     }
 }

@@ -139,7 +139,7 @@ impl OnlinePlanner {
         if let (Some(z), true) = (self.robot, self.focus) {
             // The domains the controller would select from (exact test, and the
             // fall reaches the segment), as a virtual start: LPA* settles them.
-            self.domains.for_each_containing(z, |s, _| {
+            self.domain_points.for_each_containing(z, |s, _| {
                 let sp = &self.situated[s];
                 let r = &self.regions[sp.template];
                 let holds = match &self.terrain {

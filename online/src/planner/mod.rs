@@ -43,13 +43,14 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::time::Instant;
 use stride_core::collision::{CollisionError, TerrainGeometry};
-use stride_core::index::{BoxIndex, FastMap, DEFAULT_BUCKET, POINT_YDOT_BUCKET};
+use stride_core::index::{BandIndex, BoxIndex, FastMap, DEFAULT_BUCKET, POINT_YDOT_BUCKET};
 use stride_core::instantiate::ChoiceTable;
 use stride_core::model::{Apex, ModelError};
 use stride_core::plan::{PlanConfig, PlanError};
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use stride_core::prepares::PreparesGraph;
 use stride_core::region::TemplateRegions;
+use stride_core::template::Interval;
 use stride_core::terrain::{Segment, Terrain, TerrainError};
 use thiserror::Error;
 
@@ -223,6 +224,10 @@ pub struct OnlinePlanner {
     instantiated: SlotMap<PolicyId, InstantiatedPolicy>,
     graph: PreparesGraph,
     domains: BoxIndex<SituatedId>,
+    /// The domain boxes again, by `ẏ` band, for point queries.
+    domain_points: BandIndex<SituatedId>,
+    /// Each template's band in `domain_points`.
+    template_band: Vec<usize>,
     goal_boxes: BoxIndex<SituatedId>,
     goal_points: BoxIndex<PolicyId>,
     /// Instances whose goal was chosen in the key's domain (31).
@@ -291,7 +296,21 @@ impl OnlinePlanner {
         // A pair's flights run from liftoff near segment i to touchdown on a segment
         // j whose domain meets i's goal box; half a metre covers the stance shift.
         let pair = (goal_hi - dom_lo).max(dom_hi - goal_lo) + 2.0 * l + body + 0.5;
+        // The templates' domain-box velocity bands (33), each once.
+        let mut bands: Vec<Interval> = Vec::new();
+        let template_band = regions
+            .iter()
+            .map(|r| {
+                let v = r.domain_box.ydot;
+                bands.iter().position(|b| *b == v).unwrap_or_else(|| {
+                    bands.push(v);
+                    bands.len() - 1
+                })
+            })
+            .collect();
         Ok(OnlinePlanner {
+            domain_points: BandIndex::new(DEFAULT_BUCKET, bands),
+            template_band,
             reach: Reach {
                 dom_lo,
                 dom_hi,

@@ -301,7 +301,7 @@ impl OnlinePlanner {
                 let (instantiated, situated) = (&self.instantiated, &self.situated);
                 recheck.extend(flat_map_par(&aa, |&x, out| {
                     let goal = instantiated[x].goal;
-                    self.domains.for_each_containing(goal, |s, _| {
+                    self.domain_points.for_each_containing(goal, |s, _| {
                         if is_fresh(s, &fresh_situated) {
                             return;
                         }
@@ -350,6 +350,8 @@ impl OnlinePlanner {
             let s = SituatedPolicy::new(r, seg);
             let id = self.situated.insert(s);
             self.domains.insert(id, s.domain_box);
+            self.domain_points
+                .insert(id, self.template_band[s.template], s.domain_box);
             self.goal_boxes.insert(id, s.goal_box);
             self.graph.add_situated(id);
             self.touched.push(Touched::Situated(id));
@@ -379,6 +381,8 @@ impl OnlinePlanner {
         }
         self.graph.remove_situated(s);
         self.domains.remove(s, &sp.domain_box);
+        self.domain_points
+            .remove(s, self.template_band[sp.template], &sp.domain_box);
         self.goal_boxes.remove(s, &sp.goal_box);
         self.pair_reads.remove(s);
         self.goal_instance.remove(s);
@@ -613,7 +617,7 @@ impl OnlinePlanner {
     fn facts_of_all(&self, instances: &[PolicyId]) -> Vec<Vec<SituatedId>> {
         let one = |&a: &PolicyId| {
             let mut ss = Vec::new();
-            self.domains
+            self.domain_points
                 .for_each_containing(self.instantiated[a].goal, |s, _| {
                     if self.fact_holds(a, s) {
                         ss.push(s);
