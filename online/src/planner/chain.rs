@@ -243,11 +243,15 @@ impl OnlinePlanner {
         if !self.situated.contains_key(s) {
             return None;
         }
-        self.graph
-            .instances_of(s)
-            .filter(|&a| self.instance_cost(a).is_finite())
-            .map(|a| (self.key(a), a))
-            .min()
+        let mut best: Option<(DeployKey, PolicyId)> = None;
+        self.graph.for_each_instance(s, |a| {
+            if let Some(&k) = self.inst_key.get(a) {
+                if k.cost().is_finite() && best.is_none_or(|b| (k, a) < b) {
+                    best = Some((k, a));
+                }
+            }
+        });
+        best
     }
 
     /// Makes `best` the deployed first instance of `s` (none: `s` is not deployed).
