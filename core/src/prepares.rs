@@ -35,9 +35,22 @@ pub enum PreparesNode {
 }
 
 /// The prepares relation over instantiated policies, factored through situated ones.
+///
+/// Beside the petgraph graph (the graph of record, which the iterator methods
+/// walk) it keeps the same edges as plain id lists per node, which the
+/// `for_each_*` methods read: the online planner's cost repair walks them for every
+/// settled policy, and petgraph's edge lists are linked through one array in
+/// insertion order, so each step of a walk was a cache miss.
 #[derive(Debug, Clone, Default)]
 pub struct PreparesGraph {
     graph: StableDiGraph<PreparesNode, ()>,
+    /// `s → b`: the instances of each situated policy.
+    instances: SecondaryMap<SituatedId, Vec<PolicyId>>,
+    /// `a → s` by target: the instances whose goal lies in each domain, once per edge.
+    preparers: SecondaryMap<SituatedId, Vec<PolicyId>>,
+    /// `a → s` by source: the domains each instance's goal lies in, once per edge,
+    /// and the instance's situated policy (while it is in the graph).
+    prepared: SecondaryMap<PolicyId, (Option<SituatedId>, Vec<SituatedId>)>,
     situated: SecondaryMap<SituatedId, NodeIndex>,
     instantiated: SecondaryMap<PolicyId, NodeIndex>,
 }
@@ -53,6 +66,8 @@ impl PreparesGraph {
         if !self.situated.contains_key(s) {
             let n = self.graph.add_node(PreparesNode::Situated(s));
             self.situated.insert(s, n);
+            self.instances.insert(s, Vec::new());
+            self.preparers.insert(s, Vec::new());
         }
     }
 
@@ -60,15 +75,22 @@ impl PreparesGraph {
     pub fn add_instantiated(&mut self, a: PolicyId, s: SituatedId) {
         let n = self.graph.add_node(PreparesNode::Instantiated(a));
         self.instantiated.insert(a, n);
-        if let Some(&sn) = self.situated.get(s) {
+        let owner = self.situated.get(s).map(|&sn| {
             self.graph.add_edge(sn, n, ());
+            s
+        });
+        if let Some(s) = owner {
+            self.instances[s].push(a);
         }
+        self.prepared.insert(a, (owner, Vec::new()));
     }
 
     /// Records `goal(a) ∈ D(s)`: `a` prepares every instance of `s` (Def. 2).
     pub fn add_prepares(&mut self, a: PolicyId, s: SituatedId) {
         if let (Some(&an), Some(&sn)) = (self.instantiated.get(a), self.situated.get(s)) {
             self.graph.add_edge(an, sn, ());
+            self.prepared[a].1.push(s);
+            self.preparers[s].push(a);
         }
     }
 
@@ -77,6 +99,8 @@ impl PreparesGraph {
         if let (Some(&an), Some(&sn)) = (self.instantiated.get(a), self.situated.get(s)) {
             if let Some(e) = self.graph.find_edge(an, sn) {
                 self.graph.remove_edge(e);
+                remove_one(&mut self.prepared[a].1, s);
+                remove_one(&mut self.preparers[s], a);
                 return true;
             }
         }
@@ -87,6 +111,16 @@ impl PreparesGraph {
     pub fn remove_instantiated(&mut self, a: PolicyId) {
         if let Some(n) = self.instantiated.remove(a) {
             self.graph.remove_node(n);
+            if let Some((owner, domains)) = self.prepared.remove(a) {
+                if let Some(v) = owner.and_then(|s| self.instances.get_mut(s)) {
+                    remove_one(v, a);
+                }
+                for t in domains {
+                    if let Some(v) = self.preparers.get_mut(t) {
+                        remove_one(v, a);
+                    }
+                }
+            }
         }
     }
 
@@ -94,6 +128,16 @@ impl PreparesGraph {
     pub fn remove_situated(&mut self, s: SituatedId) {
         if let Some(n) = self.situated.remove(s) {
             self.graph.remove_node(n);
+            for b in self.instances.remove(s).unwrap_or_default() {
+                if let Some(p) = self.prepared.get_mut(b) {
+                    p.0 = None;
+                }
+            }
+            for a in self.preparers.remove(s).unwrap_or_default() {
+                if let Some(p) = self.prepared.get_mut(a) {
+                    remove_one(&mut p.1, s);
+                }
+            }
         }
     }
 
@@ -136,11 +180,9 @@ impl PreparesGraph {
     /// Calls `f` for each situated policy whose domain holds `a`'s goal: the loop
     /// form of [`PreparesGraph::prepared_by`], for the cost repair's hot paths.
     pub fn for_each_prepared(&self, a: PolicyId, mut f: impl FnMut(SituatedId)) {
-        if let Some(&n) = self.instantiated.get(a) {
-            for m in self.graph.neighbors_directed(n, Direction::Outgoing) {
-                if let PreparesNode::Situated(s) = self.graph[m] {
-                    f(s);
-                }
+        if let Some((_, domains)) = self.prepared.get(a) {
+            for &s in domains {
+                f(s);
             }
         }
     }
@@ -148,11 +190,9 @@ impl PreparesGraph {
     /// Calls `f` for each instance of `s`: the loop form of
     /// [`PreparesGraph::instances_of`].
     pub fn for_each_instance(&self, s: SituatedId, mut f: impl FnMut(PolicyId)) {
-        if let Some(&n) = self.situated.get(s) {
-            for m in self.graph.neighbors_directed(n, Direction::Outgoing) {
-                if let PreparesNode::Instantiated(a) = self.graph[m] {
-                    f(a);
-                }
+        if let Some(v) = self.instances.get(s) {
+            for &a in v {
+                f(a);
             }
         }
     }
@@ -160,11 +200,9 @@ impl PreparesGraph {
     /// Calls `f` for each instance whose goal lies in `s`'s domain: the loop form
     /// of [`PreparesGraph::preparers_of`].
     pub fn for_each_preparer(&self, s: SituatedId, mut f: impl FnMut(PolicyId)) {
-        if let Some(&n) = self.situated.get(s) {
-            for m in self.graph.neighbors_directed(n, Direction::Incoming) {
-                if let PreparesNode::Instantiated(a) = self.graph[m] {
-                    f(a);
-                }
+        if let Some(v) = self.preparers.get(s) {
+            for &a in v {
+                f(a);
             }
         }
     }
@@ -218,5 +256,86 @@ impl PreparesGraph {
                 instances * preparers
             })
             .sum()
+    }
+}
+
+/// Removes one occurrence of `x` from `v` (order is not kept).
+fn remove_one<T: PartialEq>(v: &mut Vec<T>, x: T) {
+    if let Some(i) = v.iter().position(|y| *y == x) {
+        v.swap_remove(i);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use slotmap::SlotMap;
+
+    fn sorted<T: Ord>(mut v: Vec<T>) -> Vec<T> {
+        v.sort();
+        v
+    }
+
+    /// The id lists agree with petgraph's edges after any sequence of insertions
+    /// and removals, parallel edges included.
+    #[test]
+    fn adjacency_lists_follow_the_graph_through_random_edits() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut ss: SlotMap<SituatedId, ()> = SlotMap::with_key();
+        let mut aa: SlotMap<PolicyId, ()> = SlotMap::with_key();
+        let mut g = PreparesGraph::new();
+        let mut live_s: Vec<SituatedId> = Vec::new();
+        let mut live_a: Vec<PolicyId> = Vec::new();
+        for step in 0..4000 {
+            match rng.random_range(0..10) {
+                0 | 1 => {
+                    let s = ss.insert(());
+                    g.add_situated(s);
+                    live_s.push(s);
+                }
+                2 | 3 | 4 if !live_s.is_empty() => {
+                    let a = aa.insert(());
+                    let s = live_s[rng.random_range(0..live_s.len())];
+                    g.add_instantiated(a, s);
+                    live_a.push(a);
+                }
+                5 | 6 if !live_s.is_empty() && !live_a.is_empty() => {
+                    let a = live_a[rng.random_range(0..live_a.len())];
+                    let s = live_s[rng.random_range(0..live_s.len())];
+                    g.add_prepares(a, s);
+                }
+                7 if !live_s.is_empty() && !live_a.is_empty() => {
+                    let a = live_a[rng.random_range(0..live_a.len())];
+                    let s = live_s[rng.random_range(0..live_s.len())];
+                    g.remove_prepares(a, s);
+                }
+                8 if !live_a.is_empty() => {
+                    let a = live_a.swap_remove(rng.random_range(0..live_a.len()));
+                    g.remove_instantiated(a);
+                }
+                9 if live_s.len() > 3 => {
+                    let s = live_s.swap_remove(rng.random_range(0..live_s.len()));
+                    g.remove_situated(s);
+                }
+                _ => {}
+            }
+            if step % 97 == 0 || step == 3999 {
+                for &s in &live_s {
+                    let mut v = Vec::new();
+                    g.for_each_instance(s, |a| v.push(a));
+                    assert_eq!(sorted(v), sorted(g.instances_of(s).collect()));
+                    let mut v = Vec::new();
+                    g.for_each_preparer(s, |a| v.push(a));
+                    assert_eq!(sorted(v), sorted(g.preparers_of(s).collect()));
+                }
+                for &a in &live_a {
+                    let mut v = Vec::new();
+                    g.for_each_prepared(a, |s| v.push(s));
+                    assert_eq!(sorted(v), sorted(g.prepared_by(a).collect()));
+                }
+            }
+        }
+        assert!(g.edge_count() > 100);
     }
 }
