@@ -294,7 +294,7 @@ mod tests {
                     g.add_situated(s);
                     live_s.push(s);
                 }
-                2 | 3 | 4 if !live_s.is_empty() => {
+                2..=4 if !live_s.is_empty() => {
                     let a = aa.insert(());
                     let s = live_s[rng.random_range(0..live_s.len())];
                     g.add_instantiated(a, s);

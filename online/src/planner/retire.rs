@@ -17,7 +17,8 @@ impl OnlinePlanner {
     pub fn forward_reachable(&self, z: Apex) -> SecondaryMap<SituatedId, ()> {
         let mut seen: SecondaryMap<SituatedId, ()> = SecondaryMap::new();
         let mut stack = Vec::new();
-        self.domain_points.for_each_containing(z, |s, _| stack.push(s));
+        self.domain_points
+            .for_each_containing(z, |s, _| stack.push(s));
         while let Some(s) = stack.pop() {
             if seen.insert(s, ()).is_some() {
                 continue;
