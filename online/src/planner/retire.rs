@@ -23,9 +23,13 @@ impl OnlinePlanner {
             if seen.insert(s, ()).is_some() {
                 continue;
             }
-            for a in self.graph.instances_of(s) {
-                stack.extend(self.graph.prepared_by(a).filter(|t| !seen.contains_key(*t)));
-            }
+            self.graph.for_each_instance(s, |a| {
+                self.graph.for_each_prepared(a, |t| {
+                    if !seen.contains_key(t) {
+                        stack.push(t);
+                    }
+                });
+            });
         }
         seen
     }

@@ -164,7 +164,8 @@ impl OnlinePlanner {
             let seg = slot.segment;
             for &s in &slot.situated.clone() {
                 self.situated[s].segment = seg;
-                let ids: Vec<PolicyId> = self.graph.instances_of(s).collect();
+                let mut ids: Vec<PolicyId> = Vec::new();
+                self.graph.for_each_instance(s, |a| ids.push(a));
                 let w = self.config.plan.weights;
                 for a in ids {
                     let inst = &mut self.instantiated[a];
@@ -373,9 +374,11 @@ impl OnlinePlanner {
         let Some(sp) = self.situated.get(s).copied() else {
             return;
         };
-        let mut doomed: Vec<PolicyId> = self.graph.instances_of(s).collect();
+        let mut doomed: Vec<PolicyId> = Vec::new();
+        self.graph.for_each_instance(s, |a| doomed.push(a));
         doomed.extend(self.targeted_by.remove(s).unwrap_or_default());
-        let preparers: Vec<PolicyId> = self.graph.preparers_of(s).collect();
+        let mut preparers: Vec<PolicyId> = Vec::new();
+        self.graph.for_each_preparer(s, |a| preparers.push(a));
         for a in doomed {
             self.remove_instance(a, report);
         }
