@@ -57,15 +57,20 @@ fn min_count(acc: (f64, u32), (c, k): (f64, u32)) -> (f64, u32) {
 impl View<'_> {
     /// `c(a)` from the situated costs `g`, with how many prepared domains attain it.
     fn instance_rhs(&self, a: PolicyId, g: &Costs) -> (f64, u32) {
+        // A goal policy prepares nothing: only an instance without domains needs
+        // its own record read.
+        let mut acc = (f64::INFINITY, 0);
+        let mut any = false;
+        self.graph.for_each_prepared(a, |s| {
+            any = true;
+            acc = min_count(acc, (g.g(s), 1));
+        });
+        if any {
+            return (1.0 + acc.0, acc.1);
+        }
         match self.instantiated.get(a) {
             Some(i) if i.target.is_none() => (0.0, 1),
-            Some(_) => {
-                let mut acc = (f64::INFINITY, 0);
-                self.graph
-                    .for_each_prepared(a, |s| acc = min_count(acc, (g.g(s), 1)));
-                (1.0 + acc.0, acc.1)
-            }
-            None => (f64::INFINITY, 0),
+            _ => (f64::INFINITY, 0),
         }
     }
 }
