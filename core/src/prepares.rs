@@ -94,6 +94,31 @@ impl PreparesGraph {
         }
     }
 
+    /// [`PreparesGraph::add_prepares`] for each domain of `domains` (an instance
+    /// that prepares none yet takes the list as it is, without copying it).
+    pub fn add_prepares_all(&mut self, a: PolicyId, domains: Vec<SituatedId>) {
+        let Some(&an) = self.instantiated.get(a) else {
+            return;
+        };
+        let domains: Vec<SituatedId> = domains
+            .into_iter()
+            .filter(|&s| match self.situated.get(s) {
+                Some(&sn) => {
+                    self.graph.add_edge(an, sn, ());
+                    self.preparers[s].push(a);
+                    true
+                }
+                None => false,
+            })
+            .collect();
+        let list = &mut self.prepared[a].1;
+        if list.is_empty() {
+            *list = domains;
+        } else {
+            list.extend(domains);
+        }
+    }
+
     /// Withdraws `goal(a) ∈ D(s)` (the ground between changed). Returns whether it was there.
     pub fn remove_prepares(&mut self, a: PolicyId, s: SituatedId) -> bool {
         if let (Some(&an), Some(&sn)) = (self.instantiated.get(a), self.situated.get(s)) {
@@ -300,10 +325,18 @@ mod tests {
                     g.add_instantiated(a, s);
                     live_a.push(a);
                 }
-                5 | 6 if !live_s.is_empty() && !live_a.is_empty() => {
+                5 if !live_s.is_empty() && !live_a.is_empty() => {
                     let a = live_a[rng.random_range(0..live_a.len())];
                     let s = live_s[rng.random_range(0..live_s.len())];
                     g.add_prepares(a, s);
+                }
+                6 if !live_s.is_empty() && !live_a.is_empty() => {
+                    let a = live_a[rng.random_range(0..live_a.len())];
+                    let pick = |rng: &mut rand_chacha::ChaCha8Rng| {
+                        live_s[rng.random_range(0..live_s.len())]
+                    };
+                    let domains = vec![pick(&mut rng), pick(&mut rng), pick(&mut rng)];
+                    g.add_prepares_all(a, domains);
                 }
                 7 if !live_s.is_empty() && !live_a.is_empty() => {
                     let a = live_a[rng.random_range(0..live_a.len())];

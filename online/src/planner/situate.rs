@@ -276,9 +276,7 @@ impl OnlinePlanner {
         // those whose fall reads changed ground.
         let facts = self.facts_of_all(&fresh_instances);
         for (&a, ss) in fresh_instances.iter().zip(facts) {
-            for s in ss {
-                self.graph.add_prepares(a, s);
-            }
+            self.graph.add_prepares_all(a, ss);
             self.touched.push(Touched::Instance(a));
         }
         fresh_instances.sort();
@@ -619,7 +617,8 @@ impl OnlinePlanner {
     /// The domains holding the goal of each of `instances`, in parallel.
     fn facts_of_all(&self, instances: &[PolicyId]) -> Vec<Vec<SituatedId>> {
         let one = |&a: &PolicyId| {
-            let mut ss = Vec::new();
+            // About five domains hold a goal.
+            let mut ss = Vec::with_capacity(8);
             self.domain_points
                 .for_each_containing(self.instantiated[a].goal, |s, _| {
                     if self.fact_holds(a, s) {
