@@ -336,6 +336,33 @@ impl TerrainGeometry {
         let accel = arc.ay.hypot(arc.g);
         let n = self.chord_count(t1 - t0, accel, radius);
         let dt = (t1 - t0) / n as f64;
+        // Every chord's sweep (and every refinement of it) reads the boxes near a
+        // piece of the arc, its ball inflated by at most the first chords'
+        // sagitta: when no box is near the whole arc so inflated, none can be hit
+        // and the chords need not be swept (the result is the same `None`).
+        let pad = radius + accel * dt * dt / 8.0 + DEGENERATE_LENGTH + 1e-9;
+        let (y_lo, y_hi, z_lo, z_hi) = arc_bounds(arc, t0, t1);
+        if self
+            .nearby(y_lo - pad, y_hi + pad, z_lo - pad, z_hi + pad)
+            .next()
+            .is_none()
+        {
+            return None;
+        }
+        self.sweep_chords(arc, t0, t1, radius, accel, n)
+    }
+
+    /// The first hit of a ball along `n` equal chords of `arc` over `[t0, t1]`.
+    fn sweep_chords(
+        &self,
+        arc: &BallisticArc,
+        t0: f64,
+        t1: f64,
+        radius: f64,
+        accel: f64,
+        n: usize,
+    ) -> Option<CollisionHit> {
+        let dt = (t1 - t0) / n as f64;
         (0..n).find_map(|k| {
             let ta = t0 + k as f64 * dt;
             let tb = if k + 1 == n {
@@ -465,6 +492,30 @@ impl TerrainGeometry {
         let end = self.boxes.partition_point(|b| b.from <= y_hi);
         start..end.max(start)
     }
+}
+
+/// The extremes of `arc`'s position over `[t0, t1]`: at the ends, or where a
+/// coordinate turns inside the interval.
+fn arc_bounds(arc: &BallisticArc, t0: f64, t1: f64) -> (f64, f64, f64, f64) {
+    let mut ts = [t0, t1, t0, t0];
+    if arc.ay != 0.0 {
+        ts[2] = (-arc.vy / arc.ay).clamp(t0, t1);
+    }
+    if arc.g != 0.0 {
+        ts[3] = (arc.vz / arc.g).clamp(t0, t1);
+    }
+    ts.iter().fold(
+        (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ),
+        |(a, b, c, d), &t| {
+            let (y, z) = arc.at(t);
+            (a.min(y), b.max(y), c.min(z), d.max(z))
+        },
+    )
 }
 
 fn ground_box(r: &Region, floor: f64) -> GroundBox {

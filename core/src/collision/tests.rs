@@ -181,3 +181,56 @@ fn regions_touching_within_tolerance_leave_no_gap() {
     let geo = TerrainGeometry::new(&terrain, CollisionParams::default()).unwrap();
     assert!(geo.segment_intersects((1.0 + 5e-11, 1.0), (1.0 + 5e-11, -1.0)));
 }
+
+/// Skipping the chords of an arc with no box near it changes no answer: over
+/// many arcs high and low across rough ground, the result equals sweeping every
+/// chord, and both answers (hit and clear, skipped and swept) occur.
+#[test]
+fn arcs_far_from_every_box_skip_their_chords_with_the_same_answer() {
+    let regions: Vec<Region> = (0..40)
+        .map(|k| Region {
+            from: 0.3 * k as f64,
+            to: 0.3 * k as f64 + 0.28,
+            height: 0.2 * ((k * 7 % 5) as f64),
+        })
+        .collect();
+    let geo =
+        TerrainGeometry::new(&Terrain::new(regions).unwrap(), CollisionParams::default()).unwrap();
+    let r = geo.params().body_radius;
+    let (mut hits, mut clear, mut skipped) = (0, 0, 0);
+    for i in 0..2000 {
+        let f = i as f64;
+        let arc = BallisticArc {
+            y0: (f * 0.173) % 11.0,
+            z0: 0.3 + (f * 0.037) % 1.6,
+            vy: -2.0 + (f * 0.29) % 4.0,
+            vz: -1.0 + (f * 0.13) % 3.0,
+            ay: if i % 3 == 0 { 0.4 } else { 0.0 },
+            g: G,
+        };
+        let t1 = 0.05 + (f * 0.011) % 0.6;
+        let accel = arc.ay.hypot(arc.g);
+        let n = geo.chord_count(t1, accel, r);
+        let full = geo.sweep_chords(&arc, 0.0, t1, r, accel, n);
+        let got = geo.ball_arc_collides(&arc, 0.0, t1, r);
+        assert_eq!(got, full, "arc {i}");
+        match got {
+            Some(_) => hits += 1,
+            None => clear += 1,
+        }
+        let (y_lo, y_hi, z_lo, z_hi) = arc_bounds(&arc, 0.0, t1);
+        let dt = t1 / n as f64;
+        let pad = r + accel * dt * dt / 8.0 + DEGENERATE_LENGTH + 1e-9;
+        if geo
+            .nearby(y_lo - pad, y_hi + pad, z_lo - pad, z_hi + pad)
+            .next()
+            .is_none()
+        {
+            skipped += 1;
+        }
+    }
+    assert!(
+        hits > 100 && clear > 100 && skipped > 100,
+        "{hits} {clear} {skipped}"
+    );
+}
