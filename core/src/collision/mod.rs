@@ -342,13 +342,8 @@ impl TerrainGeometry {
         // and the chords need not be swept (the result is the same `None`).
         let pad = radius + accel * dt * dt / 8.0 + DEGENERATE_LENGTH + 1e-9;
         let (y_lo, y_hi, z_lo, z_hi) = arc_bounds(arc, t0, t1);
-        if self
-            .nearby(y_lo - pad, y_hi + pad, z_lo - pad, z_hi + pad)
-            .next()
-            .is_none()
-        {
-            return None;
-        }
+        self.nearby(y_lo - pad, y_hi + pad, z_lo - pad, z_hi + pad)
+            .next()?;
         self.sweep_chords(arc, t0, t1, radius, accel, n)
     }
 
