@@ -2,7 +2,7 @@
 # Reproduces the README's online-planner figures: the update benchmark, the 100 m
 # and 1 km rolling-horizon runs (peak live policies and memory), and the quality
 # sweeps (online with --range 3 against the static planner, same grids).
-# Usage: scripts/online.sh   (needs python3 for the JSON; ~25 min on 2 cores)
+# Usage: scripts/online.sh   (needs python3 for the JSON; about 5 min on 2 cores)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -q
