@@ -1,10 +1,10 @@
 //! The cost graph the repair runs on, the deployment keys, and the frontier's
 //! provisional goals.
 
+use super::par::par_map;
 use super::OnlinePlanner;
 use super::Touched;
 use crate::cost::{Chain, Costs, Node};
-use rayon::prelude::*;
 use slotmap::{SecondaryMap, SlotMap};
 use std::cmp::Reverse;
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
@@ -95,20 +95,13 @@ impl Chain for View<'_> {
     }
 }
 
-/// Below this many items a map runs on the calling thread.
+/// Below this many items the repair's maps run on the calling thread; tasks take
+/// at least a quarter of it.
 const PARALLEL_ITEMS: usize = 512;
 
-/// `f` on every item, in parallel for many; results in item order.
-fn par_map<I: Sync, T: Send>(items: &[I], f: impl Fn(&I) -> T + Sync) -> Vec<T> {
-    if items.len() < PARALLEL_ITEMS {
-        items.iter().map(&f).collect()
-    } else {
-        items
-            .par_iter()
-            .with_min_len(PARALLEL_ITEMS / 4)
-            .map(&f)
-            .collect()
-    }
+/// [`par_map`] with the repair's thresholds.
+fn map_all<I: Sync, T: Send>(items: &[I], f: impl Fn(&I) -> T + Sync) -> Vec<T> {
+    par_map(items, PARALLEL_ITEMS, PARALLEL_ITEMS / 4, f)
 }
 
 impl OnlinePlanner {
@@ -136,7 +129,7 @@ impl OnlinePlanner {
         owners.sort_unstable();
         owners.dedup();
         // Touches change no g: their lookaheads can be read in parallel first.
-        let las = par_map(&owners, |&n| view.lookahead(n, &self.costs));
+        let las = map_all(&owners, |&n| view.lookahead(n, &self.costs));
         for (n, la) in owners.into_iter().zip(las) {
             self.costs.touch_with(n, la);
         }
@@ -170,7 +163,7 @@ impl OnlinePlanner {
             self.graph.for_each_preparer(t, |a| changed.push(a));
         }
         // (Repeats are cheaper to recompute than to sort away.)
-        let cs = par_map(&changed, |&a| view.instance_rhs(a, &self.costs).0);
+        let cs = map_all(&changed, |&a| view.instance_rhs(a, &self.costs).0);
         for (&a, c) in changed.iter().zip(cs) {
             if let Some(k) = self.inst_key.get_mut(a) {
                 k.cost = c.to_bits();
@@ -182,9 +175,9 @@ impl OnlinePlanner {
         // it with the deployed first instance suffices, unless it was that one and
         // got worse.
         // The keys depend on the instance costs, fixed from here on.
-        let keys = par_map(&changed, |&a| {
+        let keys = map_all(&changed, |&a| {
             let s = self.instantiated.get(a).map(|i| i.situated)?;
-            Some((s, self.instance_cost(a).is_finite().then(|| self.key(a))))
+            Some((s, self.deployable_key(a)))
         });
         for (a, sk) in changed.into_iter().zip(keys) {
             let Some((s, k)) = sk else {
@@ -206,7 +199,7 @@ impl OnlinePlanner {
         }
         let dirty: Vec<SituatedId> = self.dirty.keys().collect();
         self.dirty.clear();
-        let best = par_map(&dirty, |&s| self.first_of(s));
+        let best = map_all(&dirty, |&s| self.first_of(s));
         for (s, b) in dirty.into_iter().zip(best) {
             if self.situated.contains_key(s) {
                 self.deploy_first(s, b);
@@ -220,11 +213,12 @@ impl OnlinePlanner {
         self.inst_key.get(a).map_or(f64::INFINITY, DeployKey::cost)
     }
 
-    fn key(&self, a: PolicyId) -> DeployKey {
+    /// The kept key of instance `a`, if its cost is finite (it can be deployed).
+    fn deployable_key(&self, a: PolicyId) -> Option<DeployKey> {
         self.inst_key
             .get(a)
             .copied()
-            .unwrap_or_else(|| self.fresh_key(a, f64::INFINITY))
+            .filter(|k| k.cost().is_finite())
     }
 
     /// The key of instance `a` at `cost`, from its safety and content.
@@ -250,8 +244,8 @@ impl OnlinePlanner {
         }
         let mut best: Option<(DeployKey, PolicyId)> = None;
         self.graph.for_each_instance(s, |a| {
-            if let Some(&k) = self.inst_key.get(a) {
-                if k.cost().is_finite() && best.is_none_or(|b| (k, a) < b) {
+            if let Some(k) = self.deployable_key(a) {
+                if best.is_none_or(|b| (k, a) < b) {
                     best = Some((k, a));
                 }
             }

@@ -30,6 +30,7 @@
 //! `tests/online.rs` checks both.
 
 mod chain;
+mod par;
 mod retire;
 mod situate;
 
@@ -37,6 +38,7 @@ use crate::cost::Costs;
 use crate::known::KnownTerrain;
 use crate::patch::{PatchError, TerrainPatch};
 use crate::snapshot::{ListEntry, PolicyList};
+use par::on_pool;
 use serde::Serialize;
 use slotmap::{SecondaryMap, SlotMap};
 use std::collections::BTreeMap;
@@ -569,14 +571,6 @@ impl OnlinePlanner {
             self.geometry.is_some(),
         )
     }
-}
-
-/// Runs `f` on a thread of rayon's pool (this one, if it is one of them): the
-/// update's parallel parts then share work with the pool's other threads by
-/// stealing, instead of waking them from outside for each part, which on two
-/// cores cost more than the parts gained.
-pub(super) fn on_pool<T: Send>(f: impl FnOnce() -> T + Send) -> T {
-    rayon::scope(|_| f())
 }
 
 /// Sorts and joins overlapping or touching intervals.

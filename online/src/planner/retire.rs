@@ -40,7 +40,7 @@ impl OnlinePlanner {
     /// reaches no policy; the known terrain well behind them is forgotten.
     /// Retirement is not a change of the ground: nothing else is recomputed.
     pub fn apex(&mut self, z: Apex) -> Result<UpdateReport, OnlineError> {
-        super::on_pool(|| self.apex_here(z))
+        super::par::on_pool(|| self.apex_here(z))
     }
 
     fn apex_here(&mut self, z: Apex) -> Result<UpdateReport, OnlineError> {

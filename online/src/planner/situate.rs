@@ -10,6 +10,7 @@
 //!
 //! Results whose interval meets a changed interval are recomputed; the rest stay.
 
+use super::par::{flat_map_par, par_map};
 use super::{OnlinePlanner, PairReads, Slot, Touched, UpdateReport};
 use rayon::prelude::*;
 use slotmap::Key;
@@ -37,33 +38,6 @@ pub(super) fn y_band(lo: f64, hi: f64) -> Box3 {
         z: all,
         ydot: all,
     }
-}
-
-/// Below this many items an enumeration runs on the calling thread.
-const PARALLEL_ITEMS: usize = 16;
-
-/// `f` run on every item (in parallel for many), each pushing its results; the
-/// results in item order, so the outcome does not depend on the threads.
-fn flat_map_par<I: Sync, T: Send>(items: &[I], f: impl Fn(&I, &mut Vec<T>) + Sync) -> Vec<T> {
-    if items.len() < PARALLEL_ITEMS {
-        let mut out = Vec::new();
-        for x in items {
-            f(x, &mut out);
-        }
-        return out;
-    }
-    // Folded per task and appended in order: few allocations, item order kept.
-    items
-        .par_iter()
-        .with_min_len(4)
-        .fold(Vec::new, |mut out, x| {
-            f(x, &mut out);
-            out
-        })
-        .reduce(Vec::new, |mut a, mut b| {
-            a.append(&mut b);
-            a
-        })
 }
 
 /// A slotmap id as a `u64` ordered as the id is (index, then version).
@@ -314,18 +288,9 @@ impl OnlinePlanner {
             }
         }
         sort_dedup(&mut recheck);
-        let holds: Vec<bool> = if recheck.len() < PARALLEL_PAIRS / 4 {
-            recheck
-                .iter()
-                .map(|&(a, s)| self.fact_holds(a, s))
-                .collect()
-        } else {
-            recheck
-                .par_iter()
-                .with_min_len(32)
-                .map(|&(a, s)| self.fact_holds(a, s))
-                .collect()
-        };
+        let holds = par_map(&recheck, PARALLEL_PAIRS / 4, 32, |&(a, s)| {
+            self.fact_holds(a, s)
+        });
         for (&(a, s), h) in recheck.iter().zip(holds) {
             self.set_fact(a, s, h);
         }
@@ -481,11 +446,7 @@ impl OnlinePlanner {
             let (si, sj) = (&situated[i], &situated[j]);
             ChoiceTable::compute(&regions[si.template], si, &regions[sj.template], sj).1
         };
-        let computed: Vec<Arc<ShapeChoices>> = if missing.len() < PARALLEL_PAIRS / 8 {
-            missing.iter().map(one).collect()
-        } else {
-            missing.par_iter().with_min_len(8).map(one).collect()
-        };
+        let computed = par_map(&missing, PARALLEL_PAIRS / 8, 8, one);
         // Kept here as well: inserting may retire the table's older generation.
         let mut fresh: FastMap<PairShape, Arc<ShapeChoices>> = FastMap::default();
         for ((shape, _), c) in missing.into_iter().zip(computed) {
@@ -526,11 +487,7 @@ impl OnlinePlanner {
                 .filter(|c| c.margin >= min_margin);
             (c, wk.read)
         };
-        let chosen: Vec<(Option<GoalChoice>, (f64, f64))> = if live.len() < PARALLEL_PAIRS / 4 {
-            live.iter().map(one).collect()
-        } else {
-            live.par_iter().with_min_len(16).map(one).collect()
-        };
+        let chosen = par_map(&live, PARALLEL_PAIRS / 4, 16, one);
         let mut out = vec![NOTHING; pairs.len()];
         for (k, c) in live.into_iter().zip(chosen) {
             out[k] = c;
@@ -627,11 +584,7 @@ impl OnlinePlanner {
                 });
             ss
         };
-        if instances.len() < PARALLEL_PAIRS / 4 {
-            instances.iter().map(one).collect()
-        } else {
-            instances.par_iter().with_min_len(16).map(one).collect()
-        }
+        par_map(instances, PARALLEL_PAIRS / 4, 16, one)
     }
 
     /// The `y`-band of goals whose fall onto a surviving (not `fresh`) segment can
