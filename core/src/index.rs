@@ -151,15 +151,7 @@ impl<K: Copy + PartialEq> BoxIndex<K> {
         let (v0, v1) = (self.ydot_bucket(b.ydot.lo), self.ydot_bucket(b.ydot.hi));
         for k in self.bucket(b.y.lo)..=self.bucket(b.y.hi) {
             for v in v0..=v1 {
-                if let Some(e) = self.buckets.get_mut(&(k, v)) {
-                    if let Some(i) = e.iter().position(|(x, _, _)| *x == key) {
-                        e.swap_remove(i);
-                        found = true;
-                    }
-                    if e.is_empty() {
-                        self.buckets.remove(&(k, v));
-                    }
-                }
+                found |= take_from(&mut self.buckets, (k, v), |(x, _, _)| *x == key);
             }
         }
         if found {
@@ -202,6 +194,23 @@ impl<K: Copy + PartialEq> BoxIndex<K> {
             }
         }
     }
+}
+
+/// Removes the first entry of bucket `cell` that `is` picks, and the bucket once
+/// empty. Returns whether an entry was removed.
+fn take_from<C: std::hash::Hash + Eq, E>(
+    buckets: &mut FastMap<C, Vec<E>>,
+    cell: C,
+    is: impl Fn(&E) -> bool,
+) -> bool {
+    let Some(e) = buckets.get_mut(&cell) else {
+        return false;
+    };
+    let found = e.iter().position(is).map(|i| e.swap_remove(i)).is_some();
+    if e.is_empty() {
+        buckets.remove(&cell);
+    }
+    found
 }
 
 /// Boxes keyed by `K`, each lying in one of a fixed set of `ẏ` bands, bucketed
@@ -260,15 +269,7 @@ impl<K: Copy + PartialEq> BandIndex<K> {
     pub fn remove(&mut self, key: K, band: usize, b: &Box3) -> bool {
         let mut found = false;
         for k in self.buckets_of(b) {
-            if let Some(e) = self.buckets.get_mut(&(k, band)) {
-                if let Some(i) = e.iter().position(|(x, _)| *x == key) {
-                    e.swap_remove(i);
-                    found = true;
-                }
-                if e.is_empty() {
-                    self.buckets.remove(&(k, band));
-                }
-            }
+            found |= take_from(&mut self.buckets, (k, band), |(x, _)| *x == key);
         }
         if found {
             self.len -= 1;
