@@ -335,16 +335,31 @@ impl TerrainGeometry {
         }
         let accel = arc.ay.hypot(arc.g);
         let n = self.chord_count(t1 - t0, accel, radius);
+        if self.arc_is_far(arc, t0, t1, radius, accel, n) {
+            return None;
+        }
+        self.sweep_chords(arc, t0, t1, radius, accel, n)
+    }
+
+    /// Whether no ground box lies near the whole arc, its ball inflated by the
+    /// sagitta of `n` equal chords. Every chord's sweep (and every refinement of
+    /// it) reads the boxes near a piece of the arc with at most that inflation, so
+    /// then none can hit and the chords need not be swept.
+    fn arc_is_far(
+        &self,
+        arc: &BallisticArc,
+        t0: f64,
+        t1: f64,
+        radius: f64,
+        accel: f64,
+        n: usize,
+    ) -> bool {
         let dt = (t1 - t0) / n as f64;
-        // Every chord's sweep (and every refinement of it) reads the boxes near a
-        // piece of the arc, its ball inflated by at most the first chords'
-        // sagitta: when no box is near the whole arc so inflated, none can be hit
-        // and the chords need not be swept (the result is the same `None`).
         let pad = radius + accel * dt * dt / 8.0 + DEGENERATE_LENGTH + 1e-9;
         let (y_lo, y_hi, z_lo, z_hi) = arc_bounds(arc, t0, t1);
         self.nearby(y_lo - pad, y_hi + pad, z_lo - pad, z_hi + pad)
-            .next()?;
-        self.sweep_chords(arc, t0, t1, radius, accel, n)
+            .next()
+            .is_none()
     }
 
     /// The first hit of a ball along `n` equal chords of `arc` over `[t0, t1]`.

@@ -218,14 +218,7 @@ fn arcs_far_from_every_box_skip_their_chords_with_the_same_answer() {
             Some(_) => hits += 1,
             None => clear += 1,
         }
-        let (y_lo, y_hi, z_lo, z_hi) = arc_bounds(&arc, 0.0, t1);
-        let dt = t1 / n as f64;
-        let pad = r + accel * dt * dt / 8.0 + DEGENERATE_LENGTH + 1e-9;
-        if geo
-            .nearby(y_lo - pad, y_hi + pad, z_lo - pad, z_hi + pad)
-            .next()
-            .is_none()
-        {
+        if geo.arc_is_far(&arc, 0.0, t1, r, accel, n) {
             skipped += 1;
         }
     }
