@@ -74,11 +74,12 @@ fn every_start_in_the_domain_reaches_the_goal_on_well_14m() {
 #[test]
 fn noiseless_runs_hit_every_intermediate_goal_exactly() {
     // Deadbeat control on the planned segment: each apex after the first is the
-    // selected policy's goal to rounding, and the last is the goal itself.
+    // selected policy's goal to rounding, and the last is a goal policy's goal: the
+    // goal itself or the nearest feasible point of the success box around it.
     let plan = plan("rough-10m", ROUGH_GOAL);
     let run = run_bhop(&plan, Apex::new(0.3, 1.5, 0.5));
     assert!(run.reached_goal);
-    assert!(run.final_error < 1e-9);
+    assert!(run.final_error <= plan.config.goal_tolerance);
     for (k, bits) in run.policies.iter().enumerate() {
         let id = stride_core::policy::PolicyId::from_bits(*bits);
         let goal = plan.instantiated[id].goal;

@@ -2,6 +2,7 @@
 //! from the goal policies, with `pickbest` by the safety measure (34).
 
 use crate::index::BoxIndex;
+use crate::robust::{CoverageMap, Disturbance};
 use crate::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use crate::prepares::PreparesGraph;
 use slotmap::{SecondaryMap, SlotMap};
@@ -21,13 +22,24 @@ pub struct Deployment {
     pub first_instance: SecondaryMap<SituatedId, PolicyId>,
     /// Domains of the situated policies in `first_instance`, for the controller.
     pub index: BoxIndex<SituatedId>,
+    /// With [`PickBest::Robust`], for each first instance, the share of the cells of
+    /// its goal's δ-box ([`crate::robust`]) listed before it, counting the parts in
+    /// no domain as never listed: 1 when the box is fully covered, so that every
+    /// arrival within `δ` of the goal selects an earlier policy. Goal policies: 1.
+    pub coverage: SecondaryMap<PolicyId, f64>,
 }
 
 /// How `pickbest` of Fig. 7 orders the queue.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum PickBest {
-    /// The safest policy first, by (34), as in the paper's experiments.
+    /// Robust coverage first (the default): the policy whose goal's δ-box
+    /// ([`crate::robust`]) lies most in the domains already listed, fully covered
+    /// ones first, then the fewest strides to the goal in the worst case over the
+    /// domains the box meets, then the safest (34). A fully covered policy moves the
+    /// list position strictly down from every arrival within `δ` of its goal.
     #[default]
+    Robust,
+    /// The safest policy first, by (34), as in the paper's experiments.
     Safety,
     /// The policy fewest strides from the goal first (its depth in the backchaining
     /// tree), then the safest: shorter runs, still any order Fig. 7 allows.
@@ -37,12 +49,21 @@ pub enum PickBest {
     SafetyLessDepth(f64),
 }
 
-/// Queue entry: ordered by (negated depth when it counts) and safety, ties broken
-/// by content so the order does not depend on id allocation.
-struct Queued {
+/// A queue entry's key, largest first: robust coverage (full, then the covered
+/// share), negated depth when it counts, the score, and content for ties so the
+/// order does not depend on id allocation.
+#[derive(Debug, Clone, Copy)]
+struct Key {
+    full: bool,
+    covered: f64,
     depth_key: i64,
     score: f64,
     tie: (i64, usize, i64, usize),
+}
+
+struct Queued {
+    key: Key,
+    version: u32,
     depth: u32,
     id: PolicyId,
 }
@@ -60,82 +81,229 @@ impl PartialOrd for Queued {
 }
 impl Ord for Queued {
     fn cmp(&self, o: &Self) -> Ordering {
-        self.depth_key
-            .cmp(&o.depth_key)
-            .then_with(|| self.score.total_cmp(&o.score))
-            .then_with(|| o.tie.cmp(&self.tie))
+        let (a, b) = (&self.key, &o.key);
+        a.full
+            .cmp(&b.full)
+            .then_with(|| a.covered.total_cmp(&b.covered))
+            .then_with(|| a.depth_key.cmp(&b.depth_key))
+            .then_with(|| a.score.total_cmp(&b.score))
+            .then_with(|| b.tie.cmp(&a.tie))
+            .then_with(|| self.version.cmp(&o.version))
+    }
+}
+
+/// The robust coverage of a queued instance's δ-box: how many of the cells it
+/// needs are listed, and the deepest of those.
+#[derive(Debug, Clone, Copy, Default)]
+struct Coverage {
+    need: u32,
+    have: u32,
+    closed: bool,
+    depth: u32,
+}
+
+/// What the robust `pickbest` reads: the cells of every δ-box.
+#[derive(Debug, Clone, Copy)]
+pub struct Robustness<'m, 'a> {
+    /// The cells of a box.
+    pub map: &'m CoverageMap<'a>,
+    /// The disturbance bound.
+    pub delta: Disturbance,
+}
+
+/// The state of one DEPLOY run.
+struct Run<'x> {
+    pick: PickBest,
+    robust: Option<Robustness<'x, 'x>>,
+    situated: &'x SlotMap<SituatedId, SituatedPolicy>,
+    instantiated: &'x SlotMap<PolicyId, InstantiatedPolicy>,
+    graph: &'x PreparesGraph,
+    d: Deployment,
+    queue: BinaryHeap<Queued>,
+    used: SecondaryMap<PolicyId, ()>,
+    coverage: SecondaryMap<PolicyId, Coverage>,
+    version: SecondaryMap<PolicyId, u32>,
+    /// Queued instances waiting for a situated policy to be listed.
+    waiting: SecondaryMap<SituatedId, Vec<PolicyId>>,
+    depth_of: SecondaryMap<SituatedId, u32>,
+}
+
+impl Run<'_> {
+    fn key(&self, id: PolicyId, depth: u32) -> Key {
+        let a = &self.instantiated[id];
+        let s = &self.situated[a.situated];
+        let (ts, tt) = a
+            .target
+            .map(|t| (self.situated[t].segment.index, self.situated[t].template))
+            .unwrap_or((i64::MIN, usize::MAX));
+        let tie = (s.segment.index, s.template, ts, tt);
+        let (full, covered) = match (self.pick, self.coverage.get(id)) {
+            (PickBest::Robust, Some(c)) => (
+                c.closed && c.have == c.need,
+                f64::from(c.have) / f64::from(c.need.max(1)),
+            ),
+            _ => (false, 0.0),
+        };
+        Key {
+            full: full || (self.pick == PickBest::Robust && a.target.is_none()),
+            covered,
+            depth_key: match self.pick {
+                PickBest::DepthThenSafety | PickBest::Robust => -i64::from(depth),
+                _ => 0,
+            },
+            score: match self.pick {
+                PickBest::SafetyLessDepth(l) => a.safety - l * f64::from(depth),
+                _ => a.safety,
+            },
+            tie,
+        }
+    }
+
+    fn push(&mut self, id: PolicyId, depth: u32) {
+        let version = self.version.get(id).copied().unwrap_or(0);
+        let key = self.key(id, depth);
+        self.queue.push(Queued {
+            key,
+            version,
+            depth,
+            id,
+        });
+    }
+
+    /// Queues preparer `b` of a policy listed at `depth`.
+    fn enqueue(&mut self, b: PolicyId, depth: u32) {
+        if self.used.insert(b, ()).is_some() {
+            return;
+        }
+        let Some(r) = self.robust else {
+            return self.push(b, depth + 1);
+        };
+        let a = &self.instantiated[b];
+        let cells = r.map.cells_of(&r.delta.box_around(a.goal));
+        let clear = a.target.is_none_or(|t| {
+            let landing = self.situated[t].segment.height;
+            r.map
+                .stride_is_robust(&self.situated[a.situated], landing, a.goal, &r.delta)
+        });
+        let missing = cells.missing + u32::from(!clear);
+        let mut c = Coverage {
+            need: (cells.cells.len() as u32) + missing,
+            closed: missing == 0,
+            depth,
+            ..Coverage::default()
+        };
+        for s in cells.cells {
+            match self.depth_of.get(s) {
+                Some(&ds) => {
+                    c.have += 1;
+                    c.depth = c.depth.max(ds);
+                }
+                None => self.waiting.entry(s).unwrap().or_default().push(b),
+            }
+        }
+        self.coverage.insert(b, c);
+        self.push(b, c.depth + 1);
+    }
+
+    /// Lists `id`; when it is its situated policy's first instance, queues the
+    /// preparers of that domain and raises the coverage of what waited for it.
+    fn list(&mut self, id: PolicyId, depth: u32) {
+        self.d.rank.insert(id, self.d.order.len() as u32);
+        self.d.order.push(id);
+        let s = self.instantiated[id].situated;
+        if self.d.first_instance.contains_key(s) {
+            return; // its preparers were queued when its first instance was listed
+        }
+        self.d.first_instance.insert(s, id);
+        self.d.index.insert(s, self.situated[s].domain_box);
+        if self.robust.is_some() {
+            let share = match (self.coverage.get(id), self.instantiated[id].target) {
+                (_, None) => 1.0,
+                (Some(c), _) if c.closed && c.have == c.need => 1.0,
+                (Some(c), _) => f64::from(c.have) / f64::from(c.need.max(1)),
+                (None, _) => 0.0,
+            };
+            self.d.coverage.insert(id, share);
+        }
+        self.depth_of.insert(s, depth);
+        for b in self.waiting.remove(s).unwrap_or_default() {
+            let skip = self.d.first_instance.contains_key(self.instantiated[b].situated);
+            let Some(c) = self.coverage.get_mut(b).filter(|_| !skip) else {
+                continue; // its own domain is listed: its key no longer matters
+            };
+            c.have += 1;
+            c.depth = c.depth.max(depth);
+            let dd = c.depth + 1;
+            *self.version.entry(b).unwrap().or_insert(0) += 1;
+            self.push(b, dd);
+        }
+        let graph = self.graph;
+        for b in graph.preparers_of(s) {
+            self.enqueue(b, depth);
+        }
     }
 }
 
 impl Deployment {
     /// DEPLOY of Fig. 7, given the goal policies `P_G` and the prepares graph.
     ///
-    /// `pickbest` takes the safest queued policy (34); `findUnusedPrepares` returns
-    /// the instances whose goals lie in the picked policy's domain and that are
-    /// neither listed nor queued. Every listed policy after the goal policies has
+    /// `pickbest` takes the best queued policy by `pick`; `findUnusedPrepares`
+    /// returns the instances whose goals lie in the picked policy's domain and that
+    /// are neither listed nor queued. Every listed policy after the goal policies has
     /// its goal inside the domain of an earlier one, which is what the controller's
-    /// guarantee rests on.
+    /// guarantee rests on, whatever the key. [`PickBest::Robust`] needs `robust`
+    /// (without it, it orders as [`PickBest::DepthThenSafety`]); its keys only rise
+    /// as domains are listed, so a raised key is pushed again and the stale entry
+    /// skipped (a lazy heap).
     ///
     /// # Complexity
     /// `O(E log V)` for `E` stored goal-in-domain edges: each situated policy is
-    /// expanded once, when its first instance is listed.
+    /// expanded once, when its first instance is listed; with `robust`, one more
+    /// entry per (instance, cell of its δ-box).
     pub fn build(
         pick: PickBest,
+        robust: Option<Robustness<'_, '_>>,
         goal_policies: &[PolicyId],
         situated: &SlotMap<SituatedId, SituatedPolicy>,
         instantiated: &SlotMap<PolicyId, InstantiatedPolicy>,
         graph: &PreparesGraph,
     ) -> Deployment {
-        let entry = |id: PolicyId, depth: u32| {
-            let a = &instantiated[id];
-            let s = &situated[a.situated];
-            let (ts, tt) = a
-                .target
-                .map(|t| (situated[t].segment.index, situated[t].template))
-                .unwrap_or((i64::MIN, usize::MAX));
-            Queued {
-                depth_key: match pick {
-                    PickBest::DepthThenSafety => -i64::from(depth),
-                    _ => 0,
-                },
-                depth,
-                score: match pick {
-                    PickBest::SafetyLessDepth(l) => a.safety - l * f64::from(depth),
-                    _ => a.safety,
-                },
-                tie: (s.segment.index, s.template, ts, tt),
-                id,
-            }
+        let mut run = Run {
+            pick,
+            robust: robust.filter(|_| pick == PickBest::Robust),
+            situated,
+            instantiated,
+            graph,
+            d: Deployment::default(),
+            queue: BinaryHeap::new(),
+            used: SecondaryMap::new(),
+            coverage: SecondaryMap::new(),
+            version: SecondaryMap::new(),
+            waiting: SecondaryMap::new(),
+            depth_of: SecondaryMap::new(),
         };
-        let mut used: SecondaryMap<PolicyId, ()> = SecondaryMap::new();
-        let mut queue = BinaryHeap::new();
         for &g in goal_policies {
-            if used.insert(g, ()).is_none() {
-                queue.push(entry(g, 0));
+            if run.used.insert(g, ()).is_none() {
+                run.push(g, 0);
             }
         }
-        let mut d = Deployment::default();
-        while let Some(Queued { id, depth, .. }) = queue.pop() {
-            d.rank.insert(id, d.order.len() as u32);
-            d.order.push(id);
-            let s = instantiated[id].situated;
-            if d.first_instance.contains_key(s) {
-                continue; // its preparers were queued when its first instance was listed
+        while let Some(q) = run.queue.pop() {
+            if q.version != run.version.get(q.id).copied().unwrap_or(0) {
+                continue; // a raised key was pushed again
             }
-            d.first_instance.insert(s, id);
-            d.index.insert(s, situated[s].domain_box);
-            for b in graph.preparers_of(s) {
-                if used.insert(b, ()).is_none() {
-                    queue.push(entry(b, depth + 1));
-                }
-            }
+            run.list(q.id, q.depth);
         }
-        d
+        run.d
     }
 
     /// Number of deployed instances.
     pub fn len(&self) -> usize {
         self.order.len()
+    }
+
+    /// Situated policies whose first instance is fully covered (robust coverage 1).
+    pub fn fully_covered(&self) -> usize {
+        self.coverage.values().filter(|&&c| c >= 1.0).count()
     }
 
     /// Whether nothing is deployed.

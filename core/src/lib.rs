@@ -18,7 +18,9 @@
 //! | choice of intermediate goals (31) | [`instantiate`] |
 //! | safety measure (34) | [`safety`] |
 //! | prepares graph, Def. 1 and Def. 2 | [`prepares`] |
+//! | goal policies of Fig. 7 with a success box | [`goal_set`] |
 //! | deployment, Fig. 7 | [`deploy`] |
+//! | robust coverage of a goal's δ-box (the robust `pickbest`) | [`robust`] |
 //! | stride controller, Fig. 8 | [`control`] |
 //! | the whole static pipeline | [`plan`] |
 //! | ballistic flight over real terrain | [`flight`] |
@@ -53,6 +55,7 @@ pub mod collision;
 pub mod control;
 pub mod deploy;
 pub mod flight;
+pub mod goal_set;
 pub mod index;
 pub mod instantiate;
 pub mod model;
@@ -60,6 +63,7 @@ pub mod plan;
 pub mod policy;
 pub mod prepares;
 pub mod region;
+pub mod robust;
 pub mod safety;
 pub mod template;
 pub mod terrain;

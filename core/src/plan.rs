@@ -3,7 +3,9 @@
 //! in advance and a terrain known in full.
 
 use crate::collision::{CollisionError, CollisionParams, TerrainGeometry};
-use crate::deploy::{Deployment, PickBest};
+use crate::deploy::{Deployment, PickBest, Robustness};
+use crate::goal_set::goal_in_box;
+use crate::robust::{CoverageMap, Disturbance};
 use crate::index::BoxIndex;
 use crate::instantiate::{choose_goal_with, ChoiceTable, ChoiceWork};
 use crate::model::{Apex, ModelError, Params};
@@ -52,6 +54,13 @@ pub struct PlanConfig {
     /// on it, and an update's cost would follow the platform's length instead of
     /// the change. Past a metre of flat ground on both sides no stride can tell.
     pub edge_distance_cap: Option<f64>,
+    /// The bound `δ` on one stride's arrival error that the robust `pickbest`
+    /// ([`PickBest::Robust`]) orders by.
+    pub disturbance: Disturbance,
+    /// Half-width of the success box around the goal, in every apex coordinate
+    /// (the runner's goal tolerance): situated policies whose feasible goal region
+    /// meets it are goal policies ([`crate::goal_set`]). 0 is the paper's test.
+    pub goal_tolerance: f64,
 }
 
 /// How the planner finds the pairs of regions to compare.
@@ -79,6 +88,8 @@ impl Default for PlanConfig {
             min_goal_margin: 0.01,
             collision: Some(CollisionParams::default()),
             edge_distance_cap: None,
+            disturbance: Disturbance::default(),
+            goal_tolerance: 0.05,
         }
     }
 }
@@ -98,6 +109,18 @@ impl PlanConfig {
             return Err(PlanError::Config(format!(
                 "half segment length must be positive, got {}",
                 self.half_length
+            )));
+        }
+        if !self.disturbance.is_valid() {
+            return Err(PlanError::Config(format!(
+                "the disturbance bound must be finite and non-negative, got {:?}",
+                self.disturbance
+            )));
+        }
+        if !(self.goal_tolerance.is_finite() && self.goal_tolerance >= 0.0) {
+            return Err(PlanError::Config(format!(
+                "the goal tolerance must be finite and non-negative, got {}",
+                self.goal_tolerance
             )));
         }
         if let Some(cap) = self.edge_distance_cap {
@@ -168,6 +191,9 @@ pub struct PlanStats {
     pub deployed: usize,
     /// Situated policies with a deployed instance.
     pub deployed_situated: usize,
+    /// Of those, the ones whose first instance's goal δ-box is fully covered by
+    /// earlier policies (robust `pickbest` only; 0 otherwise).
+    pub robust_situated: usize,
     /// Domain/goal region comparisons after the bounding-box check, per situated policy: mean.
     pub comparisons_mean: f64,
     /// … and maximum.
@@ -261,21 +287,22 @@ impl Plan {
         let mut instantiated: SlotMap<PolicyId, InstantiatedPolicy> = SlotMap::with_key();
         let w = config.weights;
 
-        // findGoalPolicies: situated policies whose goal region contains Z_g and
-        // whose ascent to it clears the terrain.
+        // findGoalPolicies: situated policies whose goal region meets the success
+        // box around Z_g and whose ascent to their goal clears the terrain.
         let mut goal_policies = Vec::new();
+        let ground = geometry.as_ref().map(|_| &terrain);
         for (sid, s) in &situated {
             let r = &regions[s.template];
-            if !s.goal_contains(r, goal) {
+            let Some(g) = goal_in_box(s, r, &config.params, ground, goal, config.goal_tolerance)
+            else {
+                if ground.is_some() && s.goal_contains(r, goal) {
+                    stats.pruned.goal_policies += 1;
+                }
                 continue;
-            }
-            if geometry.is_some() && !s.ascent_is_clear(&config.params, &terrain, goal) {
-                stats.pruned.goal_policies += 1;
-                continue;
-            }
+            };
             let id = instantiated.insert(InstantiatedPolicy {
                 situated: sid,
-                goal,
+                goal: g,
                 target: None,
                 goal_margin: 0.0,
                 safety: safety(&w, s.segment.edge_distance, 0.0),
@@ -367,8 +394,14 @@ impl Plan {
         stats.edges = graph.prepares_pairs();
         stats.stored_edges = graph.edge_count();
 
+        let cover = CoverageMap::new(&terrain, &regions, &situated);
+        let robust = Robustness {
+            map: &cover,
+            delta: config.disturbance,
+        };
         let deployment = Deployment::build(
             config.pick_best,
+            Some(robust),
             &goal_policies,
             &situated,
             &instantiated,
@@ -376,6 +409,7 @@ impl Plan {
         );
         stats.deployed = deployment.len();
         stats.deployed_situated = deployment.first_instance.len();
+        stats.robust_situated = deployment.fully_covered();
         stats.build_seconds = start.elapsed().as_secs_f64();
         Ok(Plan {
             config,

@@ -113,5 +113,8 @@ fn without_noise_every_start_of_the_sweep_reaches_the_goal() {
     let r = small_sweep(Noise::default(), 1, None);
     assert_eq!(r.reached, r.runs);
     assert!(r.failures.is_empty());
-    assert!(r.max_final_error < 1e-9, "{}", r.max_final_error);
+    // Runs end on a goal policy's goal: the goal itself, or the nearest feasible
+    // point of the success box around it.
+    let tol = stride_core::plan::PlanConfig::default().goal_tolerance;
+    assert!(r.max_final_error <= tol + 1e-9, "{}", r.max_final_error);
 }

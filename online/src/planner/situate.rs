@@ -16,6 +16,7 @@ use rayon::prelude::*;
 use slotmap::Key;
 use std::collections::BTreeSet;
 use std::sync::Arc;
+use stride_core::goal_set::{goal_in_box, success_box};
 use stride_core::index::FastMap;
 use stride_core::instantiate::{
     can_meet, choose_goal_with, ChoiceTable, ChoiceWork, GoalChoice, PairShape, ShapeChoices,
@@ -298,8 +299,9 @@ impl OnlinePlanner {
         // 4. Goal policies: new policies, and the few whose goal region holds the
         // goal (their ascent may read changed ground).
         let mut gs = Vec::new();
+        let success = success_box(self.goal, self.config.plan.goal_tolerance);
         self.goal_boxes
-            .for_each_containing(self.goal, |s, _| gs.push(s));
+            .for_each_intersecting(&success, |s, _| gs.push(s));
         gs.extend(fresh_situated.iter().copied());
         gs.sort();
         gs.dedup();
@@ -637,21 +639,23 @@ impl OnlinePlanner {
     pub(super) fn check_goal_policy(&mut self, s: SituatedId, report: &mut UpdateReport) {
         let sp = self.situated[s];
         let r = &self.regions[sp.template];
-        let goal = self.goal;
-        let holds = sp.goal_contains(r, goal)
-            && match (&self.geometry, &self.terrain) {
-                (Some(_), Some(t)) => sp.ascent_is_clear(&self.config.plan.params, t, goal),
-                (Some(_), None) => false,
-                (None, _) => true,
-            };
+        let ground = match (&self.geometry, &self.terrain) {
+            (Some(_), Some(t)) => Some(Some(&**t)),
+            (Some(_), None) => None,
+            (None, _) => Some(None),
+        };
+        let tol = self.config.plan.goal_tolerance;
+        let params = &self.config.plan.params;
+        let holds =
+            ground.and_then(|t| goal_in_box(&sp, r, params, t, self.goal, tol));
         let old = self.goal_instance.get(s).copied();
         if let Some(a) = old {
-            if holds && self.instantiated[a].goal == goal {
+            if holds == Some(self.instantiated[a].goal) {
                 return;
             }
             self.remove_instance(a, report);
         }
-        if holds {
+        if let Some(goal) = holds {
             let w = self.config.plan.weights;
             self.add_instance(
                 InstantiatedPolicy {

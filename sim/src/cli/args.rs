@@ -2,6 +2,7 @@
 
 use clap::{Args, ValueEnum};
 use stride_core::model::Apex;
+use stride_core::robust::Disturbance;
 use stride_core::terrain::Terrain;
 
 /// Parses `a,b,c` into three finite numbers.
@@ -31,6 +32,17 @@ pub fn triple(s: &str) -> Result<[f64; 3], String> {
 /// Parses an apex `y,z,ydot`.
 pub fn apex(s: &str) -> Result<Apex, String> {
     triple(s).map(Apex::from_array)
+}
+
+/// Parses a disturbance bound `dy,dz,dydot`: three finite non-negative numbers.
+pub fn disturbance(s: &str) -> Result<Disturbance, String> {
+    let [y, z, ydot] = triple(s)?;
+    let d = Disturbance { y, z, ydot };
+    if d.is_valid() {
+        Ok(d)
+    } else {
+        Err(format!("'{s}': the disturbance bound must be three numbers ≥ 0"))
+    }
 }
 
 /// Parses one finite number.
@@ -122,8 +134,12 @@ pub struct PlanArgs {
     #[arg(long)]
     pub all_pairs: bool,
     /// How the deployment orders policies (Fig. 7's pickbest).
-    #[arg(long, value_enum, default_value = "safety")]
+    #[arg(long, value_enum, default_value = "robust")]
     pub pick_best: PickBestArg,
+    /// With `--pick-best robust`: the bound `δ` on one stride's arrival error,
+    /// `dy,dz,dydot` (m, m, m/s; half-widths of the box around each goal).
+    #[arg(long, value_parser = disturbance, default_value = "0.1,0.05,0.15")]
+    pub disturbance: Disturbance,
     /// Body radius for collision checks, m (the body is a ball; the leg a segment).
     #[arg(long, value_parser = finite, allow_hyphen_values = true, default_value = "0.1")]
     pub body_radius: f64,
@@ -143,6 +159,9 @@ pub struct PlanArgs {
 /// `pickbest` of Fig. 7.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum PickBestArg {
+    /// Robust coverage of each goal's δ-box by earlier policies first, then fewest
+    /// strides, then safest: holds up under wind, sensor and map errors.
+    Robust,
     /// Safest first, by (34): the paper's choice.
     Safety,
     /// Fewest strides to the goal first, then safest.

@@ -36,10 +36,12 @@ pub fn plan_config(a: &PlanArgs, slip: Option<stride_core::region::SlipAdjust>) 
             BroadPhase::Indexed
         },
         pick_best: match a.pick_best {
+            PickBestArg::Robust => PickBest::Robust,
             PickBestArg::Safety => PickBest::Safety,
             PickBestArg::Depth => PickBest::DepthThenSafety,
             PickBestArg::Blend => PickBest::SafetyLessDepth(a.depth_weight),
         },
+        disturbance: a.disturbance,
         slip,
         min_goal_margin: a.min_goal_margin,
         collision: (!a.no_collision_pruning)
@@ -94,6 +96,10 @@ impl PlanCmd {
             "  deployed        {:>9}   ({} situated policies)",
             s.deployed,
             s.deployed_situated
+        );
+        outln!(
+            "  fully covered   {:>9}   situated policies whose goal's δ-box lies in earlier domains",
+            s.robust_situated
         );
         outln!(
             "  pruned          {:>9}   pairs, {} goal policies, {} goal-in-domain facts (collision pruning)",

@@ -1,0 +1,351 @@
+//! Robust coverage: which domains a disturbed arrival at a goal can land in.
+//!
+//! Fig. 7 guarantees that a policy's goal lies in the domain of an earlier-listed
+//! policy, so an undisturbed run moves strictly down the list. A disturbance that
+//! moves the arrival by up to `δ` keeps that property if the whole **δ-box** around
+//! the goal lies in domains listed earlier: the controller (Fig. 8) then selects an
+//! earlier policy from every disturbed arrival, the list position strictly
+//! decreases, and the run reaches a goal policy. That is robust sequential
+//! composition (Burridge, Rizzi & Koditschek 1999), the criterion of the robust
+//! `pickbest` ([`crate::deploy::PickBest::Robust`]).
+//!
+//! [`CoverageMap::cells_of`] finds, for a box, the situated policies ("cells")
+//! whose domains the box can meet, and counts the parts of the box that lie in no
+//! domain at all. The test is exact-conservative, not sampled: every apex of the
+//! box whose fall lands on the flat stretch under the box's centre lands in one of
+//! the cells, and when nothing is missing, every apex of the box does.
+//!
+//! Why it is conservative and exact: on one flat stretch at height `h` an apex
+//! `Z = [y, z, ẏ]` belongs to the domain (41) of template `t` on segment `k` iff
+//! `ẏ ∈ R_V(t)`, `E = mgζ + ½mẏ² ∈ R_E(t)` with `ζ = z − h − ρ0`, and its
+//! touchdown `y_td = y + ẏ√(2ζ/g)` lies in slot `k` (with collision pruning, the
+//! fall must also reach the stretch before other ground). For `ẏ` of one sign,
+//! `y_td` is monotone in each coordinate, so its range over a box is spanned by
+//! the corners; `E` is monotone in `ζ` and `|ẏ|`. The box's points therefore lie
+//! in the product of the slots meeting the `y_td` range and the templates whose
+//! `R_E × R_V` rectangle meets the box's `E × ẏ` range: those are the cells. A
+//! part of the box is *missing* (in no domain) when the touchdown range leaves the
+//! stretch, a slot there is not a segment, a template cell does not exist, the
+//! apex is below the virtual ground, the `E × ẏ` range is not covered by the
+//! templates' union, or higher ground beside the stretch could intercept a fall.
+//!
+//! For SLIP plans (41) adds the toe offset `Y` of (36)–(37) to the touchdown while
+//! the fall is still tested with the BHop foot, so apexes whose two touchdowns fall
+//! in different slots belong to no domain; the cells include both ranges but these
+//! thin gaps (width `Y`, a few cm) are not counted as missing. For SLIP a full
+//! coverage is therefore approximate, not a proof.
+
+use crate::flight::{edge_clearance, first_contact, BallisticArc, Contact};
+use crate::index::FastMap;
+use crate::model::{Apex, Params};
+use crate::policy::{SituatedId, SituatedPolicy};
+use crate::region::{Box3, SlipAdjust, TemplateRegions};
+use crate::template::Interval;
+use crate::terrain::Terrain;
+use serde::{Deserialize, Serialize};
+use slotmap::SlotMap;
+
+/// The bound `δ` on how far one stride's arrival can be from its goal apex: the
+/// half-widths of the δ-box `[y ± δy] × [z ± δz] × [ẏ ± δẏ]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Disturbance {
+    /// Horizontal position, m.
+    pub y: f64,
+    /// Height, m.
+    pub z: f64,
+    /// Horizontal speed, m/s.
+    pub ydot: f64,
+}
+
+impl Default for Disturbance {
+    /// `(0.10 m, 0.05 m, 0.15 m/s)`: the per-stride arrival errors measured under
+    /// the paper's wind (−0.2 m/s²: 5th–95th percentile −2 to −4 cm and −0.09 to
+    /// −0.13 m/s, worst −8.5 cm, −0.185 m/s) with the sensor's ±5 cm, ±5 cm/s on top.
+    fn default() -> Self {
+        Disturbance {
+            y: 0.10,
+            z: 0.05,
+            ydot: 0.15,
+        }
+    }
+}
+
+impl Disturbance {
+    /// No disturbance: the δ-box is the goal itself.
+    pub const ZERO: Disturbance = Disturbance {
+        y: 0.0,
+        z: 0.0,
+        ydot: 0.0,
+    };
+
+    /// The δ-box around `goal`.
+    pub fn box_around(&self, goal: Apex) -> Box3 {
+        Box3 {
+            y: Interval::new(goal.y - self.y, goal.y + self.y),
+            z: Interval::new(goal.z - self.z, goal.z + self.z),
+            ydot: Interval::new(goal.ydot - self.ydot, goal.ydot + self.ydot),
+        }
+    }
+
+    /// Whether every half-width is finite and non-negative.
+    pub fn is_valid(&self) -> bool {
+        [self.y, self.z, self.ydot]
+            .iter()
+            .all(|v| v.is_finite() && *v >= 0.0)
+    }
+}
+
+/// The cells a box can meet, and how many parts of it lie in no domain.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Cells {
+    /// Situated policies whose domains the box can meet, sorted, without repeats.
+    pub cells: Vec<SituatedId>,
+    /// Parts of the box that lie in no domain (0: the box lies in the union of the
+    /// cells' domains).
+    pub missing: u32,
+}
+
+impl Cells {
+    /// Whether the box lies in the union of the cells' domains.
+    pub fn closed(&self) -> bool {
+        self.missing == 0
+    }
+}
+
+/// What [`CoverageMap::cells_of`] reads: the terrain, the templates and the
+/// situated policies by (segment slot, template).
+#[derive(Debug, Clone)]
+pub struct CoverageMap<'a> {
+    terrain: &'a Terrain,
+    params: Params,
+    half_length: f64,
+    bands: Vec<(Interval, Interval)>,
+    slip: Option<SlipAdjust>,
+    by_slot: FastMap<(i64, usize), SituatedId>,
+}
+
+impl<'a> CoverageMap<'a> {
+    /// The map over `situated` on `terrain`.
+    pub fn new(
+        terrain: &'a Terrain,
+        regions: &[TemplateRegions],
+        situated: &SlotMap<SituatedId, SituatedPolicy>,
+    ) -> Self {
+        let first = regions.first();
+        CoverageMap {
+            terrain,
+            params: first.map(|r| r.params).unwrap_or_default(),
+            half_length: first.map_or(0.075, |r| r.half_length),
+            bands: regions
+                .iter()
+                .map(|r| (r.template.energy, r.template.velocity))
+                .collect(),
+            slip: first.and_then(|r| r.slip),
+            by_slot: situated
+                .iter()
+                .map(|(id, s)| ((s.segment.index, s.template), id))
+                .collect(),
+        }
+    }
+
+    /// Whether the stride from liftoff on `si` to `goal`, landing at height
+    /// `landing`, keeps clear of the ground when its arrival is off by up to `δ`:
+    /// the foot's nominal flight clears every ground edge it passes by at least `δz`
+    /// ([`edge_clearance`]). A flight that skims a riser's edge is struck by a
+    /// disturbed one, and by any map error in that riser's height.
+    pub fn stride_is_robust(
+        &self,
+        si: &SituatedPolicy,
+        landing: f64,
+        goal: Apex,
+        delta: &Disturbance,
+    ) -> bool {
+        let arc = si.liftoff_foot_arc(&self.params, goal);
+        let t_td = arc.descending_time_at(landing).unwrap_or(0.0);
+        edge_clearance(self.terrain, &arc, 0.0, t_td) >= delta.z
+    }
+
+    /// The cells the box `b` can meet (see the module docs).
+    ///
+    /// # Complexity
+    /// One fall and one region query per sign of `ẏ` in the box, then one lookup per
+    /// cell (about a dozen for the default `δ`).
+    pub fn cells_of(&self, b: &Box3) -> Cells {
+        let mut out = Cells::default();
+        let v = b.ydot;
+        if v.lo < 0.0 && 0.0 < v.hi {
+            self.add_signed(b, Interval::new(v.lo, 0.0), &mut out);
+            self.add_signed(b, Interval::new(0.0, v.hi), &mut out);
+        } else {
+            self.add_signed(b, v, &mut out);
+        }
+        out.cells.sort_unstable();
+        out.cells.dedup();
+        out
+    }
+
+    /// The cells of the part of `b` with speeds in `v`, one sign of `ẏ`.
+    fn add_signed(&self, b: &Box3, v: Interval, out: &mut Cells) {
+        let p = &self.params;
+        let mid = Apex::new(
+            0.5 * (b.y.lo + b.y.hi),
+            0.5 * (b.z.lo + b.z.hi),
+            0.5 * (v.lo + v.hi),
+        );
+        let arc = BallisticArc::new(mid.y, mid.z, mid.ydot, 0.0, p.g).shifted(0.0, -p.rho0);
+        let Contact::Touchdown { y: y_mid, height: h, .. } = first_contact(self.terrain, &arc, 0.0)
+        else {
+            out.missing += 1;
+            return;
+        };
+        let Some((a, e)) = self.terrain.flat_extent(y_mid) else {
+            out.missing += 1;
+            return;
+        };
+        let zeta = Interval::new(b.z.lo - h - p.rho0, b.z.hi - h - p.rho0);
+        if zeta.lo < 0.0 {
+            out.missing += 1;
+        }
+        let zeta = Interval::new(zeta.lo.max(0.0), zeta.hi.max(0.0));
+        let fall = self.touchdown_range(b.y, zeta, v, 0.0);
+        if fall.lo < a || fall.hi > e {
+            out.missing += 1;
+        }
+        if self.intercepted(b.y, fall, (a, e), h) {
+            out.missing += 1;
+        }
+        let slots = match &self.slip {
+            Some(s) => {
+                let toe = self.touchdown_range(b.y, zeta, v, s.toe_offset(1.0));
+                Interval::new(fall.lo.min(toe.lo), fall.hi.max(toe.hi))
+            }
+            None => fall,
+        };
+        let slots = Interval::new(slots.lo.max(a), slots.hi.min(e));
+        let templates = self.templates_for(zeta, v, out);
+        let two_l = 2.0 * self.half_length;
+        let (k0, k1) = ((slots.lo / two_l).floor() as i64, (slots.hi / two_l).floor() as i64);
+        for k in k0..=k1 {
+            for &t in &templates {
+                match self.by_slot.get(&(k, t)) {
+                    Some(&id) => out.cells.push(id),
+                    None => out.missing += 1,
+                }
+            }
+        }
+    }
+
+    /// The range of `y + ẏ√(2ζ/g) + c·ẏ` over the box: extremes at its corners,
+    /// since it is monotone in each coordinate for `ẏ` of one sign.
+    fn touchdown_range(&self, y: Interval, zeta: Interval, v: Interval, c: f64) -> Interval {
+        let g = self.params.g;
+        let mut r = Interval::new(f64::INFINITY, f64::NEG_INFINITY);
+        for yy in [y.lo, y.hi] {
+            for zz in [zeta.lo, zeta.hi] {
+                for vv in [v.lo, v.hi] {
+                    let td = yy + vv * (2.0 * zz / g).sqrt() + c * vv;
+                    r = Interval::new(r.lo.min(td), r.hi.max(td));
+                }
+            }
+        }
+        r
+    }
+
+    /// Whether ground off the stretch `(a, e)` of height `h`, higher than it, lies
+    /// under some fall from the box: such ground can catch the foot before the
+    /// stretch does. Lower ground and holes cannot (the foot is above `h` until it
+    /// touches down on the stretch).
+    fn intercepted(&self, y: Interval, fall: Interval, (a, e): (f64, f64), h: f64) -> bool {
+        let (lo, hi) = (y.lo.min(fall.lo), y.hi.max(fall.hi));
+        if a <= lo && hi <= e {
+            return false;
+        }
+        self.terrain
+            .regions_overlapping(lo, hi)
+            .iter()
+            .any(|r| (r.from < a - 1e-9 || r.to > e + 1e-9) && r.height > h + 1e-9)
+    }
+
+    /// The templates whose `R_E × R_V` meets the box's energies and speeds; one more
+    /// missing part unless their union covers that `E × ẏ` rectangle.
+    fn templates_for(&self, zeta: Interval, v: Interval, out: &mut Cells) -> Vec<usize> {
+        let p = &self.params;
+        let (v2lo, v2hi) = if v.lo >= 0.0 {
+            (v.lo * v.lo, v.hi * v.hi)
+        } else {
+            (v.hi * v.hi, v.lo * v.lo)
+        };
+        let energy = Interval::new(
+            p.mass * p.g * zeta.lo + 0.5 * p.mass * v2lo,
+            p.mass * p.g * zeta.hi + 0.5 * p.mass * v2hi,
+        );
+        let meets = |a: Interval, b: Interval| a.lo <= b.hi && b.lo <= a.hi;
+        let ts: Vec<usize> = (0..self.bands.len())
+            .filter(|&t| meets(self.bands[t].0, energy) && meets(self.bands[t].1, v))
+            .collect();
+        if !rectangle_covered(energy, v, ts.iter().map(|&t| self.bands[t])) {
+            out.missing += 1;
+        }
+        ts
+    }
+}
+
+/// Whether the closed rectangles `rects` cover the closed rectangle `ex × vx`:
+/// every elementary cell between the rectangles' edges has its centre covered.
+fn rectangle_covered(
+    ex: Interval,
+    vx: Interval,
+    rects: impl Iterator<Item = (Interval, Interval)> + Clone,
+) -> bool {
+    let cuts = |lo: f64, hi: f64, ends: Vec<f64>| {
+        let mut c: Vec<f64> = ends.into_iter().filter(|x| lo < *x && *x < hi).collect();
+        c.extend([lo, hi]);
+        c.sort_by(f64::total_cmp);
+        c.dedup();
+        c
+    };
+    let ec = cuts(
+        ex.lo,
+        ex.hi,
+        rects.clone().flat_map(|(e, _)| [e.lo, e.hi]).collect(),
+    );
+    let vc = cuts(
+        vx.lo,
+        vx.hi,
+        rects.clone().flat_map(|(_, v)| [v.lo, v.hi]).collect(),
+    );
+    let mid = |c: &[f64], i: usize| {
+        if c.len() == 1 {
+            c[0]
+        } else {
+            0.5 * (c[i] + c[i + 1])
+        }
+    };
+    let (ne, nv) = (ec.len().saturating_sub(1).max(1), vc.len().saturating_sub(1).max(1));
+    (0..ne).all(|i| {
+        (0..nv).all(|j| {
+            let (x, y) = (mid(&ec, i), mid(&vc, j));
+            rects.clone().any(|(e, v)| e.contains(x) && v.contains(y))
+        })
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rectangles_cover_only_without_gaps() {
+        let i = Interval::new;
+        let grid = [
+            (i(0.0, 1.0), i(0.0, 1.0)),
+            (i(1.0, 2.0), i(0.0, 1.0)),
+            (i(0.0, 2.0), i(1.0, 2.0)),
+        ];
+        assert!(rectangle_covered(i(0.5, 1.5), i(0.5, 1.5), grid.iter().copied()));
+        assert!(!rectangle_covered(i(0.5, 2.5), i(0.5, 1.5), grid.iter().copied()));
+        let holed = [grid[0], grid[2]];
+        assert!(!rectangle_covered(i(0.5, 1.5), i(0.5, 1.5), holed.iter().copied()));
+        assert!(rectangle_covered(i(0.2, 0.2), i(0.5, 0.5), holed.iter().copied()));
+    }
+}
