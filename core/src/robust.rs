@@ -35,7 +35,7 @@
 //! thin gaps (width `Y`, a few cm) are not counted as missing. For SLIP a full
 //! coverage is therefore approximate, not a proof.
 
-use crate::flight::{edge_clearance, first_contact, BallisticArc, Contact};
+use crate::flight::{first_contact, BallisticArc, Contact};
 use crate::index::FastMap;
 use crate::model::{Apex, Params};
 use crate::policy::{SituatedId, SituatedPolicy};
@@ -150,9 +150,13 @@ impl<'a> CoverageMap<'a> {
 
     /// Whether the stride from liftoff on `si` to `goal`, landing at height
     /// `landing`, keeps clear of the ground when its arrival is off by up to `δ`:
-    /// the foot's nominal flight clears every ground edge it passes by at least `δz`
-    /// ([`edge_clearance`]). A flight that skims a riser's edge is struck by a
-    /// disturbed one, and by any map error in that riser's height.
+    /// at every ground edge the foot's nominal flight passes (a change of height,
+    /// or a hole's side), the flight moved by up to `±δy` horizontally still clears
+    /// the edge by `δz`. The arc is concave, so over the shifts its height at the
+    /// edge is least at `±δy`. A shift that puts the edge before liftoff asks for
+    /// room between the liftoff point and a riser: the leg's clearance at liftoff
+    /// over the shift `δ` allows. A flight that skims an edge is struck by a
+    /// disturbed one, and by an error in the map of that edge's height.
     pub fn stride_is_robust(
         &self,
         si: &SituatedPolicy,
@@ -162,7 +166,35 @@ impl<'a> CoverageMap<'a> {
     ) -> bool {
         let arc = si.liftoff_foot_arc(&self.params, goal);
         let t_td = arc.descending_time_at(landing).unwrap_or(0.0);
-        edge_clearance(self.terrain, &arc, 0.0, t_td) >= delta.z
+        if arc.vy == 0.0 {
+            return true;
+        }
+        let (ya, _) = arc.at(0.0);
+        let (yb, _) = arc.at(t_td);
+        let (lo, hi) = (ya.min(yb), ya.max(yb));
+        let z_at = |y: f64| {
+            let t = (y - arc.y0) / arc.vy;
+            arc.z0 + arc.vz * t - 0.5 * arc.g * t * t
+        };
+        let clears = |y: f64, h: f64| {
+            !(lo < y && y < hi)
+                || [-delta.y, delta.y]
+                    .iter()
+                    .all(|d| z_at(y - d) - h >= delta.z)
+        };
+        let regions = self.terrain.regions_overlapping(lo, hi);
+        regions.iter().enumerate().all(|(k, r)| {
+            // A boundary between touching regions of one height is no edge.
+            let prev = k.checked_sub(1).map(|i| regions[i]);
+            let touching = prev.filter(|p| (p.to - r.from).abs() < 1e-9);
+            let from_ok = match touching {
+                Some(p) if (p.height - r.height).abs() < 1e-9 => true,
+                Some(p) => clears(r.from, p.height.max(r.height)),
+                None => clears(r.from, r.height),
+            };
+            let next = regions.get(k + 1).filter(|n| (n.from - r.to).abs() < 1e-9);
+            from_ok && (next.is_some() || clears(r.to, r.height))
+        })
     }
 
     /// The cells the box `b` can meet (see the module docs).

@@ -69,8 +69,9 @@ pub struct ExperimentArgs {
     pub max_steps: usize,
     /// Steer a measured apex that is outside every domain by less than this (by the
     /// domain margin of (34)) with the nearest domain's policy; 0 stops there, as the
-    /// paper's controller does.
-    #[arg(long, value_parser = nonnegative, default_value = "0.05")]
+    /// paper's controller does. The default, 0.1, is the largest distance a sensor
+    /// error of ±5 cm, ±5 cm/s puts between a true apex and its measurement (8.7 cm).
+    #[arg(long, value_parser = nonnegative, default_value = "0.1")]
     pub recovery: f64,
     /// Disturbance compensation gain in [0, 1]: aim past each goal by the running
     /// average of past strides' apex errors; 0 is off, as the paper.

@@ -75,6 +75,10 @@ pub struct RunCmd {
     /// Write a picture of the run to this SVG file.
     #[arg(long)]
     svg: Option<std::path::PathBuf>,
+    /// The random stream of the run: a sweep's start `index` (its `outcomes`
+    /// entry) replays that start's run exactly with the sweep's `--seed`.
+    #[arg(long, default_value_t = 0)]
+    stream: u64,
     #[command(flatten)]
     online: OnlineArgs,
 }
@@ -110,7 +114,7 @@ impl RunCmd {
             e.model.as_ref(),
             &setup,
             self.start,
-            &mut run_rng(self.exp.seed, 0),
+            &mut run_rng(self.exp.seed, self.stream),
         );
         let summary = summary(&r);
         if let Some(path) = &self.svg {
@@ -220,7 +224,7 @@ impl RunCmd {
             &mut pol,
             &world,
             self.start,
-            &mut run_rng(self.exp.seed, 0),
+            &mut run_rng(self.exp.seed, self.stream),
         );
         let (p50, p99, max) = pol.latency_ms();
         let per_m: Vec<f64> = pol
