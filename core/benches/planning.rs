@@ -8,12 +8,15 @@
 //!
 //! * `scaling/*`: build time for `rough-10m` repeated 1, 2 and 4 times;
 //! * `pruning/with` vs `pruning/without`: the build with and without collision pruning.
+//! * `order/robust` vs `order/paper`: the default build (robust `pickbest`, success-box
+//!   goal policies) against the paper's order (34) with the point goal test.
 //!
 //! Run with `cargo bench -p stride-core --bench planning`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
 use stride_core::control::StrideController;
+use stride_core::deploy::PickBest;
 use stride_core::model::Apex;
 use stride_core::plan::{BroadPhase, Plan, PlanConfig};
 use stride_core::terrain::{Region, Terrain};
@@ -34,6 +37,23 @@ fn build(c: &mut Criterion) {
             broad_phase: bp,
             ..PlanConfig::default()
         };
+        g.bench_function(BenchmarkId::new(name, "rough-10m"), |b| {
+            b.iter(|| Plan::build(cfg.clone(), terrain.clone(), goal()).expect("plan"))
+        });
+    }
+    g.finish();
+}
+
+fn order(c: &mut Criterion) {
+    let terrain = Terrain::builtin("rough-10m").expect("built-in course");
+    let mut g = c.benchmark_group("order");
+    g.sample_size(10);
+    let paper = PlanConfig {
+        pick_best: PickBest::Safety,
+        goal_tolerance: 0.0,
+        ..PlanConfig::default()
+    };
+    for (name, cfg) in [("robust", PlanConfig::default()), ("paper", paper)] {
         g.bench_function(BenchmarkId::new(name, "rough-10m"), |b| {
             b.iter(|| Plan::build(cfg.clone(), terrain.clone(), goal()).expect("plan"))
         });
@@ -141,5 +161,5 @@ fn pruning(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, build, pruning, scaling, lookup);
+criterion_group!(benches, build, order, pruning, scaling, lookup);
 criterion_main!(benches);

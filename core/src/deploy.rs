@@ -32,10 +32,11 @@ pub struct Deployment {
 /// How `pickbest` of Fig. 7 orders the queue.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum PickBest {
-    /// Robust coverage first (the default): the policy whose goal's δ-box
-    /// ([`crate::robust`]) lies most in the domains already listed, fully covered
-    /// ones first, then the fewest strides to the goal in the worst case over the
-    /// domains the box meets, then the safest (34). A fully covered policy moves the
+    /// Robust coverage first (the default): policies whose goal's δ-box
+    /// ([`crate::robust`]) lies wholly in the domains already listed first, then the
+    /// most reliable (the share of the box listed, times the least reliability of
+    /// the domains it meets), then the fewest strides to the goal in the worst case
+    /// over those domains, then the safest (34). A fully covered policy moves the
     /// list position strictly down from every arrival within `δ` of its goal.
     #[default]
     Robust,
@@ -49,9 +50,9 @@ pub enum PickBest {
     SafetyLessDepth(f64),
 }
 
-/// A queue entry's key, largest first: robust coverage (full, then the covered
-/// share), negated depth when it counts, the score, and content for ties so the
-/// order does not depend on id allocation.
+/// A queue entry's key, largest first: robust coverage (full, then the
+/// reliability, [`Coverage`]), negated depth when it counts, the score, and
+/// content for ties so the order does not depend on id allocation.
 #[derive(Debug, Clone, Copy)]
 struct Key {
     full: bool,
@@ -93,13 +94,36 @@ impl Ord for Queued {
 }
 
 /// The robust coverage of a queued instance's δ-box: how many of the cells it
-/// needs are listed, and the deepest of those.
+/// needs are listed, the deepest of those, and the least reliability among them.
+///
+/// The share of listed cells stands for the chance that a disturbed arrival is
+/// caught by an earlier policy; a policy's *reliability* is its share times the
+/// least reliability of the cells it lands in, the chance along the chain to the
+/// goal (1 for a chain of fully covered policies). Ordering by it prefers a short
+/// partly covered way to the goal over a long one.
 #[derive(Debug, Clone, Copy, Default)]
 struct Coverage {
     need: u32,
     have: u32,
     closed: bool,
     depth: u32,
+    rel: f64,
+}
+
+impl Coverage {
+    /// Whether the whole δ-box lies in listed domains.
+    fn full(&self) -> bool {
+        self.closed && self.have == self.need
+    }
+
+    /// The share of the box's cells listed (parts in no domain count as unlisted).
+    fn share(&self) -> f64 {
+        if self.full() {
+            1.0
+        } else {
+            f64::from(self.have) / f64::from(self.need.max(1))
+        }
+    }
 }
 
 /// What the robust `pickbest` reads: the cells of every δ-box.
@@ -126,6 +150,7 @@ struct Run<'x> {
     /// Queued instances waiting for a situated policy to be listed.
     waiting: SecondaryMap<SituatedId, Vec<PolicyId>>,
     depth_of: SecondaryMap<SituatedId, u32>,
+    rel_of: SecondaryMap<SituatedId, f64>,
 }
 
 impl Run<'_> {
@@ -138,10 +163,7 @@ impl Run<'_> {
             .unwrap_or((i64::MIN, usize::MAX));
         let tie = (s.segment.index, s.template, ts, tt);
         let (full, covered) = match (self.pick, self.coverage.get(id)) {
-            (PickBest::Robust, Some(c)) => (
-                c.closed && c.have == c.need,
-                f64::from(c.have) / f64::from(c.need.max(1)),
-            ),
+            (PickBest::Robust, Some(c)) => (c.full(), c.share() * c.rel),
             _ => (false, 0.0),
         };
         Key {
@@ -190,6 +212,7 @@ impl Run<'_> {
             need: (cells.cells.len() as u32) + missing,
             closed: missing == 0,
             depth,
+            rel: 1.0,
             ..Coverage::default()
         };
         for s in cells.cells {
@@ -197,6 +220,7 @@ impl Run<'_> {
                 Some(&ds) => {
                     c.have += 1;
                     c.depth = c.depth.max(ds);
+                    c.rel = c.rel.min(self.rel_of.get(s).copied().unwrap_or(1.0));
                 }
                 None => self.waiting.entry(s).unwrap().or_default().push(b),
             }
@@ -219,11 +243,12 @@ impl Run<'_> {
         if self.robust.is_some() {
             let share = match (self.coverage.get(id), self.instantiated[id].target) {
                 (_, None) => 1.0,
-                (Some(c), _) if c.closed && c.have == c.need => 1.0,
-                (Some(c), _) => f64::from(c.have) / f64::from(c.need.max(1)),
+                (Some(c), _) => c.share(),
                 (None, _) => 0.0,
             };
             self.d.coverage.insert(id, share);
+            let rel = self.coverage.get(id).map_or(1.0, |c| c.rel);
+            self.rel_of.insert(s, share * rel);
         }
         self.depth_of.insert(s, depth);
         for b in self.waiting.remove(s).unwrap_or_default() {
@@ -233,6 +258,7 @@ impl Run<'_> {
             };
             c.have += 1;
             c.depth = c.depth.max(depth);
+            c.rel = c.rel.min(self.rel_of.get(s).copied().unwrap_or(1.0));
             let dd = c.depth + 1;
             *self.version.entry(b).unwrap().or_insert(0) += 1;
             self.push(b, dd);
@@ -281,6 +307,7 @@ impl Deployment {
             version: SecondaryMap::new(),
             waiting: SecondaryMap::new(),
             depth_of: SecondaryMap::new(),
+            rel_of: SecondaryMap::new(),
         };
         for &g in goal_policies {
             if run.used.insert(g, ()).is_none() {
