@@ -3,9 +3,9 @@
 
 use proptest::prelude::*;
 use stride_core::control::StrideController;
+use stride_core::deploy::PickBest;
 use stride_core::model::Apex;
 use stride_core::plan::{BroadPhase, Plan, PlanConfig};
-use stride_core::deploy::PickBest;
 use stride_core::terrain::Terrain;
 use stride_tests::{plan, ROUGH_GOAL};
 
@@ -177,7 +177,10 @@ fn the_robust_order_covers_far_more_goal_boxes_than_the_papers() {
     let (p, pn) = sampled_robust(&paper);
     eprintln!("robust order {r} of {rn}, paper's order {p} of {pn}");
     assert!(r * 2 > rn, "robust order: only {r} of {rn}");
-    assert!(r > 3 * p, "robust order {r} of {rn}, paper's order {p} of {pn}");
+    assert!(
+        r > 3 * p,
+        "robust order {r} of {rn}, paper's order {p} of {pn}"
+    );
     // Every policy the deployment counts as fully covered passes the sampled test.
     assert!(r >= robust.deployment.fully_covered() - robust.goal_policies.len());
 }

@@ -2,9 +2,9 @@
 //! from the goal policies, with `pickbest` by the safety measure (34).
 
 use crate::index::BoxIndex;
-use crate::robust::{CoverageMap, Disturbance};
 use crate::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use crate::prepares::PreparesGraph;
+use crate::robust::{CoverageMap, Disturbance};
 use slotmap::{SecondaryMap, SlotMap};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -252,7 +252,10 @@ impl Run<'_> {
         }
         self.depth_of.insert(s, depth);
         for b in self.waiting.remove(s).unwrap_or_default() {
-            let skip = self.d.first_instance.contains_key(self.instantiated[b].situated);
+            let skip = self
+                .d
+                .first_instance
+                .contains_key(self.instantiated[b].situated);
             let Some(c) = self.coverage.get_mut(b).filter(|_| !skip) else {
                 continue; // its own domain is listed: its key no longer matters
             };

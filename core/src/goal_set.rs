@@ -44,9 +44,8 @@ pub fn goal_in_box(
     goal: Apex,
     tol: f64,
 ) -> Option<Apex> {
-    let ok = |z: Apex| {
-        s.goal_contains(r, z) && terrain.is_none_or(|t| s.ascent_is_clear(params, t, z))
-    };
+    let ok =
+        |z: Apex| s.goal_contains(r, z) && terrain.is_none_or(|t| s.ascent_is_clear(params, t, z));
     if ok(goal) {
         return Some(goal);
     }

@@ -5,13 +5,13 @@
 use crate::collision::{CollisionError, CollisionParams, TerrainGeometry};
 use crate::deploy::{Deployment, PickBest, Robustness};
 use crate::goal_set::goal_in_box;
-use crate::robust::{CoverageMap, Disturbance};
 use crate::index::BoxIndex;
 use crate::instantiate::{choose_goal_with, ChoiceTable, ChoiceWork};
 use crate::model::{Apex, ModelError, Params};
 use crate::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use crate::prepares::PreparesGraph;
 use crate::region::{RegionError, SlipAdjust, TemplateRegions};
+use crate::robust::{CoverageMap, Disturbance};
 use crate::safety::{safety, SafetyWeights};
 use crate::template::{paper_templates, PolicyTemplate};
 use crate::terrain::{Segment, Terrain};

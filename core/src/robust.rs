@@ -225,7 +225,11 @@ impl<'a> CoverageMap<'a> {
             0.5 * (v.lo + v.hi),
         );
         let arc = BallisticArc::new(mid.y, mid.z, mid.ydot, 0.0, p.g).shifted(0.0, -p.rho0);
-        let Contact::Touchdown { y: y_mid, height: h, .. } = first_contact(self.terrain, &arc, 0.0)
+        let Contact::Touchdown {
+            y: y_mid,
+            height: h,
+            ..
+        } = first_contact(self.terrain, &arc, 0.0)
         else {
             out.missing += 1;
             return;
@@ -256,7 +260,10 @@ impl<'a> CoverageMap<'a> {
         let slots = Interval::new(slots.lo.max(a), slots.hi.min(e));
         let templates = self.templates_for(zeta, v, out);
         let two_l = 2.0 * self.half_length;
-        let (k0, k1) = ((slots.lo / two_l).floor() as i64, (slots.hi / two_l).floor() as i64);
+        let (k0, k1) = (
+            (slots.lo / two_l).floor() as i64,
+            (slots.hi / two_l).floor() as i64,
+        );
         for k in k0..=k1 {
             for &t in &templates {
                 match self.by_slot.get(&(k, t)) {
@@ -353,7 +360,10 @@ fn rectangle_covered(
             0.5 * (c[i] + c[i + 1])
         }
     };
-    let (ne, nv) = (ec.len().saturating_sub(1).max(1), vc.len().saturating_sub(1).max(1));
+    let (ne, nv) = (
+        ec.len().saturating_sub(1).max(1),
+        vc.len().saturating_sub(1).max(1),
+    );
     (0..ne).all(|i| {
         (0..nv).all(|j| {
             let (x, y) = (mid(&ec, i), mid(&vc, j));
@@ -374,10 +384,26 @@ mod tests {
             (i(1.0, 2.0), i(0.0, 1.0)),
             (i(0.0, 2.0), i(1.0, 2.0)),
         ];
-        assert!(rectangle_covered(i(0.5, 1.5), i(0.5, 1.5), grid.iter().copied()));
-        assert!(!rectangle_covered(i(0.5, 2.5), i(0.5, 1.5), grid.iter().copied()));
+        assert!(rectangle_covered(
+            i(0.5, 1.5),
+            i(0.5, 1.5),
+            grid.iter().copied()
+        ));
+        assert!(!rectangle_covered(
+            i(0.5, 2.5),
+            i(0.5, 1.5),
+            grid.iter().copied()
+        ));
         let holed = [grid[0], grid[2]];
-        assert!(!rectangle_covered(i(0.5, 1.5), i(0.5, 1.5), holed.iter().copied()));
-        assert!(rectangle_covered(i(0.2, 0.2), i(0.5, 0.5), holed.iter().copied()));
+        assert!(!rectangle_covered(
+            i(0.5, 1.5),
+            i(0.5, 1.5),
+            holed.iter().copied()
+        ));
+        assert!(rectangle_covered(
+            i(0.2, 0.2),
+            i(0.5, 0.5),
+            holed.iter().copied()
+        ));
     }
 }

@@ -646,8 +646,7 @@ impl OnlinePlanner {
         };
         let tol = self.config.plan.goal_tolerance;
         let params = &self.config.plan.params;
-        let holds =
-            ground.and_then(|t| goal_in_box(&sp, r, params, t, self.goal, tol));
+        let holds = ground.and_then(|t| goal_in_box(&sp, r, params, t, self.goal, tol));
         let old = self.goal_instance.get(s).copied();
         if let Some(a) = old {
             if holds == Some(self.instantiated[a].goal) {

@@ -41,7 +41,9 @@ pub fn disturbance(s: &str) -> Result<Disturbance, String> {
     if d.is_valid() {
         Ok(d)
     } else {
-        Err(format!("'{s}': the disturbance bound must be three numbers ≥ 0"))
+        Err(format!(
+            "'{s}': the disturbance bound must be three numbers ≥ 0"
+        ))
     }
 }
 
