@@ -201,6 +201,11 @@ impl Run<'_> {
             return self.push(b, depth + 1);
         };
         let a = &self.instantiated[b];
+        if self.d.first_instance.contains_key(a.situated) {
+            // Its domain is listed already: Fig. 8 never selects it, so its key
+            // does not matter.
+            return self.push(b, depth + 1);
+        }
         let cells = r.map.cells_of(&r.delta.box_around(a.goal));
         let clear = a.target.is_none_or(|t| {
             let landing = self.situated[t].segment.height;

@@ -122,6 +122,9 @@ pub struct CoverageMap<'a> {
     bands: Vec<(Interval, Interval)>,
     slip: Option<SlipAdjust>,
     by_slot: FastMap<(i64, usize), SituatedId>,
+    /// The templates' bounding `E × ẏ` rectangle, when their union fills it (the
+    /// paper's grid (33) does): then a rectangle inside it is covered.
+    tiled: Option<(Interval, Interval)>,
 }
 
 impl<'a> CoverageMap<'a> {
@@ -132,14 +135,28 @@ impl<'a> CoverageMap<'a> {
         situated: &SlotMap<SituatedId, SituatedPolicy>,
     ) -> Self {
         let first = regions.first();
+        let bands: Vec<(Interval, Interval)> = regions
+            .iter()
+            .map(|r| (r.template.energy, r.template.velocity))
+            .collect();
+        let hull = bands
+            .iter()
+            .fold(None, |h: Option<(Interval, Interval)>, &(e, v)| {
+                Some(match h {
+                    None => (e, v),
+                    Some((he, hv)) => (
+                        Interval::new(he.lo.min(e.lo), he.hi.max(e.hi)),
+                        Interval::new(hv.lo.min(v.lo), hv.hi.max(v.hi)),
+                    ),
+                })
+            });
+        let tiled = hull.filter(|&(e, v)| rectangle_covered(e, v, bands.iter().copied()));
         CoverageMap {
+            tiled,
             terrain,
             params: first.map(|r| r.params).unwrap_or_default(),
             half_length: first.map_or(0.075, |r| r.half_length),
-            bands: regions
-                .iter()
-                .map(|r| (r.template.energy, r.template.velocity))
-                .collect(),
+            bands,
             slip: first.and_then(|r| r.slip),
             by_slot: situated
                 .iter()
@@ -322,7 +339,14 @@ impl<'a> CoverageMap<'a> {
         let ts: Vec<usize> = (0..self.bands.len())
             .filter(|&t| meets(self.bands[t].0, energy) && meets(self.bands[t].1, v))
             .collect();
-        if !rectangle_covered(energy, v, ts.iter().map(|&t| self.bands[t])) {
+        let inside = |(he, hv): (Interval, Interval)| {
+            he.lo <= energy.lo && energy.hi <= he.hi && hv.lo <= v.lo && v.hi <= hv.hi
+        };
+        let covered = match self.tiled {
+            Some(h) if inside(h) => true,
+            _ => rectangle_covered(energy, v, ts.iter().map(|&t| self.bands[t])),
+        };
+        if !covered {
             out.missing += 1;
         }
         ts
