@@ -6,6 +6,7 @@
 # Usage: scripts/robust.sh [extra sweep flags...]   (needs python3 for the JSON)
 #   SLIP=0          skip the SLIP rows (each SLIP sweep takes ~20-50 s)
 #   STRIDE_BIN=F    use the binary F as it is instead of `cargo build --release`
+#   COURSES=…       `all` (default), `builtin` (rough-10m, well-14m), or course names
 # A multi-seed row runs one sweep per `--seed S`; its reached column is the mean of
 # the seeds' success rates (with their min and max), mean strides the mean of the
 # seeds' means, failures the totals over all its sweeps, time the sum.
@@ -71,11 +72,18 @@ echo "Multi-seed rows: one sweep per seed; mean strides is the mean over seeds, 
 echo
 echo "| course | experiment | starts | reached | mean strides | failures | time |"
 echo "|---|---|---|---|---|---|---|"
-for course in "rough-10m 9.5,1.3,0" "well-14m 13,1.3,0" \
-  "scripts/courses/islands-12m.json 10.4,1.3,0" \
-  "scripts/courses/steps-12m.json 10.4,1.3,0" \
-  "scripts/courses/risers-narrow-12m.json 10.4,1.3,0" \
-  "scripts/courses/mixed-14m.json 12.8,1.3,0"; do
+ALL=("rough-10m 9.5,1.3,0" "well-14m 13,1.3,0"
+  "scripts/courses/islands-12m.json 10.4,1.3,0"
+  "scripts/courses/steps-12m.json 10.4,1.3,0"
+  "scripts/courses/risers-narrow-12m.json 10.4,1.3,0"
+  "scripts/courses/mixed-14m.json 12.8,1.3,0")
+COURSES="${COURSES:-all}"
+for course in "${ALL[@]}"; do
+  case "$COURSES" in
+    all) ;;
+    builtin) [[ "$course" == scripts/* ]] && continue ;;
+    *) [[ " $COURSES " == *" $(basename "${course%% *}" .json) "* ]] || continue ;;
+  esac
   set -- $course
   name="$(basename "$1" .json)"
   T=(--terrain "$1" --goal "$2")

@@ -153,11 +153,12 @@ pub struct PlanArgs {
     /// domain's boundary (`d_g` of (34), in apex coordinates); 0 keeps all, as the paper.
     #[arg(long, value_parser = finite, default_value = "0.01")]
     pub min_goal_margin: f64,
-    /// Max-norm distance to the goal apex that counts as reaching it; the situated
-    /// policies whose feasible goal region meets this box around the goal are the
-    /// goal policies (0: the paper's test, the region contains the goal).
+    /// Half-width of the success box around the goal (max-norm): the situated
+    /// policies whose feasible goal region meets it are the goal policies; 0 is the
+    /// paper's test (the region contains the goal). Keep it at most the runner's
+    /// `--goal-tolerance`.
     #[arg(long, value_parser = nonnegative, default_value = "0.05")]
-    pub goal_tolerance: f64,
+    pub goal_box: f64,
     /// With `--pick-best blend`: safety (34) lost per stride to the goal.
     #[arg(long, value_parser = finite, default_value = "0.02")]
     pub depth_weight: f64,

@@ -77,6 +77,9 @@ pub struct ExperimentArgs {
     /// average of past strides' apex errors; 0 is off, as the paper.
     #[arg(long, value_parser = nonnegative, default_value = "0")]
     pub compensation: f64,
+    /// Max-norm distance to the goal apex that counts as reaching it.
+    #[arg(long, value_parser = nonnegative, default_value = "0.05")]
+    pub goal_tolerance: f64,
 }
 
 /// An experiment ready to run.
@@ -162,7 +165,7 @@ impl ExperimentArgs {
         };
         let config = SimConfig {
             max_steps: self.max_steps,
-            goal_tolerance: p.goal_tolerance,
+            goal_tolerance: self.goal_tolerance,
             path_samples,
             recovery: self.recovery,
             compensation: self.compensation.min(1.0),

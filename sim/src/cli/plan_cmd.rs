@@ -42,7 +42,7 @@ pub fn plan_config(a: &PlanArgs, slip: Option<stride_core::region::SlipAdjust>) 
             PickBestArg::Blend => PickBest::SafetyLessDepth(a.depth_weight),
         },
         disturbance: a.disturbance,
-        goal_tolerance: a.goal_tolerance,
+        goal_tolerance: a.goal_box,
         slip,
         min_goal_margin: a.min_goal_margin,
         collision: (!a.no_collision_pruning)
