@@ -50,7 +50,7 @@ pub fn goal_in_box(
         return Some(goal);
     }
     let b = success_box(goal, tol);
-    if !(tol > 0.0) || !s.goal_box.intersects(&b) {
+    if tol.is_nan() || tol <= 0.0 || !s.goal_box.intersects(&b) {
         return None;
     }
     let at = |i: usize, iv: Interval| iv.lo + iv.width() * i as f64 / (GRID - 1) as f64;
