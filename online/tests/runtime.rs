@@ -102,9 +102,11 @@ fn a_goal_change_mid_run_rechains_from_the_new_goal() {
     assert_eq!(l.goal, new_goal);
     let goal_entries: Vec<_> = l.entries.iter().filter(|e| e.is_goal_policy).collect();
     assert!(!goal_entries.is_empty());
+    // Goal policies end in the success box around the new goal.
+    let tol = stride_core::plan::PlanConfig::default().goal_tolerance;
     assert!(goal_entries
         .iter()
-        .all(|e| e.goal == new_goal && e.cost == 0.0));
+        .all(|e| e.goal.max_abs_diff(new_goal) <= tol + 1e-12 && e.cost == 0.0));
     let mut fresh = planner(new_goal);
     fresh.update(&[patch_of(&t, -1.0, 5.0, 1)]).unwrap();
     assert_eq!(list_content(&l), list_content(&fresh.snapshot()));
