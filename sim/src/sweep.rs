@@ -119,6 +119,31 @@ pub struct SweepSpec {
     /// the static plan).
     #[serde(default)]
     pub online_range: Option<f64>,
+    /// The planning and control options that change outcomes (absent in parts
+    /// written before it existed, which then do not merge with newer ones).
+    #[serde(default)]
+    pub options: SweepOptions,
+}
+
+/// The planning and control options of a sweep that change its outcomes.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct SweepOptions {
+    /// Fig. 7's `pickbest`, with its weight for `blend`.
+    pub pick_best: String,
+    /// The robust order's disturbance bound `[δy, δz, δẏ]`.
+    pub disturbance: [f64; 3],
+    /// Half-width of the goal policies' success box.
+    pub goal_box: f64,
+    /// Smallest goal margin of an instantiated pair.
+    pub min_goal_margin: f64,
+    /// Body radius of the collision checks, m.
+    pub body_radius: f64,
+    /// Whether the planner prunes with collision checks.
+    pub collision_pruning: bool,
+    /// The controller's recovery radius.
+    pub recovery: f64,
+    /// The disturbance compensation gain.
+    pub compensation: f64,
 }
 
 /// The outcome at one start.
@@ -175,7 +200,7 @@ pub enum MergeError {
     #[error("nothing to merge")]
     Empty,
     /// Parts of different sweeps.
-    #[error("part {part} is from a different sweep (terrain, goal, model, grid, noise, seed or limits differ)")]
+    #[error("part {part} is from a different sweep (terrain, goal, model, grid, noise, seed, limits or planning and control options differ)")]
     Mismatch {
         /// Index of the offending part.
         part: usize,

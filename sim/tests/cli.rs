@@ -305,6 +305,41 @@ fn sweep_reports_outcomes_and_merge_recombines_shards() {
     }
 }
 
+#[test]
+fn merge_refuses_shards_run_with_other_planning_or_control_options() {
+    let base = [
+        "sweep", "--y", "0,1", "--z", "1.2,1.8", "--n", "4,3", "--json",
+    ];
+    let part = |k: usize, extra: &[&str]| {
+        let shard = format!("{k}/2");
+        let mut args = base.to_vec();
+        args.extend(["--shard", &shard]);
+        args.extend(extra);
+        temp_file(
+            &format!("opt{k}{}.json", extra.join("")),
+            &json(&args).to_string(),
+        )
+    };
+    let first = part(0, &[]);
+    for extra in [
+        &["--recovery", "0"][..],
+        &["--pick-best", "safety"],
+        &["--disturbance", "0.05,0.05,0.1"],
+        &["--goal-box", "0"],
+        &["--compensation", "0.5"],
+        &["--body-radius", "0.08"],
+    ] {
+        let second = part(1, extra);
+        refused(&["merge", "--json", &first, &second], "part 1");
+        let _ = std::fs::remove_file(second);
+    }
+    let second = part(1, &[]);
+    assert!(json(&["merge", "--json", &first, &second])["runs"].as_u64() > Some(0));
+    for f in [first, second] {
+        let _ = std::fs::remove_file(f);
+    }
+}
+
 /// The three numbers of a JSON array, for passing back on the command line.
 fn triple_arg(v: &Value) -> String {
     let a = v.as_array().expect("an array");

@@ -33,6 +33,7 @@ fn small_sweep(noise: Noise, seed: u64, shard: Option<(usize, usize)>) -> SweepR
         seed,
         max_steps: 60,
         goal_tolerance: 0.05,
+        options: Default::default(),
     };
     let geometry = TerrainGeometry::new(&terrain, CollisionParams::default()).unwrap();
     let setup = Setup {

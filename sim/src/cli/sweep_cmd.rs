@@ -1,7 +1,7 @@
 //! `stride sweep` and `stride merge`: domain-of-attraction sweeps.
 
-use super::args::{counts, finite, range, PlanArgs};
-use super::experiment::ExperimentArgs;
+use super::args::{counts, finite, range, PickBestArg, PlanArgs};
+use super::experiment::{Experiment, ExperimentArgs};
 use super::online_args::{OnlineArgs, PlannerKind};
 use clap::Args;
 use serde::Serialize;
@@ -12,7 +12,7 @@ use stride_sim::online::OnlinePolicies;
 use stride_sim::runner::Policies;
 use stride_sim::runner::Setup;
 use stride_sim::svg::{coverage_svg, CellOutcome, CoverageCell, CoveragePicture};
-use stride_sim::sweep::{merge, sweep, sweep_with, Grid, SweepReport, SweepSpec};
+use stride_sim::sweep::{merge, sweep, sweep_with, Grid, SweepOptions, SweepReport, SweepSpec};
 
 fn shard(s: &str) -> Result<(usize, usize), String> {
     let (k, n) = s
@@ -94,6 +94,25 @@ struct SweepOut<'a> {
 }
 
 impl SweepCmd {
+    /// The options of this sweep that change its outcomes, for its spec.
+    fn options(&self, e: &Experiment) -> SweepOptions {
+        let p = &self.plan;
+        let d = p.disturbance;
+        SweepOptions {
+            pick_best: match p.pick_best {
+                PickBestArg::Blend => format!("blend {}", p.depth_weight),
+                other => format!("{other:?}").to_lowercase(),
+            },
+            disturbance: [d.y, d.z, d.ydot],
+            goal_box: p.goal_box,
+            min_goal_margin: p.min_goal_margin,
+            body_radius: p.body_radius,
+            collision_pruning: !p.no_collision_pruning,
+            recovery: e.config.recovery,
+            compensation: e.config.compensation,
+        }
+    }
+
     pub fn run(self, json: bool) -> anyhow::Result<()> {
         let t0 = std::time::Instant::now();
         let e = self.exp.prepare(&self.plan, 0)?;
@@ -115,6 +134,7 @@ impl SweepCmd {
             max_steps: e.config.max_steps,
             goal_tolerance: e.config.goal_tolerance,
             online_range: (self.online.planner == PlannerKind::Online).then_some(self.online.range),
+            options: self.options(&e),
         };
         let setup = Setup {
             plan: &e.plan,
