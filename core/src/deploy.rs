@@ -110,7 +110,22 @@ struct Coverage {
     rel: f64,
 }
 
+/// What a listed situated policy passes to the coverage of the boxes that meet
+/// its domain.
+#[derive(Debug, Clone, Copy)]
+struct Listed {
+    depth: u32,
+    rel: f64,
+}
+
 impl Coverage {
+    /// Counts one more of the box's cells as listed.
+    fn add(&mut self, cell: Listed) {
+        self.have += 1;
+        self.depth = self.depth.max(cell.depth);
+        self.rel = self.rel.min(cell.rel);
+    }
+
     /// Whether the whole δ-box lies in listed domains.
     fn full(&self) -> bool {
         self.closed && self.have == self.need
@@ -149,8 +164,8 @@ struct Run<'x> {
     version: SecondaryMap<PolicyId, u32>,
     /// Queued instances waiting for a situated policy to be listed.
     waiting: SecondaryMap<SituatedId, Vec<PolicyId>>,
-    depth_of: SecondaryMap<SituatedId, u32>,
-    rel_of: SecondaryMap<SituatedId, f64>,
+    /// Each listed situated policy's depth and reliability.
+    listed: SecondaryMap<SituatedId, Listed>,
 }
 
 impl Run<'_> {
@@ -221,12 +236,8 @@ impl Run<'_> {
             ..Coverage::default()
         };
         for s in cells.cells {
-            match self.depth_of.get(s) {
-                Some(&ds) => {
-                    c.have += 1;
-                    c.depth = c.depth.max(ds);
-                    c.rel = c.rel.min(self.rel_of.get(s).copied().unwrap_or(1.0));
-                }
+            match self.listed.get(s) {
+                Some(&l) => c.add(l),
                 None => self.waiting.entry(s).unwrap().or_default().push(b),
             }
         }
@@ -245,17 +256,19 @@ impl Run<'_> {
         }
         self.d.first_instance.insert(s, id);
         self.d.index.insert(s, self.situated[s].domain_box);
+        // Only goal policies are listed first without a coverage: they end the run.
+        let (share, rel) = self
+            .coverage
+            .get(id)
+            .map_or((1.0, 1.0), |c| (c.share(), c.rel));
         if self.robust.is_some() {
-            let share = match (self.coverage.get(id), self.instantiated[id].target) {
-                (_, None) => 1.0,
-                (Some(c), _) => c.share(),
-                (None, _) => 0.0,
-            };
             self.d.coverage.insert(id, share);
-            let rel = self.coverage.get(id).map_or(1.0, |c| c.rel);
-            self.rel_of.insert(s, share * rel);
         }
-        self.depth_of.insert(s, depth);
+        let cell = Listed {
+            depth,
+            rel: share * rel,
+        };
+        self.listed.insert(s, cell);
         for b in self.waiting.remove(s).unwrap_or_default() {
             let skip = self
                 .d
@@ -264,9 +277,7 @@ impl Run<'_> {
             let Some(c) = self.coverage.get_mut(b).filter(|_| !skip) else {
                 continue; // its own domain is listed: its key no longer matters
             };
-            c.have += 1;
-            c.depth = c.depth.max(depth);
-            c.rel = c.rel.min(self.rel_of.get(s).copied().unwrap_or(1.0));
+            c.add(cell);
             let dd = c.depth + 1;
             *self.version.entry(b).unwrap().or_insert(0) += 1;
             self.push(b, dd);
@@ -314,8 +325,7 @@ impl Deployment {
             coverage: SecondaryMap::new(),
             version: SecondaryMap::new(),
             waiting: SecondaryMap::new(),
-            depth_of: SecondaryMap::new(),
-            rel_of: SecondaryMap::new(),
+            listed: SecondaryMap::new(),
         };
         for &g in goal_policies {
             if run.used.insert(g, ()).is_none() {
