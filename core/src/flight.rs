@@ -290,30 +290,47 @@ pub fn edge_clearance(terrain: &Terrain, arc: &BallisticArc, t0: f64, t1: f64) -
     let (ya, _) = arc.at(t0);
     let (yb, _) = arc.at(t1);
     let (lo, hi) = (ya.min(yb), ya.max(yb));
-    let regions = terrain.regions_overlapping(lo, hi);
-    let mut best = f64::INFINITY;
-    let mut edge = |y: f64, h: f64| {
-        if lo < y && y < hi {
-            let (_, z) = arc.at((y - arc.y0) / arc.vy);
-            best = best.min(z - h);
-        }
-    };
-    for (k, r) in regions.iter().enumerate() {
-        // Each boundary once: a region's start (with the previous one's height if they
-        // touch), and its end if nothing touches it on the right.
+    ground_edges(terrain.regions_overlapping(lo, hi))
+        .filter(|e| lo < e.y && e.y < hi)
+        .map(|e| arc.at((e.y - arc.y0) / arc.vy).1 - e.height)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// A region boundary: where the ground's height changes, or a hole begins.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroundEdge {
+    /// Position, m.
+    pub y: f64,
+    /// The higher side's height (a hole side counts as infinitely low), m.
+    pub height: f64,
+    /// Whether both sides are ground of one height: a boundary, but no edge.
+    pub level: bool,
+}
+
+/// Each boundary of `regions` (sorted, as [`Terrain::regions_overlapping`] gives
+/// them) once: a region's start, with the previous region's height if they touch,
+/// and its end if nothing touches it on the right.
+pub fn ground_edges(regions: &[crate::terrain::Region]) -> impl Iterator<Item = GroundEdge> + '_ {
+    regions.iter().enumerate().flat_map(move |(k, r)| {
         let prev = k
             .checked_sub(1)
             .map(|i| regions[i])
             .filter(|p| (p.to - r.from).abs() < 1e-9);
-        edge(r.from, prev.map_or(r.height, |p| p.height.max(r.height)));
+        let start = GroundEdge {
+            y: r.from,
+            height: prev.map_or(r.height, |p| p.height.max(r.height)),
+            level: prev.is_some_and(|p| (p.height - r.height).abs() < 1e-9),
+        };
         let touches_next = regions
             .get(k + 1)
             .is_some_and(|n| (n.from - r.to).abs() < 1e-9);
-        if !touches_next {
-            edge(r.to, r.height);
-        }
-    }
-    best
+        let end = (!touches_next).then_some(GroundEdge {
+            y: r.to,
+            height: r.height,
+            level: false,
+        });
+        std::iter::once(start).chain(end)
+    })
 }
 
 /// A descending crossing of height `h` within `(t_a, t_b]`.

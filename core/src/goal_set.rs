@@ -12,6 +12,7 @@
 use crate::model::{Apex, Params};
 use crate::policy::SituatedPolicy;
 use crate::region::{Box3, TemplateRegions};
+use crate::robust::Disturbance;
 use crate::template::Interval;
 use crate::terrain::Terrain;
 
@@ -20,11 +21,12 @@ const GRID: usize = 5;
 
 /// The success box `goal ± tol` in every coordinate.
 pub fn success_box(goal: Apex, tol: f64) -> Box3 {
-    Box3 {
-        y: Interval::new(goal.y - tol, goal.y + tol),
-        z: Interval::new(goal.z - tol, goal.z + tol),
-        ydot: Interval::new(goal.ydot - tol, goal.ydot + tol),
+    Disturbance {
+        y: tol,
+        z: tol,
+        ydot: tol,
     }
+    .box_around(goal)
 }
 
 /// The goal of `s` as a goal policy: `goal` itself if its feasible goal region

@@ -35,7 +35,7 @@
 //! thin gaps (width `Y`, a few cm) are not counted as missing. For SLIP a full
 //! coverage is therefore approximate, not a proof.
 
-use crate::flight::{first_contact, BallisticArc, Contact};
+use crate::flight::{first_contact, ground_edges, BallisticArc, Contact};
 use crate::index::FastMap;
 use crate::model::{Apex, Params};
 use crate::policy::{SituatedId, SituatedPolicy};
@@ -71,13 +71,6 @@ impl Default for Disturbance {
 }
 
 impl Disturbance {
-    /// No disturbance: the δ-box is the goal itself.
-    pub const ZERO: Disturbance = Disturbance {
-        y: 0.0,
-        z: 0.0,
-        ydot: 0.0,
-    };
-
     /// The δ-box around `goal`.
     pub fn box_around(&self, goal: Apex) -> Box3 {
         Box3 {
@@ -199,19 +192,9 @@ impl<'a> CoverageMap<'a> {
                     .iter()
                     .all(|d| z_at(y - d) - h >= delta.z)
         };
-        let regions = self.terrain.regions_overlapping(lo, hi);
-        regions.iter().enumerate().all(|(k, r)| {
-            // A boundary between touching regions of one height is no edge.
-            let prev = k.checked_sub(1).map(|i| regions[i]);
-            let touching = prev.filter(|p| (p.to - r.from).abs() < 1e-9);
-            let from_ok = match touching {
-                Some(p) if (p.height - r.height).abs() < 1e-9 => true,
-                Some(p) => clears(r.from, p.height.max(r.height)),
-                None => clears(r.from, r.height),
-            };
-            let next = regions.get(k + 1).filter(|n| (n.from - r.to).abs() < 1e-9);
-            from_ok && (next.is_some() || clears(r.to, r.height))
-        })
+        ground_edges(self.terrain.regions_overlapping(lo, hi))
+            .filter(|e| !e.level)
+            .all(|e| clears(e.y, e.height))
     }
 
     /// The cells the box `b` can meet (see the module docs).
