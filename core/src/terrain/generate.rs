@@ -34,6 +34,15 @@ pub enum CourseError {
     /// The length is not a finite number of at least 5 m.
     #[error("course length must be a finite number of metres ≥ 5, got {0}")]
     Length(f64),
+    /// The length is larger than the generator allows (a course that long would
+    /// not fit in memory or in a file).
+    #[error("course length must be at most {max} m, got {length}")]
+    TooLong {
+        /// The length asked for, m.
+        length: f64,
+        /// The generator's limit, m.
+        max: f64,
+    },
     /// The difficulty is outside `[0, 1]`.
     #[error("difficulty must lie in [0, 1], got {0}")]
     Difficulty(f64),

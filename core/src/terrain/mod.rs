@@ -11,6 +11,7 @@ mod builtin;
 mod cover;
 mod error;
 pub mod generate;
+pub mod hazards;
 mod json;
 
 pub use cover::{Segment, COVER_TOLERANCE};
