@@ -17,4 +17,6 @@ pub mod sensing;
 pub mod snapshot;
 
 pub use patch::{PatchError, TerrainPatch};
-pub use planner::{OnlineConfig, OnlineError, OnlinePlanner, OnlineStats, UpdateReport};
+pub use planner::{
+    FrontierMode, OnlineConfig, OnlineError, OnlinePlanner, OnlineStats, UpdateReport,
+};

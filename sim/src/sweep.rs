@@ -144,6 +144,10 @@ pub struct SweepOptions {
     pub recovery: f64,
     /// The disturbance compensation gain.
     pub compensation: f64,
+    /// The online planner's frontier (`viable`, `optimistic`); empty for the static
+    /// plan, and in parts written before it existed.
+    #[serde(default)]
+    pub frontier: String,
 }
 
 /// The outcome at one start.

@@ -5,14 +5,24 @@ use std::path::Path;
 
 use super::{Terrain, TerrainError};
 
-const BUILTINS: [(&str, &str); 4] = [
+const BUILTINS: [(&str, &str); 5] = [
     ("flat-10m", include_str!("../../courses/flat-10m.json")),
     ("rough-10m", include_str!("../../courses/rough-10m.json")),
     ("well-14m", include_str!("../../courses/well-14m.json")),
     ("risers-12m", include_str!("../../courses/risers-12m.json")),
+    (
+        "deadend-40m",
+        include_str!("../../courses/deadend-40m.json"),
+    ),
 ];
 
-const NAMES: [&str; 4] = [BUILTINS[0].0, BUILTINS[1].0, BUILTINS[2].0, BUILTINS[3].0];
+const NAMES: [&str; 5] = [
+    BUILTINS[0].0,
+    BUILTINS[1].0,
+    BUILTINS[2].0,
+    BUILTINS[3].0,
+    BUILTINS[4].0,
+];
 
 impl Terrain {
     /// The builtin course `name` (one of [`Terrain::builtin_names`]), or `None`.
@@ -21,7 +31,8 @@ impl Terrain {
         Terrain::from_json_str(json).ok()
     }
 
-    /// Names of the builtin courses: `flat-10m`, `rough-10m`, `well-14m`, `risers-12m`.
+    /// Names of the builtin courses: `flat-10m`, `rough-10m`, `well-14m`, `risers-12m`,
+    /// `deadend-40m` (the online planner's dead-end regression case).
     pub fn builtin_names() -> &'static [&'static str] {
         &NAMES
     }
@@ -57,6 +68,7 @@ mod tests {
             ("rough-10m", 11),
             ("well-14m", 11),
             ("risers-12m", 11),
+            ("deadend-40m", 35),
         ] {
             let t = Terrain::builtin(name).unwrap_or_else(|| panic!("{name} parses"));
             assert_eq!(t.regions().len(), count, "{name}");
@@ -66,7 +78,13 @@ mod tests {
         }
         assert_eq!(
             Terrain::builtin_names(),
-            ["flat-10m", "rough-10m", "well-14m", "risers-12m"]
+            [
+                "flat-10m",
+                "rough-10m",
+                "well-14m",
+                "risers-12m",
+                "deadend-40m"
+            ]
         );
         assert_eq!(Terrain::builtin("rough-10m").unwrap().span(), (-1.0, 10.5));
         assert!(Terrain::builtin("nope").is_none());

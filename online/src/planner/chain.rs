@@ -2,12 +2,13 @@
 //! provisional goals.
 
 use super::par::par_map;
-use super::OnlinePlanner;
+use super::viable::HOLD;
 use super::Touched;
+use super::{FrontierMode, OnlinePlanner};
 use crate::cost::{Chain, Costs, Node};
 use slotmap::{SecondaryMap, SlotMap};
 use std::cmp::Reverse;
-use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
+use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId};
 use stride_core::prepares::PreparesGraph;
 
 /// The order of the deployment: fewest strides to the goal, then the safest (34),
@@ -273,21 +274,35 @@ impl OnlinePlanner {
         }
     }
 
-    /// The provisional cost-to-go of `s` if it is at the frontier: its segment lies
-    /// within [`super::OnlineConfig::frontier_depth`] of the last sensed ground on
-    /// the goal's side, and its goal box reaches a domain of a segment
+    /// The provisional cost-to-go of `s`, if any ([`super::viable`] says which
+    /// policies get one and why).
+    ///
+    /// At the frontier: `s`'s segment lies within
+    /// [`super::OnlineConfig::frontier_depth`] of the last sensed ground on the side
+    /// of the open goal window, and its goal box reaches a domain of a segment
     /// beyond that edge. Admissible: a stride advances at most `reach.stride`, and
-    /// at least one stride onto unsensed ground is needed.
-    fn provisional_cost(&self, s: &SituatedPolicy) -> Option<f64> {
+    /// at least one stride onto unsensed ground is needed. In the viable mode a
+    /// frontier policy must also be viable; every other viable policy holds, at
+    /// [`HOLD`] plus the same estimate from where it stands.
+    fn provisional_cost(&self, id: SituatedId) -> Option<f64> {
         if !self.config.provisional_goals {
             return None;
         }
+        let (open_lo, open_hi) = self.goal_window();
         let (lo, hi) = self.known.span()?;
+        let s = &self.situated[id];
         let l = self.config.plan.half_length;
         let r = &self.reach;
         let c = s.segment.center;
         let y = self.goal.y;
         let depth = self.config.frontier_depth;
+        let viable = match self.config.frontier {
+            FrontierMode::Optimistic => None,
+            FrontierMode::Viable => Some(self.viable.contains_key(id)),
+        };
+        if viable == Some(false) {
+            return None;
+        }
         // Depth is counted from the last foothold (segment) sensed: behind a sensed
         // hole the frontier stays on the last ground before it.
         let g_lo = self.slots.values().next().map_or(lo, |s| s.segment.left());
@@ -299,17 +314,21 @@ impl OnlinePlanner {
         // At least one stride onto ground beyond the edge, then the fewest strides
         // from there; and no fewer than the fewest from `s` itself.
         let lb = |d: f64| (d / r.stride).ceil().max(0.0);
-        if y > hi && c >= g_hi.min(hi) - depth && s.goal_box.y.hi > hi + l + r.dom_lo {
-            Some((1.0 + lb(y - (hi + l) - r.dom_hi)).max(lb(y - (c + r.dom_hi)).max(1.0)))
-        } else if y < lo && c <= g_lo.max(lo) + depth && s.goal_box.y.lo < lo - l + r.dom_hi {
-            Some((1.0 + lb((lo - l) + r.dom_lo - y)).max(lb((c + r.dom_lo) - y).max(1.0)))
+        let right = || lb(y - (c + r.dom_hi)).max(1.0);
+        let left = || lb((c + r.dom_lo) - y).max(1.0);
+        if open_hi && c >= g_hi.min(hi) - depth && s.goal_box.y.hi > hi + l + r.dom_lo {
+            Some((1.0 + lb(y - (hi + l) - r.dom_hi)).max(right()))
+        } else if open_lo && c <= g_lo.max(lo) + depth && s.goal_box.y.lo < lo - l + r.dom_hi {
+            Some((1.0 + lb((lo - l) + r.dom_lo - y)).max(left()))
+        } else if viable == Some(true) {
+            Some(HOLD + if y >= c { right() } else { left() })
         } else {
             None
         }
     }
 
-    fn set_frontier(&mut self, s: SituatedId) {
-        let h = self.provisional_cost(&self.situated[s]);
+    pub(super) fn set_frontier(&mut self, s: SituatedId) {
+        let h = self.provisional_cost(s);
         if self.frontier.get(s).copied() != h {
             match h {
                 Some(h) => self.frontier.insert(s, h),

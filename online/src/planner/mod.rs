@@ -33,6 +33,7 @@ mod chain;
 mod par;
 mod retire;
 mod situate;
+mod viable;
 
 use crate::cost::Costs;
 use crate::known::KnownTerrain;
@@ -57,6 +58,21 @@ use stride_core::terrain::{Segment, Terrain, TerrainError};
 use thiserror::Error;
 
 pub use chain::DeployKey;
+pub use viable::{HOLD, WALL_HEIGHT};
+
+/// How the frontier stands in for the goal while the goal window is open.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum FrontierMode {
+    /// Only viable policies get provisional costs, unsensed ground is a wall, and
+    /// viable policies away from the frontier hold ([`viable`](self) module docs):
+    /// the robot never runs into a dead end on ground it has not seen.
+    #[default]
+    Viable,
+    /// Every frontier policy is a provisional goal and unsensed ground is free: the
+    /// optimistic frontier of earlier versions, for comparison.
+    Optimistic,
+}
 
 /// Configuration of the online planner.
 #[derive(Debug, Clone, PartialEq)]
@@ -82,6 +98,9 @@ pub struct OnlineConfig {
     pub retire: bool,
     /// How far behind the robot's apex policies are kept, m (default 1).
     pub keep_behind: f64,
+    /// Which policies may stand in for the goal while it is not sensed (default
+    /// [`FrontierMode::Viable`]).
+    pub frontier: FrontierMode,
 }
 
 impl Default for OnlineConfig {
@@ -95,6 +114,7 @@ impl Default for OnlineConfig {
             frontier_depth: 1.0,
             retire: true,
             keep_behind: 1.0,
+            frontier: FrontierMode::default(),
         }
     }
 }
@@ -169,6 +189,8 @@ pub struct OnlineStats {
     pub provisional: usize,
     /// Pieces of known terrain held.
     pub known_pieces: usize,
+    /// Situated policies in the viable set (0 once the goal window is closed).
+    pub viable: usize,
 }
 
 /// A segment slot of the global grid and the policies situated on it.
@@ -246,8 +268,12 @@ pub struct OnlinePlanner {
     inst_key: SecondaryMap<PolicyId, DeployKey>,
     /// The terrain-free part of (31), per pair shape.
     table: ChoiceTable,
-    /// Provisional cost-to-go of frontier policies.
+    /// Provisional cost-to-go of frontier and hold policies.
     frontier: SecondaryMap<SituatedId, f64>,
+    /// The viable set ([`viable`](self) module docs), while it applies.
+    viable: SecondaryMap<SituatedId, ()>,
+    /// The walls over unsensed ground in the collision geometry.
+    walls: viable::Walls,
     first_instance: SecondaryMap<SituatedId, (DeployKey, PolicyId)>,
     deployed: BTreeMap<DeployKey, PolicyId>,
     /// Policies whose costs' inputs may have changed, to touch before the repair.
@@ -342,6 +368,8 @@ impl OnlinePlanner {
             inst_key: SecondaryMap::new(),
             table: ChoiceTable::new(),
             frontier: SecondaryMap::new(),
+            viable: SecondaryMap::new(),
+            walls: viable::Walls::default(),
             first_instance: SecondaryMap::new(),
             deployed: BTreeMap::new(),
             touched: Vec::new(),
@@ -379,8 +407,11 @@ impl OnlinePlanner {
             report.seconds = start.elapsed().as_secs_f64();
             return Ok(report);
         }
+        report.changed_metres = union(changed.clone()).iter().map(|(a, b)| b - a).sum();
+        let walls = self.walls_now();
+        changed.extend(self.walls.changes(&walls, self.reach.pair + 1.0));
+        self.walls = walls;
         changed = union(changed);
-        report.changed_metres = changed.iter().map(|(a, b)| b - a).sum();
         self.rebuild_terrain()?;
         self.apply_changes(&changed, &mut report);
         self.refresh_frontier(span_before);
@@ -400,6 +431,14 @@ impl OnlinePlanner {
         goal.check_finite().map_err(OnlineError::Goal)?;
         self.goal = goal;
         let mut report = UpdateReport::default();
+        // The goal window, and with it the walls, may move with the goal.
+        let walls = self.walls_now();
+        if walls != self.walls {
+            let changed = union(self.walls.changes(&walls, self.reach.pair + 1.0));
+            self.walls = walls;
+            self.rebuild_terrain()?;
+            self.apply_changes(&changed, &mut report);
+        }
         let all: Vec<SituatedId> = self.situated.keys().collect();
         for s in &all {
             self.check_goal_policy(*s, &mut report);
@@ -416,7 +455,10 @@ impl OnlinePlanner {
             None => None,
         };
         self.geometry = match (&self.terrain, self.config.plan.collision) {
-            (Some(t), Some(c)) => Some(TerrainGeometry::new(t, c)?),
+            (Some(t), Some(c)) if self.walls == viable::Walls::default() => {
+                Some(TerrainGeometry::new(t, c)?)
+            }
+            (Some(t), Some(c)) => Some(TerrainGeometry::new(&self.walls.on(t)?, c)?),
             _ => None,
         };
         Ok(())
@@ -426,6 +468,7 @@ impl OnlinePlanner {
     /// instances changed cost, and bumps the version.
     fn finish(&mut self, report: &mut UpdateReport) {
         let t = Instant::now();
+        self.refresh_viability();
         report.settled += self.repair_costs();
         report.repair_seconds += t.elapsed().as_secs_f64();
         self.version += 1;
@@ -537,6 +580,7 @@ impl OnlinePlanner {
             deployed: self.deployed.len(),
             provisional: self.frontier.len(),
             known_pieces: self.known.pieces(),
+            viable: self.viable.len(),
         }
     }
 

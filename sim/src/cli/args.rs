@@ -124,7 +124,8 @@ pub enum ModelKind {
 /// Where and towards what to plan.
 #[derive(Debug, Clone, Args)]
 pub struct PlanArgs {
-    /// Terrain: a built-in course (flat-10m, rough-10m, well-14m, risers-12m) or a JSON file.
+    /// Terrain: a built-in course (flat-10m, rough-10m, well-14m, risers-12m, deadend-40m)
+    /// or a JSON file.
     #[arg(long, default_value = "rough-10m")]
     pub terrain: String,
     /// Global goal apex `y,z,ydot` (m, m, m/s; z is world height). Default: at rest

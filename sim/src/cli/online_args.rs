@@ -8,7 +8,7 @@ use stride_core::plan::PlanConfig;
 use stride_core::region::SlipAdjust;
 use stride_core::terrain::Terrain;
 use stride_online::sensing::{Sensor, SensorConfig};
-use stride_online::{OnlineConfig, OnlinePlanner};
+use stride_online::{FrontierMode, OnlineConfig, OnlinePlanner};
 
 /// Where the controller's policies come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -35,6 +35,21 @@ pub struct OnlineArgs {
     /// Online: policies further than this behind the robot are retired, m.
     #[arg(long, value_parser = nonnegative, default_value = "1")]
     pub keep_behind: f64,
+    /// Online: which policies stand in for a goal not yet sensed. `viable`: only
+    /// those from which the robot can go on hopping on sensed ground, with unsensed
+    /// ground a wall; `optimistic`: every policy at the sensed edge, unsensed ground
+    /// free (earlier versions; it runs into dead ends).
+    #[arg(long, value_enum, default_value = "viable")]
+    pub frontier: Frontier,
+}
+
+/// `--frontier`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Frontier {
+    /// [`FrontierMode::Viable`].
+    Viable,
+    /// [`FrontierMode::Optimistic`].
+    Optimistic,
 }
 
 impl OnlineArgs {
@@ -48,6 +63,10 @@ impl OnlineArgs {
         let cfg = OnlineConfig {
             plan: online_plan_config(p, slip),
             keep_behind: self.keep_behind,
+            frontier: match self.frontier {
+                Frontier::Viable => FrontierMode::Viable,
+                Frontier::Optimistic => FrontierMode::Optimistic,
+            },
             ..OnlineConfig::default()
         };
         Ok(OnlinePlanner::new(cfg, goal)?)

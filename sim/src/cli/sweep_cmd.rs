@@ -110,6 +110,11 @@ impl SweepCmd {
             collision_pruning: !p.no_collision_pruning,
             recovery: e.config.recovery,
             compensation: e.config.compensation,
+            frontier: if self.online.planner == PlannerKind::Online {
+                format!("{:?}", self.online.frontier).to_lowercase()
+            } else {
+                String::new()
+            },
         }
     }
 
