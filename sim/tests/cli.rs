@@ -610,9 +610,52 @@ fn a_generated_course_is_reproducible_and_the_online_planner_crosses_it() {
 }
 
 #[test]
+fn a_hazard_course_is_reproducible_and_the_planner_accepts_it() {
+    let a = temp_file("hazards-a.json", "");
+    let b = temp_file("hazards-b.json", "");
+    let course = |out: &str| {
+        json(&[
+            "--json", "course", "--kind", "hazards", "--length", "30", "--seed", "3", "--out", out,
+        ])
+    };
+    let info = course(&a);
+    assert!(info["regions"].as_u64().unwrap() > 5, "{info}");
+    assert_eq!(info["name"], "hazards-30m-s3");
+    course(&b);
+    let (ta, tb) = (
+        std::fs::read_to_string(&a).unwrap(),
+        std::fs::read_to_string(&b).unwrap(),
+    );
+    assert_eq!(ta, tb);
+    assert!(
+        ta.contains("stride course --kind hazards --length 30 --seed 3"),
+        "the description says how to regenerate the course: {ta}"
+    );
+    let plan = json(&["--json", "plan", "--terrain", &a]);
+    assert!(plan["segments"].as_u64().unwrap() > 0, "{plan}");
+    assert!(plan["goal_policies"].as_u64().unwrap() > 0, "{plan}");
+    for f in [a, b] {
+        let _ = std::fs::remove_file(f);
+    }
+}
+
+#[test]
 fn bad_course_and_online_arguments_are_refused() {
     refused(&["course", "--length", "2"], "length");
     refused(&["course", "--difficulty", "1.5"], "difficulty");
+    refused(
+        &["course", "--kind", "hazards", "--difficulty", "0.5"],
+        "--kind rough",
+    );
+    refused(
+        &["course", "--kind", "hazards", "--length", "2e6"],
+        "at most",
+    );
+    refused(
+        &["course", "--kind", "hazards", "--length", "nan"],
+        "length",
+    );
+    refused(&["course", "--kind", "bumpy"], "hazards");
     refused(&["run", "--planner", "online", "--range", "0"], "positive");
     refused(&["run", "--planner", "online", "--range", "nan"], "nan");
 }

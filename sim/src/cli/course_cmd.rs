@@ -1,23 +1,38 @@
-//! `stride course`: generate a long rough course.
+//! `stride course`: generate a long course, rough or made of hazards.
 
-use clap::Args;
+use clap::{Args, ValueEnum};
 use serde::Serialize;
 use std::path::PathBuf;
-use stride_core::terrain::generate::CourseSpec;
+use stride_core::terrain::generate::{Course, CourseSpec};
+use stride_core::terrain::hazards::HazardSpec;
+
+/// Which generator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CourseKind {
+    /// Platforms joined by steps and gaps, all scaled by `--difficulty`.
+    Rough,
+    /// The shapes that walk a short-sighted planner into dead ends: narrow
+    /// platforms beside risers, fast approaches, steps and gaps (no difficulty).
+    Hazards,
+}
 
 /// Arguments of `stride course`.
 #[derive(Debug, Args)]
 pub struct CourseCmd {
-    /// Length, m (≥ 5).
+    /// Which generator.
+    #[arg(long, value_enum, default_value = "rough")]
+    kind: CourseKind,
+    /// Length, m (≥ 5; at most 1e6 with `--kind hazards`).
     #[arg(long, default_value_t = 100.0)]
     length: f64,
     /// Seed: the same seed gives the same course.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Difficulty in [0, 1]: shorter platforms, taller steps, more and wider gaps
-    /// (rough-10m is about 0.6).
-    #[arg(long, default_value_t = 0.5)]
-    difficulty: f64,
+    /// With `--kind rough`: difficulty in [0, 1], default 0.5: shorter platforms,
+    /// taller steps, more and wider gaps (rough-10m is about 0.6). Refused with
+    /// `--kind hazards`.
+    #[arg(long)]
+    difficulty: Option<f64>,
     /// Write the terrain JSON here (default: stdout).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -33,13 +48,33 @@ struct CourseOut<'a> {
 }
 
 impl CourseCmd {
+    /// The course the arguments ask for.
+    fn course(&self) -> anyhow::Result<Course> {
+        Ok(match self.kind {
+            CourseKind::Rough => CourseSpec {
+                length: self.length,
+                seed: self.seed,
+                difficulty: self.difficulty.unwrap_or(0.5),
+            }
+            .generate()?,
+            CourseKind::Hazards => {
+                if let Some(d) = self.difficulty {
+                    anyhow::bail!(
+                        "--difficulty {d}: hazard courses have no difficulty; \
+                         --difficulty applies only to --kind rough"
+                    );
+                }
+                HazardSpec {
+                    length: self.length,
+                    seed: self.seed,
+                }
+                .generate()?
+            }
+        })
+    }
+
     pub fn run(self, json: bool) -> anyhow::Result<()> {
-        let c = CourseSpec {
-            length: self.length,
-            seed: self.seed,
-            difficulty: self.difficulty,
-        }
-        .generate()?;
+        let c = self.course()?;
         let text = c.terrain.to_json_string();
         let (a, b) = c.terrain.span();
         match &self.out {

@@ -47,7 +47,7 @@ enum Command {
     Controller(ipc_cmd::ControllerCmd),
     /// Benchmarks: `stride bench online` times the online planner's updates.
     Bench(bench_cmd::BenchCmd),
-    /// Generate a long rough course (steps, gaps, platforms) as a terrain file.
+    /// Generate a long course as a terrain file: rough (steps, gaps, platforms) or `--kind hazards`.
     Course(course_cmd::CourseCmd),
     /// Combine the JSON outputs of `sweep --shard K/N` into the result of one sweep.
     Merge(sweep_cmd::MergeCmd),
