@@ -101,6 +101,10 @@ pub struct OnlineConfig {
     /// Which policies may stand in for the goal while it is not sensed (default
     /// [`FrontierMode::Viable`]).
     pub frontier: FrontierMode,
+    /// With [`FrontierMode::Viable`], a wall over unsensed ground beyond the open
+    /// edge in the collision geometry (default off; see the
+    /// [`viable`](self) module docs).
+    pub wall_unsensed: bool,
 }
 
 impl Default for OnlineConfig {
@@ -115,6 +119,7 @@ impl Default for OnlineConfig {
             retire: true,
             keep_behind: 1.0,
             frontier: FrontierMode::default(),
+            wall_unsensed: false,
         }
     }
 }

@@ -5,15 +5,21 @@
 //! While the goal window is open ([`OnlinePlanner::goal_window`]), with
 //! [`FrontierMode::Viable`](super::FrontierMode::Viable):
 //!
-//! 1. The *viable set* `V` is the greatest set of live situated policies each of
-//!    which owns a goal policy or has an instance whose goal lies (Def. 2) in the
-//!    domain of a member of `V`. From a member, some sequence of strides on sensed
+//! 1. The *viable set* `V` is the greatest set of live situated policies, on
+//!    segments within [`VIABLE_DEPTH`] of the sensed edge (or nearer than the robot
+//!    and what it keeps behind it), each of which owns a goal policy or has an
+//!    instance whose goal lies (Def. 2) in the domain of a member of `V`. From a member, some sequence of strides on sensed
 //!    ground never ends outside a domain of `V`: it reaches the goal, or goes on
 //!    for ever (a recurrent *hold* set, such as hopping back and forth on a
 //!    platform) until more ground is seen.
-//! 2. Ground not sensed yet is neither free nor flat: on the goal's side, beyond the
-//!    sensed edge, the collision geometry holds a wall ([`WALL_HEIGHT`] above the
-//!    highest known ground), so no stride of `V` flies its body or leg over it.
+//! 2. Ground not sensed yet is never a foothold, and no flight passes over it: a
+//!    flight runs from a liftoff on one sensed segment to a touchdown on another,
+//!    monotone in `y`, so only the body's radius at the last sensed foothold can
+//!    reach past the edge. With [`OnlineConfig::wall_unsensed`](super::OnlineConfig)
+//!    the collision geometry also holds a wall there ([`WALL_HEIGHT`] above the
+//!    highest known ground); it is off by default because it made an update 2.5×
+//!    slower (more candidate goals (31) tried near the edge) with no course of our
+//!    suites crossed that is not crossed without it.
 //! 3. Only members of `V` get provisional costs: frontier members (near the sensed
 //!    edge, able to jump beyond it) the optimistic estimate of strides to the goal,
 //!    every other member a hold cost above [`HOLD`]. So every finite-cost policy has
@@ -48,6 +54,11 @@ pub const WALL_HEIGHT: f64 = 20.0;
 /// How far the wall over unsensed ground reaches beyond the sensed edge, m: beyond
 /// every flight of a policy on sensed ground.
 pub const WALL_WIDTH: f64 = 100.0;
+
+/// How far back from the sensed edge (or from the robot, whichever is further)
+/// the viable set is sought, m: its strides must stay in this window, so an update
+/// costs the policies of the window, not of the known terrain.
+pub const VIABLE_DEPTH: f64 = 4.0;
 
 /// Where the walls over unsensed ground start: the sensed edge on each side whose
 /// goal window is open.
@@ -106,19 +117,42 @@ impl OnlinePlanner {
     /// policy starts in it, and a policy none of whose (instance, domain) facts
     /// leads into `V` any more leaves it, which may empty its preparers in turn.
     ///
+    /// Only policies in the window of `viable_window` are members: a path that
+    /// leaves the window does not count (conservative).
+    ///
     /// # Complexity
-    /// `O(live policies + facts)`: each fact is counted once and discounted at most
-    /// once. The live policies follow the sensed window when retiring is on.
+    /// `O(policies and facts in the window)`: each fact is counted once and
+    /// discounted at most once.
     pub(super) fn viable_set(&self) -> SecondaryMap<SituatedId, ()> {
+        let (lo, hi) = self.viable_window();
+        let inside = |s: SituatedId| {
+            self.situated
+                .get(s)
+                .is_some_and(|p| lo <= p.segment.center && p.segment.center <= hi)
+        };
+        let w = 2.0 * self.config.plan.half_length;
+        let slot = |y: f64| {
+            (y / w)
+                .floor()
+                .clamp(i64::MIN as f64 / 2.0, i64::MAX as f64 / 2.0) as i64
+        };
+        let members: Vec<SituatedId> = self
+            .slots
+            .range(slot(lo) - 1..=slot(hi) + 1)
+            .flat_map(|(_, s)| s.situated.iter().copied())
+            .filter(|&s| inside(s))
+            .collect();
         let mut successors: SecondaryMap<SituatedId, u32> = SecondaryMap::new();
         let mut dead: Vec<SituatedId> = Vec::new();
-        for s in self.situated.keys() {
+        for s in members {
             let n = if self.goal_instance.contains_key(s) {
                 u32::MAX
             } else {
                 let mut n = 0u32;
-                self.graph
-                    .for_each_instance(s, |a| self.graph.for_each_prepared(a, |_| n += 1));
+                self.graph.for_each_instance(s, |a| {
+                    self.graph
+                        .for_each_prepared(a, |t| n += u32::from(inside(t)))
+                });
                 n
             };
             successors.insert(s, n);
@@ -146,6 +180,27 @@ impl OnlinePlanner {
             .filter(|(_, &n)| n > 0)
             .map(|(s, _)| (s, ()))
             .collect()
+    }
+
+    /// The `y`-window of segment centres `V` is sought in: [`VIABLE_DEPTH`] from
+    /// the open edge, widened to the robot and what is kept behind it.
+    fn viable_window(&self) -> (f64, f64) {
+        let (open_lo, open_hi) = self.goal_window();
+        let Some((lo, hi)) = self.known.span() else {
+            return (f64::NEG_INFINITY, f64::INFINITY);
+        };
+        let back = self.config.keep_behind + 2.0 * self.config.plan.half_length;
+        match (open_lo, open_hi, self.robot) {
+            (false, true, r) => (
+                r.map_or(hi - VIABLE_DEPTH, |r| (r.y - back).min(hi - VIABLE_DEPTH)),
+                f64::INFINITY,
+            ),
+            (true, false, r) => (
+                f64::NEG_INFINITY,
+                r.map_or(lo + VIABLE_DEPTH, |r| (r.y + back).max(lo + VIABLE_DEPTH)),
+            ),
+            _ => (f64::NEG_INFINITY, f64::INFINITY),
+        }
     }
 
     /// Recomputes `V` and the provisional cost of every policy whose membership
@@ -181,7 +236,10 @@ impl OnlinePlanner {
 
     /// The walls the geometry should hold now.
     pub(super) fn walls_now(&self) -> Walls {
-        if self.config.frontier != super::FrontierMode::Viable || !self.config.provisional_goals {
+        if !self.config.wall_unsensed
+            || self.config.frontier != super::FrontierMode::Viable
+            || !self.config.provisional_goals
+        {
             return Walls::default();
         }
         let (Some((lo, hi)), (left, right)) = (self.known.span(), self.goal_window()) else {

@@ -41,6 +41,10 @@ pub struct OnlineArgs {
     /// free (earlier versions; it runs into dead ends).
     #[arg(long, value_enum, default_value = "viable")]
     pub frontier: Frontier,
+    /// Online, viable frontier: also a wall over unsensed ground beyond the sensed
+    /// edge in the collision geometry (slower updates).
+    #[arg(long)]
+    pub wall_unsensed: bool,
 }
 
 /// `--frontier`.
@@ -67,6 +71,7 @@ impl OnlineArgs {
                 Frontier::Viable => FrontierMode::Viable,
                 Frontier::Optimistic => FrontierMode::Optimistic,
             },
+            wall_unsensed: self.wall_unsensed,
             ..OnlineConfig::default()
         };
         Ok(OnlinePlanner::new(cfg, goal)?)

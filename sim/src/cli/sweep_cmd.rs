@@ -111,7 +111,16 @@ impl SweepCmd {
             recovery: e.config.recovery,
             compensation: e.config.compensation,
             frontier: if self.online.planner == PlannerKind::Online {
-                format!("{:?}", self.online.frontier).to_lowercase()
+                format!(
+                    "{:?}{}",
+                    self.online.frontier,
+                    if self.online.wall_unsensed {
+                        " wall"
+                    } else {
+                        ""
+                    }
+                )
+                .to_lowercase()
             } else {
                 String::new()
             },
