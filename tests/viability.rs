@@ -38,6 +38,25 @@ fn run_online(t: &Terrain, goal: Apex, start: Apex, range: f64, mode: FrontierMo
         frontier: mode,
         ..OnlineConfig::default()
     };
+    run_with_config(t, goal, start, range, cfg)
+}
+
+/// The strides order alone (no robust costs): what the frontier does by itself.
+fn strides_only(mode: FrontierMode) -> OnlineConfig {
+    OnlineConfig {
+        frontier: mode,
+        robust: false,
+        ..OnlineConfig::default()
+    }
+}
+
+fn run_with_config(
+    t: &Terrain,
+    goal: Apex,
+    start: Apex,
+    range: f64,
+    cfg: OnlineConfig,
+) -> RunResult {
     let planner = OnlinePlanner::new(cfg, goal).expect("planner");
     let sensor = Sensor::new(
         SensorConfig {
@@ -88,15 +107,24 @@ fn the_dead_end_is_crossed_at_every_range() {
     for range in [2.0, 3.0, 5.0, 10.0] {
         let r = run_online(&t, goal, START, range, FrontierMode::Viable);
         assert!(r.reached_goal, "range {range}: {}", describe(&r));
+        // The viable frontier alone, without the robust order, crosses it too.
+        let cfg = strides_only(FrontierMode::Viable);
+        let r = run_with_config(&t, goal, START, range, cfg);
+        assert!(
+            r.reached_goal,
+            "strides order, range {range}: {}",
+            describe(&r)
+        );
     }
 }
 
-/// The same course with the optimistic frontier of earlier versions: fast strides
-/// towards unsensed ground end where no policy exists.
+/// The same course with the optimistic frontier of earlier versions (and the
+/// strides order): fast strides towards unsensed ground end where no policy exists.
 #[test]
 fn the_optimistic_frontier_runs_into_the_dead_end() {
     let (t, goal) = deadend();
-    let r = run_online(&t, goal, START, 3.0, FrontierMode::Optimistic);
+    let cfg = strides_only(FrontierMode::Optimistic);
+    let r = run_with_config(&t, goal, START, 3.0, cfg);
     assert!(!r.reached_goal, "{}", describe(&r));
 }
 
@@ -187,16 +215,13 @@ proptest! {
     }
 }
 
-/// The same check has teeth: with the optimistic frontier, revealed to just past
-/// the dead end's first step, some deployed goal lies in no deployed domain.
+/// The same check has teeth: with the optimistic frontier (strides order),
+/// revealed to just past the dead end's first step, some deployed goal lies in no
+/// deployed domain.
 #[test]
 fn the_optimistic_frontier_deploys_goals_outside_every_deployed_domain() {
     let (t, goal) = deadend();
-    let cfg = OnlineConfig {
-        frontier: FrontierMode::Optimistic,
-        ..OnlineConfig::default()
-    };
-    let mut o = OnlinePlanner::new(cfg, goal).unwrap();
+    let mut o = OnlinePlanner::new(strides_only(FrontierMode::Optimistic), goal).unwrap();
     o.update(&[patch_of(&t, -1.0, 3.3, 1)]).unwrap();
     o.settle_all();
     let list = o.snapshot();

@@ -105,6 +105,34 @@ impl Cells {
     }
 }
 
+/// The situated policy on (segment slot, template), if any.
+pub type SlotLookup<'a> = &'a (dyn Fn(i64, usize) -> Option<SituatedId> + Sync);
+
+/// How a [`CoverageMap`] finds the situated policy of a (slot, template).
+#[derive(Clone)]
+enum BySlot<'a> {
+    Map(FastMap<(i64, usize), SituatedId>),
+    Lookup(SlotLookup<'a>),
+}
+
+impl std::fmt::Debug for BySlot<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            BySlot::Map(m) => write!(f, "Map({} policies)", m.len()),
+            BySlot::Lookup(_) => write!(f, "Lookup"),
+        }
+    }
+}
+
+impl BySlot<'_> {
+    fn get(&self, k: i64, t: usize) -> Option<SituatedId> {
+        match self {
+            BySlot::Map(m) => m.get(&(k, t)).copied(),
+            BySlot::Lookup(f) => f(k, t),
+        }
+    }
+}
+
 /// What [`CoverageMap::cells_of`] reads: the terrain, the templates and the
 /// situated policies by (segment slot, template).
 #[derive(Debug, Clone)]
@@ -114,7 +142,7 @@ pub struct CoverageMap<'a> {
     half_length: f64,
     bands: Vec<(Interval, Interval)>,
     slip: Option<SlipAdjust>,
-    by_slot: FastMap<(i64, usize), SituatedId>,
+    by_slot: BySlot<'a>,
     /// The templates' bounding `E × ẏ` rectangle, when their union fills it (the
     /// paper's grid (33) does): then a rectangle inside it is covered.
     tiled: Option<(Interval, Interval)>,
@@ -127,6 +155,24 @@ impl<'a> CoverageMap<'a> {
         regions: &[TemplateRegions],
         situated: &SlotMap<SituatedId, SituatedPolicy>,
     ) -> Self {
+        let by_slot = situated
+            .iter()
+            .map(|(id, s)| ((s.segment.index, s.template), id))
+            .collect();
+        Self::build(terrain, regions, BySlot::Map(by_slot))
+    }
+
+    /// The map over the situated policies `lookup` finds by (segment slot,
+    /// template), on `terrain`: for a planner that keeps its own index of them.
+    pub fn with_lookup(
+        terrain: &'a Terrain,
+        regions: &[TemplateRegions],
+        lookup: SlotLookup<'a>,
+    ) -> Self {
+        Self::build(terrain, regions, BySlot::Lookup(lookup))
+    }
+
+    fn build(terrain: &'a Terrain, regions: &[TemplateRegions], by_slot: BySlot<'a>) -> Self {
         let first = regions.first();
         let bands: Vec<(Interval, Interval)> = regions
             .iter()
@@ -151,10 +197,7 @@ impl<'a> CoverageMap<'a> {
             half_length: first.map_or(0.075, |r| r.half_length),
             bands,
             slip: first.and_then(|r| r.slip),
-            by_slot: situated
-                .iter()
-                .map(|(id, s)| ((s.segment.index, s.template), id))
-                .collect(),
+            by_slot,
         }
     }
 
@@ -266,8 +309,8 @@ impl<'a> CoverageMap<'a> {
         );
         for k in k0..=k1 {
             for &t in &templates {
-                match self.by_slot.get(&(k, t)) {
-                    Some(&id) => out.cells.push(id),
+                match self.by_slot.get(k, t) {
+                    Some(id) => out.cells.push(id),
                     None => out.missing += 1,
                 }
             }

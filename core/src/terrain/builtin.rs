@@ -121,7 +121,7 @@ mod tests {
         assert!(
             matches!(&e, TerrainError::UnknownCourse { name, builtins }
                 if name == "no-such-course-or-file-9c2e"
-                    && builtins == "flat-10m, rough-10m, well-14m, risers-12m"),
+                    && builtins == "flat-10m, rough-10m, well-14m, risers-12m, deadend-40m"),
             "{e}"
         );
         assert!(e.to_string().contains("rough-10m"), "{e}");

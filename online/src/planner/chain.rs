@@ -11,10 +11,12 @@ use std::cmp::Reverse;
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId};
 use stride_core::prepares::PreparesGraph;
 
-/// The order of the deployment: fewest strides to the goal, then the safest (34),
-/// then content, so it never depends on id allocation.
+/// The order of the deployment: the robust cost ([`super::robust`]), then fewest
+/// strides to the goal, then the safest (34), then content, so it never depends on
+/// id allocation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub struct DeployKey {
+    robust: u64,
     cost: u64,
     safety: Reverse<i64>,
     tie: (i64, usize, i64, usize),
@@ -24,6 +26,11 @@ impl DeployKey {
     /// The cost-to-goal, strides.
     pub fn cost(&self) -> f64 {
         f64::from_bits(self.cost)
+    }
+
+    /// The robust cost ([`super::robust`]; ∞: not robust).
+    pub fn robust(&self) -> f64 {
+        f64::from_bits(self.robust)
     }
 }
 
@@ -232,6 +239,7 @@ impl OnlinePlanner {
             .map(|t| (t.segment.index, t.template))
             .unwrap_or((i64::MIN, usize::MAX));
         DeployKey {
+            robust: self.robust_cost(a).to_bits(),
             cost: cost.to_bits(),
             safety: Reverse(ordered(i.safety)),
             tie: (s.segment.index, s.template, ts, tt),
@@ -239,7 +247,7 @@ impl OnlinePlanner {
     }
 
     /// The first instance of `s`: the lowest key of finite cost.
-    fn first_of(&self, s: SituatedId) -> Option<(DeployKey, PolicyId)> {
+    pub(super) fn first_of(&self, s: SituatedId) -> Option<(DeployKey, PolicyId)> {
         if !self.situated.contains_key(s) {
             return None;
         }
@@ -255,7 +263,7 @@ impl OnlinePlanner {
     }
 
     /// Makes `best` the deployed first instance of `s` (none: `s` is not deployed).
-    fn deploy_first(&mut self, s: SituatedId, best: Option<(DeployKey, PolicyId)>) {
+    pub(super) fn deploy_first(&mut self, s: SituatedId, best: Option<(DeployKey, PolicyId)>) {
         let old = self.first_instance.get(s).copied();
         if old == best {
             return;

@@ -32,6 +32,7 @@
 mod chain;
 mod par;
 mod retire;
+mod robust;
 mod situate;
 mod viable;
 
@@ -105,6 +106,10 @@ pub struct OnlineConfig {
     /// edge in the collision geometry (default off; see the
     /// [`viable`](self) module docs).
     pub wall_unsensed: bool,
+    /// Deploy by the robust cost first ([`robust`](self) module docs), with the
+    /// static planner's δ ([`PlanConfig::disturbance`]); default on. Off: by
+    /// strides to the goal alone.
+    pub robust: bool,
 }
 
 impl Default for OnlineConfig {
@@ -120,6 +125,7 @@ impl Default for OnlineConfig {
             keep_behind: 1.0,
             frontier: FrontierMode::default(),
             wall_unsensed: false,
+            robust: true,
         }
     }
 }
@@ -275,6 +281,12 @@ pub struct OnlinePlanner {
     table: ChoiceTable,
     /// Provisional cost-to-go of frontier and hold policies.
     frontier: SecondaryMap<SituatedId, f64>,
+    /// Each instance's cells ([`robust`](self) module docs), and what to refresh.
+    inst_cells: SecondaryMap<PolicyId, robust::CellSet>,
+    cells_stale: Vec<(f64, f64)>,
+    cells_fresh: Vec<PolicyId>,
+    /// The robust cost of the instances of finite one, as last solved.
+    inst_robust: FastMap<PolicyId, f64>,
     /// The viable set ([`viable`](self) module docs), while it applies.
     viable: SecondaryMap<SituatedId, ()>,
     /// The walls over unsensed ground in the collision geometry.
@@ -373,6 +385,10 @@ impl OnlinePlanner {
             inst_key: SecondaryMap::new(),
             table: ChoiceTable::new(),
             frontier: SecondaryMap::new(),
+            inst_cells: SecondaryMap::new(),
+            cells_stale: Vec::new(),
+            cells_fresh: Vec::new(),
+            inst_robust: FastMap::default(),
             viable: SecondaryMap::new(),
             walls: viable::Walls::default(),
             first_instance: SecondaryMap::new(),
@@ -475,6 +491,7 @@ impl OnlinePlanner {
         let t = Instant::now();
         self.refresh_viability();
         report.settled += self.repair_costs();
+        self.refresh_robust();
         report.repair_seconds += t.elapsed().as_secs_f64();
         self.version += 1;
         self.peak_policies = self.peak_policies.max(self.live_policies());

@@ -101,6 +101,10 @@ impl OnlinePlanner {
                 );
             }
         }
+        for &(a, b) in changed {
+            // The cells read the ground under the goals' falls.
+            self.cells_stale_around(a, b);
+        }
         let mut fresh_situated: Vec<SituatedId> = Vec::new();
         let mut edge_changed: Vec<i64> = Vec::new();
         for k in ks {
@@ -324,6 +328,8 @@ impl OnlinePlanner {
             ids.push(id);
         }
         report.situated_added += ids.len();
+        // New domains change the cells of the goals around them.
+        self.cells_stale_around(seg.left(), seg.right());
         self.slots.insert(
             seg.index,
             Slot {
@@ -348,6 +354,7 @@ impl OnlinePlanner {
             self.remove_instance(a, report);
         }
         self.graph.remove_situated(s);
+        self.cells_stale_around(sp.segment.left(), sp.segment.right());
         self.domains.remove(s, &sp.domain_box);
         self.domain_points
             .remove(s, self.template_band[sp.template], &sp.domain_box);
@@ -387,6 +394,8 @@ impl OnlinePlanner {
             }
         }
         self.inst_key.remove(a);
+        self.inst_cells.remove(a);
+        self.inst_robust.remove(&a);
         if self.situated.contains_key(inst.situated) {
             self.touched.push(Touched::Situated(inst.situated));
             self.dirty.insert(inst.situated, ());
@@ -402,6 +411,9 @@ impl OnlinePlanner {
         self.goal_points.insert(a, point_box(inst.goal));
         match inst.target {
             Some(j) => {
+                if self.config.robust {
+                    self.cells_fresh.push(a);
+                }
                 self.pair_instance.insert((inst.situated, j), a);
                 match self.targeted_by.get_mut(j) {
                     Some(v) => v.push(a),

@@ -40,6 +40,7 @@
 
 use super::OnlinePlanner;
 use slotmap::SecondaryMap;
+use stride_core::index::FastMap;
 use stride_core::policy::SituatedId;
 use stride_core::terrain::{Region, Terrain, TerrainError};
 
@@ -142,7 +143,7 @@ impl OnlinePlanner {
             .flat_map(|(_, s)| s.situated.iter().copied())
             .filter(|&s| inside(s))
             .collect();
-        let mut successors: SecondaryMap<SituatedId, u32> = SecondaryMap::new();
+        let mut successors: FastMap<SituatedId, u32> = FastMap::default();
         let mut dead: Vec<SituatedId> = Vec::new();
         for s in members {
             let n = if self.goal_instance.contains_key(s) {
@@ -165,7 +166,7 @@ impl OnlinePlanner {
                 let Some(u) = self.instantiated.get(a).map(|i| i.situated) else {
                     return;
                 };
-                if let Some(n) = successors.get_mut(u) {
+                if let Some(n) = successors.get_mut(&u) {
                     if *n > 0 && *n != u32::MAX {
                         *n -= 1;
                         if *n == 0 {
@@ -178,7 +179,7 @@ impl OnlinePlanner {
         successors
             .iter()
             .filter(|(_, &n)| n > 0)
-            .map(|(s, _)| (s, ()))
+            .map(|(&s, _)| (s, ()))
             .collect()
     }
 

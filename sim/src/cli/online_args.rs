@@ -45,6 +45,20 @@ pub struct OnlineArgs {
     /// edge in the collision geometry (slower updates).
     #[arg(long)]
     pub wall_unsensed: bool,
+    /// Online: the deployment order. `robust`: by the robust cost first (the static
+    /// robust order's criterion, δ from `--disturbance`), then strides; `strides`:
+    /// by strides to the goal alone (earlier versions).
+    #[arg(long, value_enum, default_value = "robust")]
+    pub online_order: OnlineOrder,
+}
+
+/// `--online-order`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OnlineOrder {
+    /// Robust cost first.
+    Robust,
+    /// Strides to the goal alone.
+    Strides,
 }
 
 /// `--frontier`.
@@ -72,6 +86,7 @@ impl OnlineArgs {
                 Frontier::Optimistic => FrontierMode::Optimistic,
             },
             wall_unsensed: self.wall_unsensed,
+            robust: self.online_order == OnlineOrder::Robust,
             ..OnlineConfig::default()
         };
         Ok(OnlinePlanner::new(cfg, goal)?)
