@@ -112,8 +112,9 @@ impl SweepCmd {
             compensation: e.config.compensation,
             frontier: if self.online.planner == PlannerKind::Online {
                 format!(
-                    "{:?}{}",
+                    "{:?} {:?}{}",
                     self.online.frontier,
+                    self.online.online_order,
                     if self.online.wall_unsensed {
                         " wall"
                     } else {
