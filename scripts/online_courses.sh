@@ -7,7 +7,8 @@
 # planner reaches and the regressions (the static planner reaches the goal, the
 # online one does not), then every regression with its failure.
 # Usage: N=30 SEED0=200 scripts/online_courses.sh   (needs python3 for the JSON;
-# STRIDE_BIN=path uses that binary instead of building; seeds run 2 at a time)
+# STRIDE_BIN=path uses that binary instead of building; RUN_ARGS="--recovery 0.05"
+# adds options to every run, static and online; seeds run 2 at a time)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ -z "${STRIDE_BIN:-}" ]; then
@@ -17,6 +18,7 @@ S=${STRIDE_BIN:-target/release/stride}
 N=${N:-30}
 SEED0=${SEED0:-200}
 RANGES="2 3 5 10"
+RUN_ARGS=${RUN_ARGS:-}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 start=$(date +%s)
@@ -35,23 +37,25 @@ one() {
     return 0
   fi
   local run=("$S" --json run --terrain "$course" --max-steps 3000)
+  # shellcheck disable=SC2206 # RUN_ARGS is a list of options, split on spaces
+  run+=($RUN_ARGS)
   "${run[@]}" > "$T/$gen-$seed-static.json" 2> "$T/$gen-$seed-static.err" || true
   for r in $RANGES; do
     "${run[@]}" --planner online --range "$r" > "$T/$gen-$seed-online$r.json" 2> "$T/$gen-$seed-online$r.err" || true
   done
 }
 export -f one
-export S T RANGES
+export S T RANGES RUN_ARGS
 
 for seed in $(seq "$SEED0" $((SEED0 + N - 1))); do
   echo rough "$seed"
   echo hazards "$seed"
 done | xargs -n 2 -P 2 bash -c 'one "$@"' _
 
-python3 - "$T" "$SEED0" "$N" "$RANGES" <<'EOF'
+python3 - "$T" "$SEED0" "$N" "$RANGES" "$RUN_ARGS" <<'EOF'
 import json, os, sys
 
-t, seed0, n, ranges = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4].split()
+t, seed0, n, ranges, run_args = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4].split(), sys.argv[5]
 gens = ["rough", "hazards"]
 difficulty = ["0", "0.33", "0.67", "1"]
 
@@ -72,7 +76,8 @@ def result(gen, seed, planner):
 def cell(x):
     return "" if x is None else str(x).replace("|", "\\|")
 
-print(f"## online against static: {n} courses per generator, seeds {seed0}..{seed0 + n - 1}, lengths 20-60 m")
+extra = f", `{run_args}`" if run_args else ""
+print(f"## online against static: {n} courses per generator, seeds {seed0}..{seed0 + n - 1}, lengths 20-60 m{extra}")
 print()
 print("| generator | range (m) | courses | static reached | online reached | regressions | online only |")
 print("|---|---|---|---|---|---|---|")
