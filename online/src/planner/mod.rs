@@ -15,10 +15,12 @@
 //! change, not to the known terrain.
 //!
 //! # The deployment order
-//! The key of an instance is `(cost, −safety (34), content)`: fewest strides to
-//! the goal first, the safest of those next, and then the (segment, template,
-//! target segment, target template) tuple so the order never depends on id
-//! allocation. The deployed list holds each situated policy's first instance,
+//! The key of an instance is `(robust cost, cost, −safety (34), content)`: the
+//! robust cost of [`robust`](self) first (off with [`OnlineConfig::robust`]),
+//! fewest strides to the goal next, the safest of those next, and then the
+//! (segment, template, target segment, target template) tuple so the order never
+//! depends on id allocation. While the goal is not sensed, the frontier and the
+//! holds of [`viable`](self) stand in for it. The deployed list holds each situated policy's first instance,
 //! the only one the stride controller (Fig. 8) can select, since all instances of
 //! a situated policy share its domain.
 //!
