@@ -20,9 +20,9 @@
 //! fewest strides to the goal next, the safest of those next, and then the
 //! (segment, template, target segment, target template) tuple so the order never
 //! depends on id allocation. While the goal is not sensed, the frontier and the
-//! holds of [`viable`](self) stand in for it. The deployed list holds each situated policy's first instance,
-//! the only one the stride controller (Fig. 8) can select, since all instances of
-//! a situated policy share its domain.
+//! holds of [`viable`](self) stand in for it. The deployed list holds each situated
+//! policy's first instance, the only one the stride controller (Fig. 8) can select,
+//! since all instances of a situated policy share its domain.
 //!
 //! # Equivalence
 //! Given the same terrain, an [`OnlinePlanner`] fed any sequence of patches ends
@@ -67,9 +67,9 @@ pub use viable::{HOLD, WALL_HEIGHT};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
 pub enum FrontierMode {
-    /// Only viable policies get provisional costs, unsensed ground is a wall, and
-    /// viable policies away from the frontier hold ([`viable`](self) module docs):
-    /// the robot never runs into a dead end on ground it has not seen.
+    /// Only viable policies get provisional costs, and viable policies away from
+    /// the frontier hold ([`viable`](self) module docs): the robot never runs into a
+    /// dead end on ground it has not seen.
     #[default]
     Viable,
     /// Every frontier policy is a provisional goal and unsensed ground is free: the
@@ -430,11 +430,13 @@ impl OnlinePlanner {
             report.seconds = start.elapsed().as_secs_f64();
             return Ok(report);
         }
-        report.changed_metres = union(changed.clone()).iter().map(|(a, b)| b - a).sum();
-        let walls = self.walls_now();
-        changed.extend(self.walls.changes(&walls, self.reach.pair + 1.0));
-        self.walls = walls;
         changed = union(changed);
+        report.changed_metres = changed.iter().map(|(a, b)| b - a).sum();
+        let moved = self.move_walls();
+        if !moved.is_empty() {
+            changed.extend(moved);
+            changed = union(changed);
+        }
         self.rebuild_terrain()?;
         self.apply_changes(&changed, &mut report);
         self.refresh_frontier(span_before);
@@ -455,12 +457,10 @@ impl OnlinePlanner {
         self.goal = goal;
         let mut report = UpdateReport::default();
         // The goal window, and with it the walls, may move with the goal.
-        let walls = self.walls_now();
-        if walls != self.walls {
-            let changed = union(self.walls.changes(&walls, self.reach.pair + 1.0));
-            self.walls = walls;
+        let moved = self.move_walls();
+        if !moved.is_empty() {
             self.rebuild_terrain()?;
-            self.apply_changes(&changed, &mut report);
+            self.apply_changes(&union(moved), &mut report);
         }
         let all: Vec<SituatedId> = self.situated.keys().collect();
         for s in &all {
@@ -485,6 +485,24 @@ impl OnlinePlanner {
             _ => None,
         };
         Ok(())
+    }
+
+    /// The slot of the global grid holding `y`, clamped so that its neighbours'
+    /// indices stay in range (an infinite `y` gives the first or last slot).
+    fn slot_of(&self, y: f64) -> i64 {
+        let w = 2.0 * self.config.plan.half_length;
+        (y / w)
+            .floor()
+            .clamp(i64::MIN as f64 / 2.0, i64::MAX as f64 / 2.0) as i64
+    }
+
+    /// The situated policies on the slots `k0..=k1`, slot by slot.
+    fn situated_on_slots(&self, k0: i64, k1: i64) -> impl Iterator<Item = SituatedId> + '_ {
+        (k0 <= k1)
+            .then(|| self.slots.range(k0..=k1))
+            .into_iter()
+            .flatten()
+            .flat_map(|(_, s)| s.situated.iter().copied())
     }
 
     /// Repairs the costs, then the deployment of every situated policy whose

@@ -125,18 +125,16 @@ impl OnlinePlanner {
         let Some(z) = self.robot else {
             return self.situated.keys().collect();
         };
-        let slot = |y: f64| (y / w).floor() as i64;
-        let range = if self.goal.y >= z.y {
-            self.slots.range(slot(z.y - back)..)
+        if self.goal.y >= z.y {
+            self.situated_on_slots(self.slot_of(z.y - back), i64::MAX)
+                .collect()
         } else {
-            self.slots.range(..=slot(z.y + back))
-        };
-        range
-            .flat_map(|(_, s)| s.situated.iter().copied())
-            .collect()
+            self.situated_on_slots(i64::MIN, self.slot_of(z.y + back))
+                .collect()
+        }
     }
 
-    /// Solves `R` over the window (module docs) into `self.robust_cost`.
+    /// Solves `R` over the window (module docs) into `self.inst_robust`.
     fn solve_robust(&mut self, members: &[SituatedId]) {
         // Hash maps, not secondary maps: these are sized by the window, and a
         // secondary map by the largest key ever allocated.
@@ -239,8 +237,14 @@ impl OnlinePlanner {
         let old: Vec<PolicyId> = self.inst_robust.keys().copied().collect();
         self.solve_robust(&members);
         let mut touched: Vec<SituatedId> = Vec::new();
-        let now: Vec<PolicyId> = self.inst_robust.keys().copied().collect();
-        for a in old.into_iter().chain(now) {
+        // Every instance solved now, and those solved before that are not any more
+        // (each once).
+        let mut again: Vec<PolicyId> = self.inst_robust.keys().copied().collect();
+        again.extend(
+            old.into_iter()
+                .filter(|a| !self.inst_robust.contains_key(a)),
+        );
+        for a in again {
             if let Some(k) = self.inst_key.get(a).copied() {
                 let fresh = self.fresh_key(a, k.cost());
                 if fresh != k {

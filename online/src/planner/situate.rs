@@ -198,11 +198,7 @@ impl OnlinePlanner {
                 a - self.reach.pair - self.reach.dom_hi,
                 b + self.reach.pair - self.reach.dom_lo,
             );
-            let slot = |y: f64| (y / w).floor() as i64;
-            let ids = self
-                .slots
-                .range(slot(lo) - 1..=slot(hi) + 1)
-                .flat_map(|(_, s)| s.situated.iter().copied());
+            let ids = self.situated_on_slots(self.slot_of(lo) - 1, self.slot_of(hi) + 1);
             for i in ids {
                 if is_fresh(i, &fresh_situated) {
                     continue;

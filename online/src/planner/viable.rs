@@ -8,10 +8,10 @@
 //! 1. The *viable set* `V` is the greatest set of live situated policies, on
 //!    segments within [`VIABLE_DEPTH`] of the sensed edge (or nearer than the robot
 //!    and what it keeps behind it), each of which owns a goal policy or has an
-//!    instance whose goal lies (Def. 2) in the domain of a member of `V`. From a member, some sequence of strides on sensed
-//!    ground never ends outside a domain of `V`: it reaches the goal, or goes on
-//!    for ever (a recurrent *hold* set, such as hopping back and forth on a
-//!    platform) until more ground is seen.
+//!    instance whose goal lies (Def. 2) in the domain of a member of `V`. From a
+//!    member, some sequence of strides on sensed ground never ends outside a
+//!    domain of `V`: it reaches the goal, or goes on for ever (a recurrent *hold*
+//!    set, such as hopping back and forth on a platform) until more ground is seen.
 //! 2. Ground not sensed yet is never a foothold, and no flight passes over it: a
 //!    flight runs from a liftoff on one sensed segment to a touchdown on another,
 //!    monotone in `y`, so only the body's radius at the last sensed foothold can
@@ -131,16 +131,8 @@ impl OnlinePlanner {
                 .get(s)
                 .is_some_and(|p| lo <= p.segment.center && p.segment.center <= hi)
         };
-        let w = 2.0 * self.config.plan.half_length;
-        let slot = |y: f64| {
-            (y / w)
-                .floor()
-                .clamp(i64::MIN as f64 / 2.0, i64::MAX as f64 / 2.0) as i64
-        };
         let members: Vec<SituatedId> = self
-            .slots
-            .range(slot(lo) - 1..=slot(hi) + 1)
-            .flat_map(|(_, s)| s.situated.iter().copied())
+            .situated_on_slots(self.slot_of(lo) - 1, self.slot_of(hi) + 1)
             .filter(|&s| inside(s))
             .collect();
         let mut successors: FastMap<SituatedId, u32> = FastMap::default();
@@ -236,20 +228,27 @@ impl OnlinePlanner {
     }
 
     /// The walls the geometry should hold now.
-    pub(super) fn walls_now(&self) -> Walls {
-        if !self.config.wall_unsensed
-            || self.config.frontier != super::FrontierMode::Viable
-            || !self.config.provisional_goals
-        {
-            return Walls::default();
+    fn walls_now(&self) -> Walls {
+        let span = self.known.span();
+        match span {
+            Some((lo, hi)) if self.config.wall_unsensed && self.viability_applies() => {
+                let (left, right) = self.goal_window();
+                Walls {
+                    left: left.then_some(lo),
+                    right: right.then_some(hi),
+                }
+            }
+            _ => Walls::default(),
         }
-        let (Some((lo, hi)), (left, right)) = (self.known.span(), self.goal_window()) else {
-            return Walls::default();
-        };
-        Walls {
-            left: left.then_some(lo),
-            right: right.then_some(hi),
-        }
+    }
+
+    /// Moves the walls to where they should stand now; returns the intervals where
+    /// the geometry changed, for the planner to re-read (none when they stay).
+    pub(super) fn move_walls(&mut self) -> Vec<(f64, f64)> {
+        let walls = self.walls_now();
+        let changed = self.walls.changes(&walls, self.reach.pair + 1.0);
+        self.walls = walls;
+        changed
     }
 
     /// Whether the goal window is open `(to the left, to the right)`: some segment
