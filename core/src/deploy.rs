@@ -221,13 +221,8 @@ impl Run<'_> {
             // does not matter.
             return self.push(b, depth + 1);
         }
-        let cells = r.map.cells_of(&r.delta.box_around(a.goal));
-        let clear = a.target.is_none_or(|t| {
-            let landing = self.situated[t].segment.height;
-            r.map
-                .stride_is_robust(&self.situated[a.situated], landing, a.goal, &r.delta)
-        });
-        let missing = cells.missing + u32::from(!clear);
+        let cells = r.map.instance_cells(self.situated, a, &r.delta);
+        let missing = cells.missing;
         let mut c = Coverage {
             need: (cells.cells.len() as u32) + missing,
             closed: missing == 0,

@@ -38,7 +38,7 @@
 use crate::flight::{first_contact, ground_edges, BallisticArc, Contact};
 use crate::index::FastMap;
 use crate::model::{Apex, Params};
-use crate::policy::{SituatedId, SituatedPolicy};
+use crate::policy::{InstantiatedPolicy, SituatedId, SituatedPolicy};
 use crate::region::{Box3, SlipAdjust, TemplateRegions};
 use crate::template::Interval;
 use crate::terrain::Terrain;
@@ -238,6 +238,24 @@ impl<'a> CoverageMap<'a> {
         ground_edges(self.terrain.regions_overlapping(lo, hi))
             .filter(|e| !e.level)
             .all(|e| clears(e.y, e.height))
+    }
+
+    /// What a robust order reads of instance `a`: the cells of the δ-box around its
+    /// goal, with one more missing part when its stride does not clear the edges
+    /// under `δ` ([`CoverageMap::stride_is_robust`]).
+    pub fn instance_cells(
+        &self,
+        situated: &SlotMap<SituatedId, SituatedPolicy>,
+        a: &InstantiatedPolicy,
+        delta: &Disturbance,
+    ) -> Cells {
+        let mut cells = self.cells_of(&delta.box_around(a.goal));
+        let clear = a.target.is_none_or(|t| {
+            let landing = situated[t].segment.height;
+            self.stride_is_robust(&situated[a.situated], landing, a.goal, delta)
+        });
+        cells.missing += u32::from(!clear);
+        cells
     }
 
     /// The cells the box `b` can meet (see the module docs).

@@ -284,7 +284,7 @@ pub struct OnlinePlanner {
     /// Provisional cost-to-go of frontier and hold policies.
     frontier: SecondaryMap<SituatedId, f64>,
     /// Each instance's cells ([`robust`](self) module docs), and what to refresh.
-    inst_cells: SecondaryMap<PolicyId, robust::CellSet>,
+    inst_cells: SecondaryMap<PolicyId, stride_core::robust::Cells>,
     cells_stale: Vec<(f64, f64)>,
     cells_fresh: Vec<PolicyId>,
     /// The robust cost of the instances of finite one, as last solved.

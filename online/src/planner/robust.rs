@@ -49,15 +49,6 @@ use stride_core::robust::{CoverageMap, SlotLookup};
 /// arrivals can land.
 pub const OPEN_PENALTY: f64 = 20.0;
 
-/// An instance's cached cells.
-#[derive(Debug, Clone, Default)]
-pub(super) struct CellSet {
-    /// The situated policies whose domains the δ-box can meet.
-    pub cells: Vec<SituatedId>,
-    /// Whether the δ-box lies in their union.
-    pub closed: bool,
-}
-
 impl OnlinePlanner {
     /// How far from a goal the terrain and domains its cells read can lie, m.
     pub(super) fn cell_reach(&self) -> f64 {
@@ -99,18 +90,8 @@ impl OnlinePlanner {
         let map = CoverageMap::with_lookup(&terrain, &self.regions, lookup);
         let delta = self.config.plan.disturbance;
         let fresh = par_map(&ids, 256, 64, |&a| {
-            let i = &self.instantiated[a];
-            let c = map.cells_of(&delta.box_around(i.goal));
-            // As the static robust order: the stride must also clear every edge
-            // it passes when its arrival is off by δ.
-            let clear = i.target.is_none_or(|t| {
-                let landing = self.situated[t].segment.height;
-                map.stride_is_robust(&self.situated[i.situated], landing, i.goal, &delta)
-            });
-            CellSet {
-                closed: c.closed() && clear,
-                cells: c.cells,
-            }
+            // As the static robust order reads it.
+            map.instance_cells(&self.situated, &self.instantiated[a], &delta)
         });
         for (a, c) in ids.into_iter().zip(fresh) {
             self.inst_cells.insert(a, c);
@@ -195,7 +176,7 @@ impl OnlinePlanner {
                 if *n == 0 {
                     // Cells settle in increasing R: the last is the largest. A box
                     // not wholly in the cells pays the open penalty.
-                    let open = if self.inst_cells[a].closed {
+                    let open = if self.inst_cells[a].closed() {
                         0.0
                     } else {
                         OPEN_PENALTY
