@@ -89,19 +89,43 @@ impl Disturbance {
 }
 
 /// The cells a box can meet, and how many parts of it lie in no domain.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Cells {
     /// Situated policies whose domains the box can meet, sorted, without repeats.
     pub cells: Vec<SituatedId>,
     /// Parts of the box that lie in no domain (0: the box lies in the union of the
     /// cells' domains).
     pub missing: u32,
+    /// The span of ground `[lo, hi]` (m) the answer was read from: ground, and the
+    /// slots whose situated policies were looked up. A change of ground or of
+    /// situated policies wholly outside it leaves the answer as it is, so an
+    /// incremental planner recomputes only the cells whose span a change meets.
+    pub reads: (f64, f64),
+}
+
+impl Default for Cells {
+    fn default() -> Self {
+        Cells {
+            cells: Vec::new(),
+            missing: 0,
+            reads: (f64::INFINITY, f64::NEG_INFINITY),
+        }
+    }
 }
 
 impl Cells {
     /// Whether the box lies in the union of the cells' domains.
     pub fn closed(&self) -> bool {
         self.missing == 0
+    }
+
+    /// Whether the span read meets `[a, b]` (touching counts).
+    pub fn reads_meet(&self, a: f64, b: f64) -> bool {
+        self.reads.0 <= b && a <= self.reads.1
+    }
+
+    fn read(&mut self, lo: f64, hi: f64) {
+        self.reads = (self.reads.0.min(lo), self.reads.1.max(hi));
     }
 }
 
@@ -218,13 +242,10 @@ impl<'a> CoverageMap<'a> {
         delta: &Disturbance,
     ) -> bool {
         let arc = si.liftoff_foot_arc(&self.params, goal);
-        let t_td = arc.descending_time_at(landing).unwrap_or(0.0);
         if arc.vy == 0.0 {
             return true;
         }
-        let (ya, _) = arc.at(0.0);
-        let (yb, _) = arc.at(t_td);
-        let (lo, hi) = (ya.min(yb), ya.max(yb));
+        let (lo, hi) = self.flight_span(si, landing, goal);
         let z_at = |y: f64| {
             let t = (y - arc.y0) / arc.vy;
             arc.z0 + arc.vz * t - 0.5 * arc.g * t * t
@@ -240,6 +261,17 @@ impl<'a> CoverageMap<'a> {
             .all(|e| clears(e.y, e.height))
     }
 
+    /// The span `[lo, hi]` (m) of the foot's nominal flight from liftoff on `si` to
+    /// touchdown at height `landing`: the ground [`CoverageMap::stride_is_robust`]
+    /// reads.
+    fn flight_span(&self, si: &SituatedPolicy, landing: f64, goal: Apex) -> (f64, f64) {
+        let arc = si.liftoff_foot_arc(&self.params, goal);
+        let t_td = arc.descending_time_at(landing).unwrap_or(0.0);
+        let (ya, _) = arc.at(0.0);
+        let (yb, _) = arc.at(t_td);
+        (ya.min(yb), ya.max(yb))
+    }
+
     /// What a robust order reads of instance `a`: the cells of the δ-box around its
     /// goal, with one more missing part when its stride does not clear the edges
     /// under `δ` ([`CoverageMap::stride_is_robust`]).
@@ -252,6 +284,8 @@ impl<'a> CoverageMap<'a> {
         let mut cells = self.cells_of(&delta.box_around(a.goal));
         let clear = a.target.is_none_or(|t| {
             let landing = situated[t].segment.height;
+            let (lo, hi) = self.flight_span(&situated[a.situated], landing, a.goal);
+            cells.read(lo, hi);
             self.stride_is_robust(&situated[a.situated], landing, a.goal, delta)
         });
         cells.missing += u32::from(!clear);
@@ -286,16 +320,26 @@ impl<'a> CoverageMap<'a> {
             0.5 * (v.lo + v.hi),
         );
         let arc = BallisticArc::new(mid.y, mid.z, mid.ydot, 0.0, p.g).shifted(0.0, -p.rho0);
+        out.read(b.y.lo, b.y.hi);
         let Contact::Touchdown {
             y: y_mid,
             height: h,
             ..
         } = first_contact(self.terrain, &arc, 0.0)
         else {
+            // A fall that meets no ground read all the ground on its way.
+            let (lo, hi) = match mid.ydot {
+                v if v > 0.0 => (mid.y, f64::INFINITY),
+                v if v < 0.0 => (f64::NEG_INFINITY, mid.y),
+                _ => (f64::NEG_INFINITY, f64::INFINITY),
+            };
+            out.read(lo, hi);
             out.missing += 1;
             return;
         };
+        out.read(y_mid, y_mid);
         let Some((a, e)) = self.terrain.flat_extent(y_mid) else {
+            out.read(f64::NEG_INFINITY, f64::INFINITY);
             out.missing += 1;
             return;
         };
@@ -305,6 +349,9 @@ impl<'a> CoverageMap<'a> {
         }
         let zeta = Interval::new(zeta.lo.max(0.0), zeta.hi.max(0.0));
         let fall = self.touchdown_range(b.y, zeta, v, 0.0);
+        // Beyond the fall, the stretch's extent `(a, e)` is not read: a change there
+        // moves `a` or `e` without moving which side of them the fall lies on.
+        out.read(fall.lo, fall.hi);
         if fall.lo < a || fall.hi > e {
             out.missing += 1;
         }
@@ -318,6 +365,7 @@ impl<'a> CoverageMap<'a> {
             }
             None => fall,
         };
+        out.read(slots.lo, slots.hi);
         let slots = Interval::new(slots.lo.max(a), slots.hi.min(e));
         let templates = self.templates_for(zeta, v, out);
         let two_l = 2.0 * self.half_length;
@@ -325,6 +373,7 @@ impl<'a> CoverageMap<'a> {
             (slots.lo / two_l).floor() as i64,
             (slots.hi / two_l).floor() as i64,
         );
+        out.read(k0 as f64 * two_l, (k1 + 1) as f64 * two_l);
         for k in k0..=k1 {
             for &t in &templates {
                 match self.by_slot.get(k, t) {

@@ -3,6 +3,11 @@
 //! time of the last `--samples` updates went, phase by phase.
 //!
 //! `cargo run --release -p stride-online --example update_profile -- [known_m] [samples]`
+//!
+//! Instruction counts, which do not drift with the machine's load: the course is
+//! the same for every `samples` up to 200, so the difference of two totals,
+//! `RAYON_NUM_THREADS=1 valgrind --tool=callgrind ... update_profile 30 20` less
+//! the same with `30 0`, is the cost of 20 updates.
 
 use std::time::Instant;
 use stride_core::model::Apex;
@@ -10,8 +15,8 @@ use stride_core::terrain::generate::CourseSpec;
 use stride_online::sensing::patch_of;
 use stride_online::{OnlineConfig, OnlinePlanner};
 
-/// One measured update, apart so that `valgrind --tool=callgrind
-/// --toggle-collect='*measured_step*'` counts these alone.
+/// One measured update, apart so that a profiler can name it (the update itself
+/// runs on rayon's pool, so callgrind's per-thread `--toggle-collect` misses it).
 #[inline(never)]
 fn measured_step(
     o: &mut OnlinePlanner,
@@ -30,7 +35,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let samples: usize = args.next().map_or(Ok(100), |s| s.parse())?;
     let (step, range) = (0.5, 3.0);
     let course = CourseSpec {
-        length: known + step * samples as f64 + 10.0,
+        length: known + step * samples.max(200) as f64 + 10.0,
         seed: 1,
         difficulty: 0.5,
     }
@@ -81,6 +86,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 eprintln!("{r:?}");
             }
         }
+    }
+    if n == 0 {
+        println!("{} live policies at {known} m known", o.live_policies());
+        return Ok(());
     }
     let median = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);

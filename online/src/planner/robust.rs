@@ -36,7 +36,7 @@
 use super::par::par_map;
 use super::situate::y_band;
 use super::viable::HOLD;
-use super::OnlinePlanner;
+use super::{union, OnlinePlanner};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use stride_core::index::FastMap;
@@ -49,6 +49,14 @@ use stride_core::robust::{CoverageMap, SlotLookup};
 /// arrivals can land.
 pub const OPEN_PENALTY: f64 = 20.0;
 
+/// The window's AND–OR graph in compressed rows: cell `t`'s instances are
+/// `by_cell[start[t]..start[t + 1]]`, indices into `insts` (instance, cells left).
+struct CellRows {
+    insts: Vec<(PolicyId, u32)>,
+    start: Vec<u32>,
+    by_cell: Vec<u32>,
+}
+
 impl OnlinePlanner {
     /// How far from a goal the terrain and domains its cells read can lie, m.
     pub(super) fn cell_reach(&self) -> f64 {
@@ -58,29 +66,40 @@ impl OnlinePlanner {
             + self.config.plan.disturbance.y
     }
 
-    /// Marks the cells of goals within reach of `[a, b]` for recomputation.
+    /// Marks `[a, b]` as changed (ground, or the situated policies on it): the
+    /// cached cells whose read span meets it are recomputed.
     pub(super) fn cells_stale_around(&mut self, a: f64, b: f64) {
         if self.config.robust {
-            let d = self.cell_reach();
-            self.cells_stale.push((a - d, b + d));
+            self.cells_stale.push((a, b));
         }
     }
 
-    /// Recomputes the cached cells of new instances and of those near a change.
-    fn refresh_cells(&mut self) {
-        let bands = std::mem::take(&mut self.cells_stale);
+    /// The instances whose cached cells a change makes stale: those whose goals lie
+    /// within [`OnlinePlanner::cell_reach`] of a changed span and whose cells read
+    /// it ([`stride_core::robust::Cells::reads`]), and the new ones.
+    fn stale_cells(&mut self) -> Vec<PolicyId> {
+        let changed = union(std::mem::take(&mut self.cells_stale));
         let mut ids = std::mem::take(&mut self.cells_fresh);
-        for (lo, hi) in bands {
+        let d = self.cell_reach();
+        for &(lo, hi) in &changed {
             self.goal_points
-                .for_each_intersecting(&y_band(lo, hi), |a, _| ids.push(a));
+                .for_each_intersecting(&y_band(lo - d, hi + d), |a, _| ids.push(a));
         }
-        ids.retain(|a| {
-            self.instantiated
-                .get(*a)
-                .is_some_and(|i| i.target.is_some())
-        });
         ids.sort_unstable();
         ids.dedup();
+        ids.retain(|&a| {
+            self.instantiated.get(a).is_some_and(|i| i.target.is_some())
+                && self
+                    .inst_cells
+                    .get(a)
+                    .is_none_or(|c| changed.iter().any(|&(lo, hi)| c.reads_meet(lo, hi)))
+        });
+        ids
+    }
+
+    /// Recomputes the cached cells of new instances and of those a change reads.
+    fn refresh_cells(&mut self) {
+        let ids = self.stale_cells();
         let Some(terrain) = self.terrain.clone() else {
             return;
         };
@@ -116,80 +135,115 @@ impl OnlinePlanner {
     }
 
     /// Solves `R` over the window (module docs) into `self.inst_robust`.
+    ///
+    /// The window's situated policies and instances are numbered locally, so the
+    /// solve runs over vectors and one compressed cell → instances table; the only
+    /// hash lookups are the cells' local numbers, in a table sized by the window.
     fn solve_robust(&mut self, members: &[SituatedId]) {
-        // Hash maps, not secondary maps: these are sized by the window, and a
-        // secondary map by the largest key ever allocated.
-        let inside: FastMap<SituatedId, ()> = members.iter().map(|&s| (s, ())).collect();
-        let mut pending: FastMap<PolicyId, u32> = FastMap::default();
-        let mut by_cell: FastMap<SituatedId, Vec<PolicyId>> = FastMap::default();
-        let mut heap: BinaryHeap<Reverse<(u64, SituatedId)>> = BinaryHeap::new();
-        let mut best: FastMap<SituatedId, f64> = FastMap::default();
-        let offer = |best: &mut FastMap<SituatedId, f64>,
-                     heap: &mut BinaryHeap<Reverse<(u64, SituatedId)>>,
-                     s: SituatedId,
-                     r: f64| {
-            if best.get(&s).is_none_or(|&b| r < b) {
-                best.insert(s, r);
-                heap.push(Reverse((r.to_bits(), s)));
-            }
-        };
+        let local: FastMap<SituatedId, u32> = (0u32..)
+            .zip(members.iter().map(|&s| (s, ())))
+            .map(|(i, (s, ()))| (s, i))
+            .collect();
+        let n = members.len();
+        let CellRows {
+            mut insts,
+            start,
+            by_cell,
+        } = self.cell_rows(members, &local);
+        let mut best = vec![f64::INFINITY; n];
+        let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
+        let offer =
+            |best: &mut [f64], heap: &mut BinaryHeap<Reverse<(u64, u32)>>, i: u32, r: f64| {
+                if r < best[i as usize] {
+                    best[i as usize] = r;
+                    heap.push(Reverse((r.to_bits(), i)));
+                }
+            };
         let near_edge = self.edge_band();
-        for &s in members {
+        for (i, &s) in (0u32..).zip(members) {
             if self.goal_instance.contains_key(s) {
-                offer(&mut best, &mut heap, s, 0.0);
+                offer(&mut best, &mut heap, i, 0.0);
             }
             // At the sensed edge a δ-box reaches ground not sensed yet, whose domains
             // are unknown: there the nominal cost stands in for the robust one, as
             // the frontier's estimate stands in for the goal.
             let c = self.costs.g(s);
             if c < HOLD && near_edge(self.situated[s].segment.center) {
-                offer(&mut best, &mut heap, s, c);
+                offer(&mut best, &mut heap, i, c);
             }
             // Holds are safe, not progress: a robust way to a hold must not outrank
             // a way to the goal or the frontier.
             if let Some(&h) = self.frontier.get(s).filter(|&&h| h < HOLD) {
-                offer(&mut best, &mut heap, s, h);
+                offer(&mut best, &mut heap, i, h);
             }
-            self.graph.for_each_instance(s, |a| {
-                let Some(c) = self.inst_cells.get(a) else {
-                    return;
-                };
-                if c.cells.is_empty() || !c.cells.iter().all(|t| inside.contains_key(t)) {
-                    return;
-                }
-                pending.insert(a, c.cells.len() as u32);
-                for &t in &c.cells {
-                    by_cell.entry(t).or_default().push(a);
-                }
-            });
         }
-        self.inst_robust.clear();
-        let mut done: FastMap<SituatedId, ()> = FastMap::default();
+        let mut solved: FastMap<PolicyId, f64> = FastMap::default();
+        solved.reserve(insts.len());
+        let mut done = vec![false; n];
         while let Some(Reverse((bits, t))) = heap.pop() {
-            if done.insert(t, ()).is_some() {
+            if std::mem::replace(&mut done[t as usize], true) {
                 continue;
             }
             let r = f64::from_bits(bits);
-            for &a in by_cell.get(&t).map_or(&[][..], |v| &v[..]) {
-                let n = pending.get_mut(&a).expect("counted");
-                *n -= 1;
-                if *n == 0 {
+            let row = start[t as usize] as usize..start[t as usize + 1] as usize;
+            for &k in &by_cell[row] {
+                let (a, left) = &mut insts[k as usize];
+                *left -= 1;
+                if *left == 0 {
                     // Cells settle in increasing R: the last is the largest. A box
                     // not wholly in the cells pays the open penalty.
-                    let open = if self.inst_cells[a].closed() {
+                    let open = if self.inst_cells[*a].closed() {
                         0.0
                     } else {
                         OPEN_PENALTY
                     };
-                    self.inst_robust.insert(a, 1.0 + r + open);
-                    offer(
-                        &mut best,
-                        &mut heap,
-                        self.instantiated[a].situated,
-                        1.0 + r + open,
-                    );
+                    solved.insert(*a, 1.0 + r + open);
+                    let s = self.instantiated[*a].situated;
+                    offer(&mut best, &mut heap, local[&s], 1.0 + r + open);
                 }
             }
+        }
+        self.inst_robust = solved;
+    }
+
+    /// The window's instances whose cells all lie in the window, each with its
+    /// count of cells, and for each cell (by local number) the instances it has.
+    fn cell_rows(&self, members: &[SituatedId], local: &FastMap<SituatedId, u32>) -> CellRows {
+        let mut insts: Vec<(PolicyId, u32)> = Vec::new();
+        let mut edges: Vec<(u32, u32)> = Vec::new();
+        let mut cell: Vec<u32> = Vec::new();
+        for &s in members {
+            self.graph.for_each_instance(s, |a| {
+                let Some(c) = self.inst_cells.get(a) else {
+                    return;
+                };
+                cell.clear();
+                cell.extend(c.cells.iter().map_while(|t| local.get(t).copied()));
+                if cell.is_empty() || cell.len() < c.cells.len() {
+                    return;
+                }
+                let k = insts.len() as u32;
+                insts.push((a, c.cells.len() as u32));
+                edges.extend(cell.iter().map(|&t| (t, k)));
+            });
+        }
+        let mut start = vec![0u32; members.len() + 1];
+        for &(t, _) in &edges {
+            start[t as usize + 1] += 1;
+        }
+        for t in 0..members.len() {
+            start[t + 1] += start[t];
+        }
+        let mut fill = start.clone();
+        let mut by_cell = vec![0u32; edges.len()];
+        for &(t, k) in &edges {
+            by_cell[fill[t as usize] as usize] = k;
+            fill[t as usize] += 1;
+        }
+        CellRows {
+            insts,
+            start,
+            by_cell,
         }
     }
 
@@ -215,14 +269,19 @@ impl OnlinePlanner {
         }
         self.refresh_cells();
         let members = self.robust_window();
-        let old: Vec<PolicyId> = self.inst_robust.keys().copied().collect();
+        let old = std::mem::take(&mut self.inst_robust);
         self.solve_robust(&members);
         let mut touched: Vec<SituatedId> = Vec::new();
-        // Every instance solved now, and those solved before that are not any more
-        // (each once).
-        let mut again: Vec<PolicyId> = self.inst_robust.keys().copied().collect();
+        // The keys read `R` as last solved: only an instance whose `R` moved (each
+        // once) has a key to change.
+        let mut again: Vec<PolicyId> = self
+            .inst_robust
+            .iter()
+            .filter(|(a, r)| old.get(a) != Some(r))
+            .map(|(a, _)| *a)
+            .collect();
         again.extend(
-            old.into_iter()
+            old.into_keys()
                 .filter(|a| !self.inst_robust.contains_key(a)),
         );
         for a in again {
@@ -248,5 +307,63 @@ impl OnlinePlanner {
             Some(i) if i.target.is_none() => 0.0,
             _ => self.inst_robust.get(&a).copied().unwrap_or(f64::INFINITY),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::planner::{OnlineConfig, OnlinePlanner};
+    use crate::sensing::patch_of;
+    use stride_core::robust::CoverageMap;
+    use stride_core::terrain::generate::CourseSpec;
+
+    /// The cells cached through a run of updates (ground revealed in steps, then a
+    /// correction of ground already known) are the cells computed afresh on the
+    /// final map: the read spans leave out no change that moves an answer.
+    #[test]
+    fn cached_cells_equal_cells_computed_afresh() {
+        let spec = CourseSpec {
+            length: 12.0,
+            seed: 5,
+            difficulty: 0.8,
+        };
+        let course = spec.generate().expect("course");
+        let goal = course.goal;
+        let course = course.terrain;
+        let config = OnlineConfig {
+            retire: false,
+            ..OnlineConfig::default()
+        };
+        let mut o = OnlinePlanner::new(config, goal).expect("planner");
+        let (a, b) = course.span();
+        let mut edge = a + 1.0;
+        let mut stamp = 0;
+        while edge < b {
+            stamp += 1;
+            o.update(&[patch_of(&course, a, edge.min(b), stamp)])
+                .expect("update");
+            edge += 0.45;
+        }
+        // A correction: the ground of one platform re-sensed 4 cm higher.
+        let mut raised = patch_of(&course, 5.0, 6.0, stamp + 1);
+        for r in &mut raised.regions {
+            r.height += 0.04;
+        }
+        o.update(&[raised]).expect("correction");
+        let terrain = o.terrain.clone().expect("terrain");
+        let slots = &o.slots;
+        let lookup = |k: i64, t: usize| slots.get(&k).and_then(|s| s.situated.get(t)).copied();
+        let map = CoverageMap::with_lookup(&terrain, &o.regions, &lookup);
+        let delta = o.config.plan.disturbance;
+        let mut checked = 0;
+        for (a, inst) in o.instantiated.iter() {
+            if inst.target.is_none() {
+                continue;
+            }
+            let fresh = map.instance_cells(&o.situated, inst, &delta);
+            assert_eq!(o.inst_cells.get(a), Some(&fresh), "instance {a:?}");
+            checked += 1;
+        }
+        assert!(checked > 1000, "only {checked} instances checked");
     }
 }
