@@ -64,7 +64,8 @@ fn run_with_config(
             ..SensorConfig::default()
         },
         t,
-    );
+    )
+    .expect("sensor");
     let mut pol = OnlinePolicies::new(planner, sensor);
     let geometry = TerrainGeometry::new(t, CollisionParams::default()).expect("geometry");
     let world = World {

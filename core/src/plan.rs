@@ -103,8 +103,34 @@ impl PlanConfig {
         segment
     }
 
-    /// Builds the regions of every template, in order.
-    pub fn template_regions(&self) -> Result<Vec<TemplateRegions>, PlanError> {
+    /// Refuses a configuration the planner cannot plan with: parameters that are
+    /// not positive, NaN or negative margins, weights, tolerances and bounds (a NaN
+    /// margin would silently drop every pair). [`Plan::build`] and the online
+    /// planner call it, through [`PlanConfig::template_regions`].
+    pub fn validate(&self) -> Result<(), PlanError> {
+        self.params.validate().map_err(PlanError::Params)?;
+        let nonneg = |what: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(PlanError::Config(format!(
+                    "{what} must be a finite number ≥ 0, got {v}"
+                )))
+            }
+        };
+        nonneg("the minimum goal margin", self.min_goal_margin)?;
+        nonneg("the safety weight w_e", self.weights.edge)?;
+        nonneg("the safety weight w_g", self.weights.goal)?;
+        if let PickBest::SafetyLessDepth(w) = self.pick_best {
+            if !w.is_finite() {
+                return Err(PlanError::Config(format!(
+                    "the depth weight must be a finite number, got {w}"
+                )));
+            }
+        }
+        if self.templates.is_empty() {
+            return Err(PlanError::Config("no policy templates".to_string()));
+        }
         if !(self.half_length > 0.0 && self.half_length.is_finite()) {
             return Err(PlanError::Config(format!(
                 "half segment length must be positive, got {}",
@@ -130,6 +156,12 @@ impl PlanConfig {
                 )));
             }
         }
+        Ok(())
+    }
+
+    /// Builds the regions of every template, in order, after [`PlanConfig::validate`].
+    pub fn template_regions(&self) -> Result<Vec<TemplateRegions>, PlanError> {
+        self.validate()?;
         Ok(self
             .templates
             .iter()
@@ -167,6 +199,9 @@ pub enum PlanError {
     /// Bad configuration.
     #[error("invalid planner configuration: {0}")]
     Config(String),
+    /// Bad hopper parameters.
+    #[error("invalid hopper parameters: {0}")]
+    Params(#[source] ModelError),
     /// Bad collision parameters.
     #[error(transparent)]
     Collision(#[from] CollisionError),

@@ -8,10 +8,66 @@
 //! churn the planner.
 
 use crate::patch::TerrainPatch;
-use rand::Rng;
+use rand::distr::uniform::{UniformFloat, UniformSampler};
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use stride_core::terrain::{Region, Terrain};
+use stride_core::terrain::{Region, Terrain, TerrainError};
+use thiserror::Error;
+
+/// Longest sensor range (ahead, and behind), m. At its first apex the online
+/// planner plans everything in range at once, as the static planner would; a
+/// hundred metres is well past any range the experiments use (2–10 m) and keeps
+/// that first update within what one core plans in seconds.
+pub const MAX_RANGE: f64 = 100.0;
+
+/// Largest height error per region, m: ten leg lengths. Past it no foothold the
+/// planner sees is anywhere near the truth, and the experiments use 0.15 m.
+pub const MAX_HEIGHT_NOISE: f64 = 10.0;
+
+/// Bad sensor settings.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum SensorError {
+    /// A setting is NaN, infinite, negative, or above its limit.
+    #[error("sensor {what} must be a finite number in [{min}, {max}], got {value}")]
+    OutOfRange {
+        /// Which setting.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+        /// The smallest value accepted (exclusive for the range, which must be > 0).
+        min: f64,
+        /// The largest value accepted.
+        max: f64,
+    },
+    /// The terrain with the height errors applied is not a valid terrain.
+    #[error("the sensor's height noise made an invalid terrain: {0}")]
+    Terrain(#[from] TerrainError),
+}
+
+impl SensorConfig {
+    /// Checks every setting against its limit ([`MAX_RANGE`], [`MAX_HEIGHT_NOISE`]).
+    pub fn validate(&self) -> Result<(), SensorError> {
+        for (what, value, max) in [
+            ("range", self.range, MAX_RANGE),
+            ("behind", self.behind, MAX_RANGE),
+            ("height noise", self.height_noise, MAX_HEIGHT_NOISE),
+        ] {
+            let positive = what == "range";
+            let ok =
+                value.is_finite() && value <= max && (value > 0.0 || !positive && value == 0.0);
+            if !ok {
+                return Err(SensorError::OutOfRange {
+                    what,
+                    value,
+                    min: 0.0,
+                    max,
+                });
+            }
+        }
+        Ok(())
+    }
+}
 
 /// Sensor settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -69,9 +125,12 @@ pub struct Sensor {
 }
 
 impl Sensor {
-    /// A sensor over `truth`, with the height error applied once.
-    pub fn new(config: SensorConfig, truth: &Terrain) -> Self {
+    /// A sensor over `truth`, with the height error applied once; refuses settings
+    /// outside [`SensorConfig::validate`]'s limits.
+    pub fn new(config: SensorConfig, truth: &Terrain) -> Result<Self, SensorError> {
+        config.validate()?;
         let truth = if config.height_noise > 0.0 {
+            let h = config.height_noise;
             let regions = truth
                 .regions()
                 .iter()
@@ -80,23 +139,26 @@ impl Sensor {
                     let mut rng = ChaCha8Rng::seed_from_u64(
                         config.seed ^ (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15),
                     );
-                    let e = rng.random_range(-config.height_noise..=config.height_noise);
+                    // `random_range`'s own sampler, without its panic: `h` is
+                    // bounded above, so this never fails.
+                    let e = UniformFloat::<f64>::sample_single_inclusive(-h, h, &mut rng)
+                        .unwrap_or(0.0);
                     Region {
                         height: r.height + e,
                         ..*r
                     }
                 })
                 .collect();
-            Terrain::new(regions).unwrap_or_else(|_| truth.clone())
+            Terrain::new(regions)?
         } else {
             truth.clone()
         };
-        Sensor {
+        Ok(Sensor {
             config,
             truth,
             seen: None,
             stamp: 0,
-        }
+        })
     }
 
     /// The settings.
@@ -152,7 +214,7 @@ mod tests {
     #[test]
     fn the_sensor_reports_each_stretch_once_and_only_within_range() {
         let t = Terrain::builtin("rough-10m").unwrap();
-        let mut s = Sensor::new(SensorConfig::default(), &t);
+        let mut s = Sensor::new(SensorConfig::default(), &t).unwrap();
         let first = s.sense(1.0);
         assert_eq!(first.len(), 1);
         assert_eq!((first[0].from, first[0].to), (0.5, 4.0));
@@ -173,8 +235,8 @@ mod tests {
             seed: 7,
             ..SensorConfig::default()
         };
-        let a = Sensor::new(cfg, &t).sense(2.0);
-        let b = Sensor::new(cfg, &t).sense(2.0);
+        let a = Sensor::new(cfg, &t).unwrap().sense(2.0);
+        let b = Sensor::new(cfg, &t).unwrap().sense(2.0);
         assert_eq!(a, b);
         let exact = patch_of(&t, a[0].from, a[0].to, 1);
         let mut differs = false;
@@ -183,5 +245,30 @@ mod tests {
             differs |= n.height != e.height;
         }
         assert!(differs);
+    }
+
+    #[test]
+    fn settings_out_of_range_are_refused() {
+        let t = Terrain::builtin("rough-10m").unwrap();
+        let bad =
+            |c: SensorConfig| matches!(Sensor::new(c, &t), Err(SensorError::OutOfRange { .. }));
+        let d = SensorConfig::default();
+        for range in [f64::NAN, 0.0, -1.0, MAX_RANGE * 1.01, 1e308] {
+            assert!(bad(SensorConfig { range, ..d }), "range {range}");
+        }
+        for height_noise in [f64::NAN, -0.1, 1e308, f64::INFINITY] {
+            assert!(
+                bad(SensorConfig { height_noise, ..d }),
+                "noise {height_noise}"
+            );
+        }
+        assert!(bad(SensorConfig { behind: -1.0, ..d }));
+        let edge = SensorConfig {
+            range: MAX_RANGE,
+            behind: 0.0,
+            height_noise: MAX_HEIGHT_NOISE,
+            ..d
+        };
+        assert!(Sensor::new(edge, &t).is_ok());
     }
 }

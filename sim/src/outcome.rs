@@ -15,6 +15,8 @@ pub enum Failure {
     Collision,
     /// The step limit was reached.
     StepLimit,
+    /// The run's settings were refused (noise outside its limits): nothing ran.
+    Setup,
 }
 
 impl Failure {
@@ -25,6 +27,7 @@ impl Failure {
             Failure::Hole => "hole",
             Failure::Collision => "collision",
             Failure::StepLimit => "step_limit",
+            Failure::Setup => "setup",
         }
     }
 }

@@ -224,7 +224,13 @@ pub fn run_with(
             );
             return res;
         }
-        let measured = setup.noise.measure(z, rng);
+        let measured = match setup.noise.measure(z, rng) {
+            Ok(m) => m,
+            Err(e) => {
+                fail(&mut res, Failure::Setup, [z.y, z.z], e.to_string());
+                return res;
+            }
+        };
         if let (Some(g), true) = (last_goal, cfg.compensation > 0.0) {
             let e = [g.y - measured.y, g.z - measured.z, g.ydot - measured.ydot];
             for (b, e) in bias.iter_mut().zip(e) {

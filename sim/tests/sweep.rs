@@ -7,7 +7,10 @@ use stride_core::terrain::Terrain;
 use stride_sim::bhop::Bhop;
 use stride_sim::noise::Noise;
 use stride_sim::runner::{Setup, SimConfig};
-use stride_sim::sweep::{merge, sweep, Grid, MergeError, SweepReport, SweepSpec};
+use stride_sim::sweep::{
+    merge, sweep, terrain_digest, Grid, GridError, MergeError, SweepError, SweepReport, SweepSpec,
+    MAX_GRID_POINTS,
+};
 
 fn small_sweep(noise: Noise, seed: u64, shard: Option<(usize, usize)>) -> SweepReport {
     let terrain = Terrain::builtin("rough-10m").unwrap();
@@ -25,6 +28,7 @@ fn small_sweep(noise: Noise, seed: u64, shard: Option<(usize, usize)>) -> SweepR
     let spec = SweepSpec {
         online_range: None,
         terrain: "rough-10m".into(),
+        terrain_digest: terrain_digest(&terrain),
         goal: plan.goal.to_array(),
         model: "bhop".into(),
         ydot0: 0.5,
@@ -56,6 +60,7 @@ fn small_sweep(noise: Noise, seed: u64, shard: Option<(usize, usize)>) -> SweepR
         shard,
         false,
     )
+    .unwrap()
 }
 
 fn noisy() -> Noise {
@@ -103,10 +108,137 @@ fn shards_merge_into_the_single_run() {
     assert!(matches!(merge(dup), Err(MergeError::Duplicate { .. })));
     let mut foreign = parts.clone();
     foreign[1] = small_sweep(noisy(), 6, Some((1, 3)));
+    match merge(foreign) {
+        Err(MergeError::Mismatch { part: 1, field, .. }) => assert_eq!(field, "spec.seed"),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Every option in the spec that differs is named, whichever it is; an outcome
+/// moved out of range or out of its shard is refused; a part whose counts do
+/// not match its outcomes is refused.
+#[test]
+fn merge_names_the_differing_option_and_refuses_foreign_outcomes() {
+    let parts: Vec<_> = (0..2)
+        .map(|k| small_sweep(Noise::default(), 1, Some((k, 2))))
+        .collect();
+    assert!(merge(parts.clone()).is_ok());
+    let changes: [(&str, fn(&mut SweepSpec)); 9] = [
+        ("spec.options.recovery", |s| s.options.recovery = 0.3),
+        ("spec.options.compensation", |s| {
+            s.options.compensation = 0.5
+        }),
+        ("spec.options.pick_best", |s| {
+            s.options.pick_best = "blend 0.1".into()
+        }),
+        ("spec.options.body_radius", |s| s.options.body_radius = 0.2),
+        ("spec.options.slip_limits", |s| {
+            s.options.slip_limits = Some([0.1; 4])
+        }),
+        ("spec.options.keep_behind", |s| {
+            s.options.keep_behind = Some(2.0)
+        }),
+        ("spec.options.sensor_behind", |s| {
+            s.options.sensor_behind = Some(1.0)
+        }),
+        ("spec.terrain_digest", |s| s.terrain_digest = "0".into()),
+        ("spec.noise.wind", |s| s.noise.wind = -0.2),
+    ];
+    for (field, change) in changes {
+        let mut other = parts.clone();
+        change(&mut other[1].spec);
+        match merge(other) {
+            Err(e @ MergeError::Mismatch { part: 1, .. }) => {
+                let MergeError::Mismatch { field: f, .. } = &e else {
+                    unreachable!()
+                };
+                assert_eq!(f, field);
+                let msg = e.to_string();
+                assert!(msg.contains(field), "{msg}");
+            }
+            other => panic!("{field}: {other:?}"),
+        }
+    }
+    let mut moved = parts.clone();
+    let last = moved[1].outcomes.len() - 1;
+    moved[1].outcomes[last].index = moved[1].initial_conditions + 1;
     assert!(matches!(
-        merge(foreign),
-        Err(MergeError::Mismatch { part: 1 })
+        merge(moved),
+        Err(MergeError::OutOfRange { part: 1, .. })
     ));
+    let mut wrong_shard = parts.clone();
+    wrong_shard[1].outcomes[0].index = 0;
+    assert!(matches!(
+        merge(wrong_shard),
+        Err(MergeError::Inconsistent { part: 1, .. })
+    ));
+    let mut short = parts.clone();
+    short[0].outcomes.pop();
+    assert!(matches!(
+        merge(short),
+        Err(MergeError::Inconsistent { part: 0, .. })
+    ));
+    let mut other_n = parts.clone();
+    other_n[1].shard = Some((1, 3));
+    match merge(other_n) {
+        Err(MergeError::Mismatch { field, .. }) => assert_eq!(field, "shard_count"),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// A grid larger than the limit is refused before it is allocated, naming its
+/// size; a shard without K < N is refused.
+#[test]
+fn oversized_grids_and_bad_shards_are_refused() {
+    let terrain = Terrain::from_json_str(
+        r#"{"regions":[{"from":-1,"to":4,"height":0},{"from":4,"to":4.1,"height":1e6},{"from":4.1,"to":10.5,"height":0}]}"#,
+    )
+    .unwrap();
+    let plan = Plan::build(PlanConfig::default(), terrain, Apex::new(9.5, 1.3, 0.0)).unwrap();
+    match (Grid::Global { dy: 0.05, dz: 0.05 }).points(&plan, 0.5) {
+        Err(e @ GridError::TooLarge { .. }) => {
+            assert!(e.to_string().contains(&MAX_GRID_POINTS.to_string()), "{e}")
+        }
+        other => panic!("{:?}", other.map(|p| p.0.len())),
+    }
+    let huge_box = Grid::Box {
+        y: (0.0, 1.0),
+        z: (1.0, 2.0),
+        n: (usize::MAX, 2),
+    };
+    assert!(matches!(
+        huge_box.points(&plan, 0.5),
+        Err(GridError::TooLarge { .. })
+    ));
+    let nan_box = Grid::Box {
+        y: (f64::NAN, 1.0),
+        z: (1.0, 2.0),
+        n: (2, 2),
+    };
+    assert!(matches!(
+        nan_box.points(&plan, 0.5),
+        Err(GridError::Invalid(_))
+    ));
+    let ok = Grid::Box {
+        y: (0.0, 1.0),
+        z: (1.2, 1.8),
+        n: (3, 3),
+    };
+    assert_eq!(ok.points(&plan, 0.5).unwrap().0.len(), 9);
+    let geometry = TerrainGeometry::new(&plan.terrain, CollisionParams::default()).unwrap();
+    let setup = Setup {
+        geometry: &geometry,
+        plan: &plan,
+        terrain: &plan.terrain,
+        noise: Noise::default(),
+        config: SimConfig::default(),
+    };
+    let spec = small_sweep(Noise::default(), 1, None).spec;
+    let bhop = Bhop {
+        params: plan.config.params,
+    };
+    let r = sweep(&bhop, &plan, &setup, spec, Some((2, 2)), false);
+    assert_eq!(r, Err(SweepError::Shard { k: 2, n: 2 }));
 }
 
 #[test]

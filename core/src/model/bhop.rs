@@ -115,6 +115,7 @@ pub fn ascent(p: &Params, lo: FlightState) -> Result<Apex, ModelError> {
 /// Apex return map `F_a = F_u ∘ F_s ∘ F_d` (22): the next apex after one stride
 /// on flat ground of height `h`.
 pub fn apex_return_map(p: &Params, apex: Apex, u: BhopControl, h: f64) -> Result<Apex, ModelError> {
+    p.validate()?;
     u.check_finite()?;
     if !h.is_finite() {
         return Err(ModelError::NonFinite {
@@ -122,7 +123,17 @@ pub fn apex_return_map(p: &Params, apex: Apex, u: BhopControl, h: f64) -> Result
             value: h,
         });
     }
-    ascent(p, stance(descent(p, apex, h)?, u))
+    let next = ascent(p, stance(descent(p, apex, h)?, u))?;
+    for (what, value) in [
+        ("next apex y", next.y),
+        ("next apex z", next.z),
+        ("next apex ydot", next.ydot),
+    ] {
+        if !value.is_finite() {
+            return Err(ModelError::Overflow { what, value });
+        }
+    }
+    Ok(next)
 }
 
 /// Inverse of the ascent map: the liftoff state (on the virtual ground `h + ρ0`)
@@ -156,6 +167,7 @@ pub fn liftoff_for(p: &Params, target: Apex, h: f64) -> Result<FlightState, Mode
 ///
 /// The result is not checked against any template's control limits.
 pub fn deadbeat(p: &Params, from: Apex, to: Apex, h: f64) -> Result<BhopControl, ModelError> {
+    p.validate()?;
     if !h.is_finite() {
         return Err(ModelError::NonFinite {
             what: "ground height",

@@ -14,6 +14,12 @@ use thiserror::Error;
 /// Standard gravity used throughout the paper's experiments, m/s².
 pub const G: f64 = 9.81;
 
+/// Largest magnitude of an apex component accepted from outside (a goal, a
+/// start), in m or m/s. At 1e6 m an `f64` position still resolves 1.2e-10 m, a
+/// tenth of the 1e-9 m tolerances the terrain's touching tests use; beyond a few
+/// times that, positions are coarser than those tolerances.
+pub const MAX_APEX_COMPONENT: f64 = 1e6;
+
 /// Physical parameters of a hopper (Section VI-A: `m = 80 kg`, `ρ0 = 1 m`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Params {
@@ -36,6 +42,17 @@ impl Default for Params {
 }
 
 impl Params {
+    /// Refuses a mass, rest length or gravity that is not a positive finite number:
+    /// every map divides by `g` and scales by `m` and `ρ0`.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        for (what, value) in [("mass", self.mass), ("rho0", self.rho0), ("g", self.g)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(ModelError::InvalidParams { what, value });
+            }
+        }
+        Ok(())
+    }
+
     /// Apex energy (Section III-B) of an apex at world height `z` and speed `ẏ`
     /// above ground of height `h`: `E = m g (z − h − ρ0) + ½ m ẏ²`, joules.
     pub fn apex_energy(&self, z: f64, ydot: f64, h: f64) -> f64 {
@@ -56,9 +73,33 @@ pub struct Apex {
 }
 
 impl Apex {
-    /// An apex state from its three components.
+    /// An apex state from its three components, unchecked: for constants and
+    /// computed states. Values from outside go through [`Apex::try_new`] (or
+    /// [`Apex::check_bounded`]); every library entry point that takes an apex
+    /// checks it.
     pub const fn new(y: f64, z: f64, ydot: f64) -> Self {
         Apex { y, z, ydot }
+    }
+
+    /// An apex state whose components are finite and at most
+    /// [`MAX_APEX_COMPONENT`] in magnitude.
+    pub fn try_new(y: f64, z: f64, ydot: f64) -> Result<Self, ModelError> {
+        Apex { y, z, ydot }.check_bounded()
+    }
+
+    /// Refuses NaN, infinite, and components larger than [`MAX_APEX_COMPONENT`].
+    pub fn check_bounded(self) -> Result<Self, ModelError> {
+        self.check_finite()?;
+        for (what, value) in [("y", self.y), ("z", self.z), ("ydot", self.ydot)] {
+            if value.abs() > MAX_APEX_COMPONENT {
+                return Err(ModelError::OutOfRange {
+                    what,
+                    value,
+                    max: MAX_APEX_COMPONENT,
+                });
+            }
+        }
+        Ok(self)
     }
 
     /// `[y, z, ẏ]`.
@@ -135,6 +176,32 @@ pub enum ModelError {
     NoLiftoff {
         /// Vertical liftoff velocity, m/s.
         zdot: f64,
+    },
+    /// An input is finite but larger in magnitude than the model accepts.
+    #[error("{what} = {value:e} is out of range: its magnitude must be at most {max:e}")]
+    OutOfRange {
+        /// Which input.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+        /// The largest magnitude accepted.
+        max: f64,
+    },
+    /// A physical parameter is not a positive finite number.
+    #[error("parameter {what} = {value} must be a positive finite number")]
+    InvalidParams {
+        /// Which parameter.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The map's result overflowed: finite inputs so large that the next state is not.
+    #[error("the {what} is not finite ({value}): the inputs are too large for one stride")]
+    Overflow {
+        /// Which result.
+        what: &'static str,
+        /// The offending value.
+        value: f64,
     },
     /// No control of the model's form reaches the target apex from the initial one.
     #[error("no control reaches the target apex: {reason}")]

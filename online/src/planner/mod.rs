@@ -309,7 +309,7 @@ pub struct OnlinePlanner {
 impl OnlinePlanner {
     /// A planner that knows no terrain yet, planning towards `goal`.
     pub fn new(config: OnlineConfig, goal: Apex) -> Result<Self, OnlineError> {
-        goal.check_finite().map_err(OnlineError::Goal)?;
+        goal.check_bounded().map_err(OnlineError::Goal)?;
         for (what, v) in [
             ("keep_behind", config.keep_behind),
             ("frontier_depth", config.frontier_depth),
@@ -453,7 +453,7 @@ impl OnlinePlanner {
 
     fn set_goal_here(&mut self, goal: Apex) -> Result<UpdateReport, OnlineError> {
         let start = Instant::now();
-        goal.check_finite().map_err(OnlineError::Goal)?;
+        goal.check_bounded().map_err(OnlineError::Goal)?;
         self.goal = goal;
         let mut report = UpdateReport::default();
         // The goal window, and with it the walls, may move with the goal.

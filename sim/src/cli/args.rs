@@ -5,6 +5,8 @@ use stride_core::model::Apex;
 use stride_core::robust::Disturbance;
 use stride_core::terrain::Terrain;
 
+use super::bounds::{body_radius, depth_weight, tolerance, MAX_TOLERANCE};
+
 /// Parses `a,b,c` into three finite numbers.
 pub fn triple(s: &str) -> Result<[f64; 3], String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
@@ -29,20 +31,24 @@ pub fn triple(s: &str) -> Result<[f64; 3], String> {
     Ok(out)
 }
 
-/// Parses an apex `y,z,ydot`.
+/// Parses an apex `y,z,ydot`, each component at most
+/// [`stride_core::model::MAX_APEX_COMPONENT`] in magnitude.
 pub fn apex(s: &str) -> Result<Apex, String> {
-    triple(s).map(Apex::from_array)
+    Apex::from_array(triple(s)?)
+        .check_bounded()
+        .map_err(|e| format!("'{s}': {e}"))
 }
 
-/// Parses a disturbance bound `dy,dz,dydot`: three finite non-negative numbers.
+/// Parses a disturbance bound `dy,dz,dydot`: three numbers in
+/// `[0, MAX_TOLERANCE]`.
 pub fn disturbance(s: &str) -> Result<Disturbance, String> {
     let [y, z, ydot] = triple(s)?;
     let d = Disturbance { y, z, ydot };
-    if d.is_valid() {
+    if d.is_valid() && [y, z, ydot].iter().all(|v| *v <= MAX_TOLERANCE) {
         Ok(d)
     } else {
         Err(format!(
-            "'{s}': the disturbance bound must be three numbers ≥ 0"
+            "'{s}': the disturbance bound must be three numbers in [0, {MAX_TOLERANCE}]"
         ))
     }
 }
@@ -60,24 +66,6 @@ pub fn finite(s: &str) -> Result<f64, String> {
             "'{s}' is not a finite number: NaN and infinities are refused"
         ))
     }
-}
-
-/// Parses a finite number ≥ 0 (a magnitude or a distance).
-pub fn nonnegative(s: &str) -> Result<f64, String> {
-    let v = finite(s)?;
-    if v < 0.0 {
-        return Err(format!("expected a number ≥ 0, got '{s}'"));
-    }
-    Ok(v)
-}
-
-/// Parses a finite number > 0.
-pub fn positive(s: &str) -> Result<f64, String> {
-    let v = finite(s)?;
-    if v <= 0.0 {
-        return Err(format!("expected a positive number, got '{s}'"));
-    }
-    Ok(v)
 }
 
 /// Parses `a,b` into an increasing pair of finite numbers.
@@ -144,7 +132,7 @@ pub struct PlanArgs {
     #[arg(long, value_parser = disturbance, default_value = "0.1,0.05,0.15")]
     pub disturbance: Disturbance,
     /// Body radius for collision checks, m (the body is a ball; the leg a segment).
-    #[arg(long, value_parser = finite, allow_hyphen_values = true, default_value = "0.1")]
+    #[arg(long, value_parser = body_radius, default_value = "0.1")]
     pub body_radius: f64,
     /// Plan for the paper's point hopper that passes through walls: no body–ground
     /// collision pruning (the simulator still detects collisions).
@@ -152,16 +140,16 @@ pub struct PlanArgs {
     pub no_collision_pruning: bool,
     /// Do not instantiate pairs whose best goal is nearer than this to the prepared
     /// domain's boundary (`d_g` of (34), in apex coordinates); 0 keeps all, as the paper.
-    #[arg(long, value_parser = finite, default_value = "0.01")]
+    #[arg(long, value_parser = tolerance, default_value = "0.01")]
     pub min_goal_margin: f64,
     /// Half-width of the success box around the goal (max-norm): the situated
     /// policies whose feasible goal region meets it are the goal policies; 0 is the
     /// paper's test (the region contains the goal). Keep it at most the runner's
     /// `--goal-tolerance`.
-    #[arg(long, value_parser = nonnegative, default_value = "0.05")]
+    #[arg(long, value_parser = tolerance, default_value = "0.05")]
     pub goal_box: f64,
     /// With `--pick-best blend`: safety (34) lost per stride to the goal.
-    #[arg(long, value_parser = finite, default_value = "0.02")]
+    #[arg(long, value_parser = depth_weight, allow_hyphen_values = true, default_value = "0.02")]
     pub depth_weight: f64,
 }
 

@@ -1,7 +1,8 @@
 //! `stride bench online`: the online planner's incremental update against the
 //! known-terrain length, and against rebuilding from scratch, in one run.
 
-use super::online_args::peak_rss_mb;
+use super::bounds::{count, positive_up_to, unit, within};
+use super::online_args::{peak_rss_mb, sensor_range};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
@@ -30,27 +31,50 @@ enum BenchWhat {
 /// Arguments of `stride bench online`.
 #[derive(Debug, Args)]
 struct OnlineBench {
-    /// Known-terrain lengths to measure at, m (comma-separated).
-    #[arg(long, value_delimiter = ',', default_value = "20,100,500")]
+    /// Known-terrain lengths to measure at, m (comma-separated, each in [5, 5000]).
+    #[arg(long, value_delimiter = ',', value_parser = known_length, default_value = "20,100,500")]
     known: Vec<f64>,
-    /// Ground newly sensed per update, m (a stride's worth at range 3).
-    #[arg(long, default_value_t = 0.5)]
+    /// Ground newly sensed per update, m (a stride's worth at range 3), in (0, 10].
+    #[arg(long, value_parser = step, default_value = "0.5")]
     step: f64,
-    /// Updates measured at each length.
-    #[arg(long, default_value_t = 40)]
+    /// Updates measured at each length (1..=10000).
+    #[arg(long, value_parser = samples, default_value = "40")]
     samples: usize,
-    /// Known length at which the rebuild from scratch is timed, m.
-    #[arg(long, default_value_t = 100.0)]
+    /// Known length at which the rebuild from scratch is timed, m (in [5, 5000]).
+    #[arg(long, value_parser = known_length, default_value = "100")]
     rebuild_at: f64,
     /// Seed of the generated course.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Difficulty of the generated course.
-    #[arg(long, default_value_t = 0.5)]
+    /// Difficulty of the generated course, in [0, 1].
+    #[arg(long, value_parser = unit, default_value = "0.5")]
     difficulty: f64,
     /// How far behind the sensed edge the robot is, m (the sensor range).
-    #[arg(long, default_value_t = 3.0)]
+    #[arg(long, value_parser = sensor_range, default_value = "3")]
     range: f64,
+}
+
+/// Longest known terrain the benchmark reveals, m. Nothing is retired in the
+/// benchmark, so the planner holds every policy of the course; 5 km is ten times
+/// the default's longest length.
+const MAX_KNOWN: f64 = 5000.0;
+
+/// Most ground sensed per update, m: more than any sensor range the experiments use.
+const MAX_STEP: f64 = 10.0;
+
+/// Most updates timed per length.
+const MAX_SAMPLES: usize = 10_000;
+
+fn known_length(s: &str) -> Result<f64, String> {
+    within(s, 5.0, MAX_KNOWN)
+}
+
+fn step(s: &str) -> Result<f64, String> {
+    positive_up_to(s, MAX_STEP)
+}
+
+fn samples(s: &str) -> Result<usize, String> {
+    count(s, 1, MAX_SAMPLES)
 }
 
 #[derive(Debug, Serialize)]
@@ -98,10 +122,6 @@ impl BenchCmd {
 
 impl OnlineBench {
     fn run(self, json: bool) -> anyhow::Result<()> {
-        let ok = |x: f64, min: f64| x.is_finite() && x >= min;
-        if !ok(self.step, 1e-3) || !self.known.iter().all(|l| ok(*l, 5.0)) {
-            anyhow::bail!("--step must be positive and every --known length at least 5 m");
-        }
         let mut lengths = self.known.clone();
         lengths.sort_by(f64::total_cmp);
         let longest = lengths.last().copied().unwrap_or(20.0).max(self.rebuild_at);

@@ -4,7 +4,16 @@ use clap::{Args, ValueEnum};
 use serde::Serialize;
 use std::path::PathBuf;
 use stride_core::terrain::generate::{Course, CourseSpec};
-use stride_core::terrain::hazards::HazardSpec;
+use stride_core::terrain::hazards::{HazardSpec, MAX_LENGTH};
+
+use super::bounds::{unit, within};
+
+/// `--length`: in `[5, MAX_LENGTH]`, the hazard generator's limit for both
+/// generators (the rough one writes about a region per metre, so 1e6 m is a
+/// terrain file of tens of MB).
+fn length(s: &str) -> Result<f64, String> {
+    within(s, 5.0, MAX_LENGTH)
+}
 
 /// Which generator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -22,8 +31,8 @@ pub struct CourseCmd {
     /// Which generator.
     #[arg(long, value_enum, default_value = "rough")]
     kind: CourseKind,
-    /// Length, m (≥ 5; at most 1e6 with `--kind hazards`).
-    #[arg(long, default_value_t = 100.0)]
+    /// Length, m, in [5, 1e6].
+    #[arg(long, value_parser = length, default_value = "100")]
     length: f64,
     /// Seed: the same seed gives the same course.
     #[arg(long, default_value_t = 1)]
@@ -31,7 +40,7 @@ pub struct CourseCmd {
     /// With `--kind rough`: difficulty in [0, 1], default 0.5: shorter platforms,
     /// taller steps, more and wider gaps (rough-10m is about 0.6). Refused with
     /// `--kind hazards`.
-    #[arg(long)]
+    #[arg(long, value_parser = unit)]
     difficulty: Option<f64>,
     /// Write the terrain JSON here (default: stdout).
     #[arg(long)]

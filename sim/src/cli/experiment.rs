@@ -1,6 +1,7 @@
 //! Arguments shared by `run` and `sweep`: the model, the disturbances, the seed.
 
-use super::args::{finite, nonnegative, ModelKind, PlanArgs};
+use super::args::{finite, ModelKind, PlanArgs};
+use super::bounds::{steps, tolerance, unit, within, MAX_SLIP_SLOPE, MAX_TOLERANCE};
 use super::plan_cmd::build_on;
 use clap::Args;
 use stride_core::collision::{CollisionParams, TerrainGeometry};
@@ -9,36 +10,49 @@ use stride_core::plan::Plan;
 use stride_core::region::{ShiftLimits, SlipAdjust};
 use stride_core::terrain::Terrain;
 use stride_sim::bhop::Bhop;
-use stride_sim::noise::Noise;
+use stride_sim::noise::{Noise, MAX_GROUND, MAX_SENSOR_POSITION, MAX_SENSOR_VELOCITY, MAX_WIND};
 use stride_sim::runner::{Hopper, SimConfig};
 use stride_sim::slip::Slip;
 
-/// Parses `P,V` sensor-noise magnitudes.
+/// Parses `P,V` sensor-noise magnitudes, within [`MAX_SENSOR_POSITION`] and
+/// [`MAX_SENSOR_VELOCITY`].
 fn sensor(s: &str) -> Result<(f64, f64), String> {
     let parts: Vec<&str> = s.split(',').collect();
     match parts.as_slice() {
-        [p, v] => {
-            let (p, v) = (finite(p)?, finite(v)?);
-            if p < 0.0 || v < 0.0 {
-                return Err(format!("sensor noise magnitudes must be ≥ 0, got '{s}'"));
-            }
-            Ok((p, v))
-        }
+        [p, v] => Ok((
+            within(p, 0.0, MAX_SENSOR_POSITION).map_err(|e| format!("position noise {e}"))?,
+            within(v, 0.0, MAX_SENSOR_VELOCITY).map_err(|e| format!("velocity noise {e}"))?,
+        )),
         _ => Err(format!("expected 'position,velocity' (m, m/s), got '{s}'")),
     }
 }
 
+/// `--wind`: within ±[`MAX_WIND`].
+fn wind(s: &str) -> Result<f64, String> {
+    within(s, -MAX_WIND, MAX_WIND)
+}
+
+/// `--ground-noise`: within `[0, MAX_GROUND]`.
+fn ground_noise(s: &str) -> Result<f64, String> {
+    within(s, 0.0, MAX_GROUND)
+}
+
 fn shift_limits(s: &str) -> Result<ShiftLimits, String> {
     let v: Vec<f64> = s.split(',').map(finite).collect::<Result<_, _>>()?;
+    let dist = |x: f64| x.abs() <= MAX_TOLERANCE;
+    let slope = |x: f64| x > 0.0 && x <= MAX_SLIP_SLOPE;
     match v.as_slice() {
-        [m, a, b, w] if *m > 0.0 && *a > 0.0 && *b > 0.0 => Ok(ShiftLimits {
-            magnitude: *m,
-            slope_a: *a,
-            slope_b: *b,
-            w0: *w,
-        }),
+        [m, a, b, w] if *m > 0.0 && dist(*m) && slope(*a) && slope(*b) && dist(*w) => {
+            Ok(ShiftLimits {
+                magnitude: *m,
+                slope_a: *a,
+                slope_b: *b,
+                w0: *w,
+            })
+        }
         _ => Err(format!(
-            "expected four numbers M,C_a,C_b,w0 with M, C_a, C_b > 0, got '{s}'"
+            "expected four numbers M,C_a,C_b,w0 with M in (0, {MAX_TOLERANCE}] m, C_a and C_b \
+             in (0, {MAX_SLIP_SLOPE}] s/m and |w0| ≤ {MAX_TOLERANCE} m, got '{s}'"
         )),
     }
 }
@@ -50,13 +64,13 @@ pub struct ExperimentArgs {
     #[arg(long, value_enum, default_value = "bhop")]
     pub model: ModelKind,
     /// Wind: constant horizontal acceleration during flight, m/s² (the paper: -0.2).
-    #[arg(long, value_parser = finite, allow_hyphen_values = true, default_value = "0")]
+    #[arg(long, value_parser = wind, allow_hyphen_values = true, default_value = "0")]
     pub wind: f64,
     /// Apex sensor noise `P,V`: uniform ±P m on y and z, ±V m/s on ẏ (the paper: 0.05,0.05).
     #[arg(long, value_parser = sensor, allow_hyphen_values = true)]
     pub sensor_noise: Option<(f64, f64)>,
     /// Ground-map noise: the planner sees each region's height off by up to ±H m (the paper: 0.15).
-    #[arg(long, value_parser = nonnegative, allow_hyphen_values = true, default_value = "0")]
+    #[arg(long, value_parser = ground_noise, allow_hyphen_values = true, default_value = "0")]
     pub ground_noise: f64,
     /// SLIP only: the shift limits (35) as `M,C_a,C_b,w0` (see `stride_core::region::slip`).
     #[arg(long, value_parser = shift_limits, allow_hyphen_values = true)]
@@ -65,20 +79,20 @@ pub struct ExperimentArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Most strides per run.
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, value_parser = steps, default_value = "200")]
     pub max_steps: usize,
     /// Steer a measured apex that is outside every domain by less than this (by the
     /// domain margin of (34)) with the nearest domain's policy; 0 stops there, as the
     /// paper's controller does. The default, 0.1, is the largest distance a sensor
     /// error of ±5 cm, ±5 cm/s puts between a true apex and its measurement (8.7 cm).
-    #[arg(long, value_parser = nonnegative, default_value = "0.1")]
+    #[arg(long, value_parser = tolerance, default_value = "0.1")]
     pub recovery: f64,
     /// Disturbance compensation gain in [0, 1]: aim past each goal by the running
     /// average of past strides' apex errors; 0 is off, as the paper.
-    #[arg(long, value_parser = nonnegative, default_value = "0")]
+    #[arg(long, value_parser = unit, default_value = "0")]
     pub compensation: f64,
     /// Max-norm distance to the goal apex that counts as reaching it.
-    #[arg(long, value_parser = nonnegative, default_value = "0.05")]
+    #[arg(long, value_parser = tolerance, default_value = "0.05")]
     pub goal_tolerance: f64,
 }
 
@@ -168,7 +182,7 @@ impl ExperimentArgs {
             goal_tolerance: self.goal_tolerance,
             path_samples,
             recovery: self.recovery,
-            compensation: self.compensation.min(1.0),
+            compensation: self.compensation,
         };
         let radius = p.body_radius;
         let geometry =

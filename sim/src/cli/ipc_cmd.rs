@@ -205,7 +205,7 @@ impl ControllerCmd {
         let mut pol = IpcPolicies::new(
             sub,
             link,
-            self.online.sensor(&truth, 0.0, 0),
+            self.online.sensor(&truth, 0.0, 0)?,
             controller,
             truth.clone(),
             goal,

@@ -10,6 +10,7 @@ macro_rules! outln {
 
 mod args;
 mod bench_cmd;
+mod bounds;
 mod course_cmd;
 mod experiment;
 mod ipc_cmd;

@@ -1,6 +1,7 @@
 //! `stride deadbeat` and `stride return-map`: one stride of a model.
 
-use super::args::{apex, finite, triple, ModelKind};
+use super::args::{apex, triple, ModelKind};
+use super::bounds::coordinate;
 use clap::Args;
 use serde::Serialize;
 use stride_core::model::bhop::{self, BhopControl};
@@ -20,7 +21,7 @@ pub struct DeadbeatCmd {
     #[arg(long, value_parser = apex, allow_hyphen_values = true)]
     to: Apex,
     /// Height of the flat ground the stride touches down and lifts off on, m.
-    #[arg(long, value_parser = finite, allow_hyphen_values = true, default_value = "0")]
+    #[arg(long, value_parser = coordinate, allow_hyphen_values = true, default_value = "0")]
     ground: f64,
 }
 
@@ -37,9 +38,13 @@ pub struct ReturnMapCmd {
     #[arg(long, value_parser = triple, allow_hyphen_values = true)]
     u: [f64; 3],
     /// Ground height, m.
-    #[arg(long, value_parser = finite, allow_hyphen_values = true, default_value = "0")]
+    #[arg(long, value_parser = coordinate, allow_hyphen_values = true, default_value = "0")]
     ground: f64,
 }
+
+/// Largest SLIP deadbeat residual (max-norm, m and m/s) that counts as reaching
+/// the target: the solver converges to about 1e-7 when the target is reachable.
+const SLIP_MISS: f64 = 1e-5;
 
 #[derive(Serialize)]
 struct DeadbeatOut {
@@ -72,6 +77,21 @@ impl DeadbeatCmd {
             ModelKind::Slip => {
                 let d =
                     slip::deadbeat(&p, self.from, self.to, self.ground, &SlipLimits::default())?;
+                // The solver returns its best control even when it misses; a miss
+                // is no deadbeat control.
+                if d.error > SLIP_MISS {
+                    anyhow::bail!(
+                        "no SLIP control within the default limits reaches [{}, {}, {}]: the \
+                         best reaches [{:.6}, {:.6}, {:.6}] (error {:.3e} > {SLIP_MISS:e})",
+                        self.to.y,
+                        self.to.z,
+                        self.to.ydot,
+                        d.reached.y,
+                        d.reached.z,
+                        d.reached.ydot,
+                        d.error
+                    );
+                }
                 ("slip", d.u.to_array(), d.reached)
             }
         };

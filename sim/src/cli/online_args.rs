@@ -1,14 +1,36 @@
 //! Options of the online planner and its sensor, shared by the commands that run it.
 
-use super::args::{nonnegative, positive, PlanArgs};
+use super::args::PlanArgs;
+use super::bounds::{coordinate, positive_up_to, within};
 use super::plan_cmd::plan_config;
 use clap::{Args, ValueEnum};
 use stride_core::model::Apex;
 use stride_core::plan::PlanConfig;
 use stride_core::region::SlipAdjust;
 use stride_core::terrain::Terrain;
-use stride_online::sensing::{Sensor, SensorConfig};
+use stride_online::sensing::{Sensor, SensorConfig, MAX_RANGE};
 use stride_online::{FrontierMode, OnlineConfig, OnlinePlanner};
+
+/// `--range`: in `(0, MAX_RANGE]`.
+pub fn sensor_range(s: &str) -> Result<f64, String> {
+    positive_up_to(s, MAX_RANGE)
+}
+
+/// `--sensor-behind`: in `[0, MAX_RANGE]`.
+fn sensor_behind(s: &str) -> Result<f64, String> {
+    within(s, 0.0, MAX_RANGE)
+}
+
+/// `--keep-behind`: a distance ≥ 0 on the course.
+fn keep_behind(s: &str) -> Result<f64, String> {
+    coordinate(s).and_then(|v| {
+        if v < 0.0 {
+            Err(format!("'{s}': expected a distance ≥ 0"))
+        } else {
+            Ok(v)
+        }
+    })
+}
 
 /// Where the controller's policies come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -27,13 +49,13 @@ pub struct OnlineArgs {
     #[arg(long, value_enum, default_value = "static")]
     pub planner: PlannerKind,
     /// Online: how far ahead of the apex the sensor sees, m.
-    #[arg(long, value_parser = positive, default_value = "3")]
+    #[arg(long, value_parser = sensor_range, default_value = "3")]
     pub range: f64,
     /// Online: how far behind the apex the sensor sees, m.
-    #[arg(long, value_parser = nonnegative, default_value = "0.5")]
+    #[arg(long, value_parser = sensor_behind, default_value = "0.5")]
     pub sensor_behind: f64,
     /// Online: policies further than this behind the robot are retired, m.
-    #[arg(long, value_parser = nonnegative, default_value = "1")]
+    #[arg(long, value_parser = keep_behind, default_value = "1")]
     pub keep_behind: f64,
     /// Online: which policies stand in for a goal not yet sensed. `viable`: only
     /// those from which the robot can go on hopping on sensed ground, with unsensed
@@ -93,8 +115,8 @@ impl OnlineArgs {
     }
 
     /// The sensor over the true terrain; `height_noise` is the ground-map noise.
-    pub fn sensor(&self, truth: &Terrain, height_noise: f64, seed: u64) -> Sensor {
-        Sensor::new(
+    pub fn sensor(&self, truth: &Terrain, height_noise: f64, seed: u64) -> anyhow::Result<Sensor> {
+        Ok(Sensor::new(
             SensorConfig {
                 range: self.range,
                 behind: self.sensor_behind,
@@ -102,7 +124,7 @@ impl OnlineArgs {
                 seed,
             },
             truth,
-        )
+        )?)
     }
 }
 

@@ -211,7 +211,7 @@ impl RunCmd {
         let mut pol = OnlinePolicies::new(
             self.online.planner(&self.plan, b.slip, goal)?,
             self.online
-                .sensor(&b.truth, self.exp.ground_noise, self.exp.seed),
+                .sensor(&b.truth, self.exp.ground_noise, self.exp.seed)?,
         );
         let world = stride_sim::runner::World {
             terrain: &b.truth,

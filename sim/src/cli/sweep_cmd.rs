@@ -1,6 +1,7 @@
 //! `stride sweep` and `stride merge`: domain-of-attraction sweeps.
 
-use super::args::{counts, finite, range, PickBestArg, PlanArgs};
+use super::args::{counts, finite, range, ModelKind, PickBestArg, PlanArgs};
+use super::bounds::coordinate;
 use super::experiment::{Experiment, ExperimentArgs};
 use super::online_args::{OnlineArgs, PlannerKind};
 use clap::Args;
@@ -12,7 +13,9 @@ use stride_sim::online::OnlinePolicies;
 use stride_sim::runner::Policies;
 use stride_sim::runner::Setup;
 use stride_sim::svg::{coverage_svg, CellOutcome, CoverageCell, CoveragePicture};
-use stride_sim::sweep::{merge, sweep, sweep_with, Grid, SweepOptions, SweepReport, SweepSpec};
+use stride_sim::sweep::{
+    merge, sweep, sweep_with, terrain_digest, Grid, SweepOptions, SweepReport, SweepSpec,
+};
 
 fn shard(s: &str) -> Result<(usize, usize), String> {
     let (k, n) = s
@@ -30,6 +33,18 @@ fn shard(s: &str) -> Result<(usize, usize), String> {
         return Err(format!("shard K/N needs 0 <= K < N, got '{s}'"));
     }
     Ok((k, n))
+}
+
+/// A `lo,hi` range of start coordinates, each within [`coordinate`]'s bound.
+fn start_range(s: &str) -> Result<(f64, f64), String> {
+    let (a, b) = range(s)?;
+    let max = stride_core::model::MAX_APEX_COMPONENT;
+    if a.abs() > max || b.abs() > max {
+        return Err(format!(
+            "'{s}' is out of range: both ends must lie in [-{max}, {max}]"
+        ));
+    }
+    Ok((a, b))
 }
 
 fn spacing(s: &str) -> Result<(f64, f64), String> {
@@ -51,16 +66,16 @@ pub struct SweepCmd {
     #[command(flatten)]
     exp: ExperimentArgs,
     /// Horizontal speed of every start, m/s.
-    #[arg(long, value_parser = finite, allow_hyphen_values = true, default_value = "0.5")]
+    #[arg(long, value_parser = coordinate, allow_hyphen_values = true, default_value = "0.5")]
     ydot0: f64,
     /// Spacing `dy,dz` of the grid over the whole course (the global domain), m.
     #[arg(long, value_parser = spacing, default_value = "0.05,0.05", conflicts_with_all = ["y", "z", "n"])]
     spacing: (f64, f64),
     /// Instead of the whole course, a box: range of start positions `lo,hi`, m.
-    #[arg(long, value_parser = range, allow_hyphen_values = true, requires_all = ["z", "n"])]
+    #[arg(long, value_parser = start_range, allow_hyphen_values = true, requires_all = ["z", "n"])]
     y: Option<(f64, f64)>,
     /// Box: range of start apex heights `lo,hi` (world), m.
-    #[arg(long, value_parser = range, allow_hyphen_values = true, requires_all = ["y", "n"])]
+    #[arg(long, value_parser = start_range, allow_hyphen_values = true, requires_all = ["y", "n"])]
     z: Option<(f64, f64)>,
     /// Box: grid points `ny,nz`.
     #[arg(long, value_parser = counts, requires_all = ["y", "z"])]
@@ -97,6 +112,7 @@ impl SweepCmd {
     /// The options of this sweep that change its outcomes, for its spec.
     fn options(&self, e: &Experiment) -> SweepOptions {
         let p = &self.plan;
+        let online = self.online.planner == PlannerKind::Online;
         let d = p.disturbance;
         SweepOptions {
             pick_best: match p.pick_best {
@@ -125,6 +141,12 @@ impl SweepCmd {
             } else {
                 String::new()
             },
+            slip_limits: (self.exp.model == ModelKind::Slip).then(|| {
+                let l = e.plan.config.slip.unwrap_or_default().limits;
+                [l.magnitude, l.slope_a, l.slope_b, l.w0]
+            }),
+            sensor_behind: online.then_some(self.online.sensor_behind),
+            keep_behind: online.then_some(self.online.keep_behind),
         }
     }
 
@@ -140,6 +162,7 @@ impl SweepCmd {
         };
         let spec = SweepSpec {
             terrain: self.plan.terrain.clone(),
+            terrain_digest: terrain_digest(&e.truth),
             goal: e.plan.goal.to_array(),
             model: self.exp.model_name().to_string(),
             ydot0: self.ydot0,
@@ -167,20 +190,23 @@ impl SweepCmd {
                 spec,
                 self.shard,
                 progress,
-            ),
+            )?,
             PlannerKind::Online => {
                 // Every run starts with a planner that knows nothing, on the truth
                 // seen through the sensor (with the ground noise as height error).
                 let goal = e.plan.goal;
                 let slip = e.plan.config.slip;
                 self.online.planner(&self.plan, slip, goal)?;
+                self.online
+                    .sensor(&e.truth, self.exp.ground_noise, self.exp.seed)?;
                 let make = || -> Box<dyn Policies> {
                     Box::new(OnlinePolicies::new(
                         self.online
                             .planner(&self.plan, slip, goal)
                             .expect("checked above"),
                         self.online
-                            .sensor(&e.truth, self.exp.ground_noise, self.exp.seed),
+                            .sensor(&e.truth, self.exp.ground_noise, self.exp.seed)
+                            .expect("checked above"),
                     ))
                 };
                 sweep_with(
@@ -191,7 +217,7 @@ impl SweepCmd {
                     self.shard,
                     progress,
                     &make,
-                )
+                )?
             }
         };
         let seconds = t0.elapsed().as_secs_f64();

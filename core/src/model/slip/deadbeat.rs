@@ -191,8 +191,8 @@ fn cost(r: &[f64; 3]) -> f64 {
 ///
 /// Returns the best control found and the apex the true return map reaches with
 /// it; `error` is zero (to ~1e-7) when the target is reachable within `limits`.
-/// Fails only when no stride from `from` can be evaluated at all (e.g. an apex too
-/// low for any touchdown).
+/// Fails when the target is at or below the ground, or when no stride from `from`
+/// can be evaluated at all (e.g. an apex too low for any touchdown).
 pub fn deadbeat(
     p: &Params,
     from: Apex,
@@ -212,6 +212,9 @@ pub fn deadbeat(
         if !v.is_finite() {
             return Err(SlipError::NonFinite { what, value: v });
         }
+    }
+    if to.z <= h {
+        return Err(SlipError::TargetBelowGround { z: to.z, ground: h });
     }
     let energy = |a: Apex| p.mass * p.g * a.z + 0.5 * p.mass * a.ydot * a.ydot;
     let mut pb = Problem {

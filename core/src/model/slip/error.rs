@@ -55,6 +55,18 @@ pub enum SlipError {
         /// `h + ρ0 cos θ_td`, m.
         touchdown_height: f64,
     },
+    /// A deadbeat target apex at or below the ground: no stride ends there (at an
+    /// apex the body is above its liftoff height, itself above the ground).
+    #[error(
+        "target apex height {z} m is not above the ground {ground} m: no stride ends \
+         there; aim above the ground's virtual ground (ground + ρ0)"
+    )]
+    TargetBelowGround {
+        /// The target's world height, m.
+        z: f64,
+        /// The ground height, m.
+        ground: f64,
+    },
     /// A touchdown state given to `stance` is not at touchdown height.
     #[error(
         "touchdown height z = {z} m does not put the toe on the ground: with this θ_td it \

@@ -16,82 +16,27 @@ use stride_core::model::Apex;
 use stride_core::plan::Plan;
 use thiserror::Error;
 
-/// Which apex states to start from, all at one speed `ẏ0`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum Grid {
-    /// A regular grid over a box in `(y, z)`, `n = (ny, nz)` points.
-    Box {
-        /// `y` range, m.
-        y: (f64, f64),
-        /// Apex height range (world), m.
-        z: (f64, f64),
-        /// Points along `y` and `z`.
-        n: (usize, usize),
-    },
-    /// A regular grid of spacing `(dy, dz)` over the whole course, from the lowest
-    /// virtual ground to the highest apex any template allows: the global domain.
-    Global {
-        /// Spacing along `y`, m.
-        dy: f64,
-        /// Spacing along `z`, m.
-        dz: f64,
-    },
-}
+mod grid;
+mod merge;
 
-impl Grid {
-    /// The grid's points at speed `ydot`, `y`-major, and the cell size.
-    pub fn points(&self, plan: &Plan, ydot: f64) -> (Vec<Apex>, (f64, f64)) {
-        let lin = |a: f64, b: f64, n: usize, i: usize| {
-            if n <= 1 {
-                a
-            } else {
-                a + (b - a) * i as f64 / (n - 1) as f64
-            }
-        };
-        let (ys, zs, cell): (Vec<f64>, Vec<f64>, (f64, f64)) = match *self {
-            Grid::Box { y, z, n } => {
-                let step = |(a, b): (f64, f64), n: usize| {
-                    if n <= 1 {
-                        0.05
-                    } else {
-                        (b - a) / (n - 1) as f64
-                    }
-                };
-                (
-                    (0..n.0).map(|i| lin(y.0, y.1, n.0, i)).collect(),
-                    (0..n.1).map(|j| lin(z.0, z.1, n.1, j)).collect(),
-                    (step(y, n.0), step(z, n.1)),
-                )
-            }
-            Grid::Global { dy, dz } => {
-                let (y0, y1) = plan.terrain.span();
-                let hs = plan.terrain.regions().iter().map(|r| r.height);
-                let (hmin, hmax) = hs.fold((f64::MAX, f64::MIN), |(a, b), h| (a.min(h), b.max(h)));
-                let rho0 = plan.config.params.rho0;
-                let zmax_rel = plan
-                    .regions
-                    .iter()
-                    .map(|r| r.domain_box.z.hi - rho0)
-                    .fold(0.0, f64::max);
-                let (z0, z1) = (hmin + rho0, hmax + rho0 + zmax_rel);
-                let ny = ((y1 - y0) / dy).floor() as usize + 1;
-                let nz = ((z1 - z0) / dz).floor() as usize + 1;
-                (
-                    (0..ny).map(|i| y0 + dy * i as f64).collect(),
-                    (0..nz).map(|j| z0 + dz * j as f64).collect(),
-                    (dy, dz),
-                )
-            }
-        };
-        let mut out = Vec::with_capacity(ys.len() * zs.len());
-        for &y in &ys {
-            for &z in &zs {
-                out.push(Apex::new(y, z, ydot));
-            }
-        }
-        (out, cell)
-    }
+pub use grid::{Grid, GridError, MAX_GRID_POINTS};
+pub use merge::{merge, MergeError};
+
+/// Why a sweep cannot run.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum SweepError {
+    /// The start grid is malformed or too large.
+    #[error(transparent)]
+    Grid(#[from] GridError),
+    /// A shard `K/N` without `0 ≤ K < N`.
+    #[error("shard {k}/{n} needs 0 <= K < N")]
+    Shard {
+        /// `K`.
+        k: usize,
+        /// `N`.
+        n: usize,
+    },
 }
 
 /// What a sweep was, for checking that parts belong together.
@@ -99,6 +44,11 @@ impl Grid {
 pub struct SweepSpec {
     /// Terrain name or path.
     pub terrain: String,
+    /// The terrain's content, hashed ([`terrain_digest`]): the same path may hold
+    /// another file by the time another shard runs (empty in parts written before
+    /// it existed, which then do not merge with newer ones).
+    #[serde(default)]
+    pub terrain_digest: String,
     /// Goal apex.
     pub goal: [f64; 3],
     /// Model name.
@@ -148,6 +98,29 @@ pub struct SweepOptions {
     /// plan, and in parts written before it existed.
     #[serde(default)]
     pub frontier: String,
+    /// The SLIP model's shift limits (35) `[M, C_a, C_b, w0]`; `None` for BHop.
+    #[serde(default)]
+    pub slip_limits: Option<[f64; 4]>,
+    /// The online sensor's reach behind the apex, m; `None` for the static plan.
+    #[serde(default)]
+    pub sensor_behind: Option<f64>,
+    /// The online planner's retirement distance, m; `None` for the static plan.
+    #[serde(default)]
+    pub keep_behind: Option<f64>,
+}
+
+/// A digest of `terrain`'s ground (FNV-1a over its regions' bits, hex): equal for
+/// the same regions on every machine, whatever the name or description.
+pub fn terrain_digest(terrain: &stride_core::terrain::Terrain) -> String {
+    let h = terrain
+        .regions()
+        .iter()
+        .flat_map(|r| [r.from, r.to, r.height])
+        .flat_map(|x| x.to_bits().to_le_bytes())
+        .fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+        });
+    format!("{h:016x}")
 }
 
 /// The outcome at one start.
@@ -196,51 +169,23 @@ pub struct SweepReport {
     pub outcomes: Vec<StartOutcome>,
 }
 
-/// Why shards cannot be merged.
-#[derive(Debug, Clone, PartialEq, Error)]
-#[non_exhaustive]
-pub enum MergeError {
-    /// No parts given.
-    #[error("nothing to merge")]
-    Empty,
-    /// Parts of different sweeps.
-    #[error("part {part} is from a different sweep (terrain, goal, model, grid, noise, seed, limits or planning and control options differ)")]
-    Mismatch {
-        /// Index of the offending part.
-        part: usize,
-    },
-    /// Two parts ran the same start.
-    #[error("start {index} appears in more than one part")]
-    Duplicate {
-        /// The start's index.
-        index: usize,
-    },
-    /// Some starts are in no part.
-    #[error(
-        "{missing} of {total} starts are in no part (first missing: {first}); is a shard missing?"
-    )]
-    Incomplete {
-        /// How many are missing.
-        missing: usize,
-        /// How many there should be.
-        total: usize,
-        /// The first missing index.
-        first: usize,
-    },
-}
-
-/// The starts of a grid that lie in the (noiseless) deployment's domain.
-pub fn initial_conditions(ideal: &Plan, grid: &Grid, ydot0: f64) -> (Vec<Apex>, usize, (f64, f64)) {
+/// The starts of a grid that lie in the (noiseless) deployment's domain, the
+/// grid's size and its cell.
+pub fn initial_conditions(
+    ideal: &Plan,
+    grid: &Grid,
+    ydot0: f64,
+) -> Result<(Vec<Apex>, usize, (f64, f64)), GridError> {
     let ctl = StrideController::new(ideal);
-    let (pts, cell) = grid.points(ideal, ydot0);
+    let (pts, cell) = grid.points(ideal, ydot0)?;
     let n = pts.len();
-    (
+    Ok((
         pts.into_iter()
             .filter(|z| ctl.select(*z).is_some())
             .collect(),
         n,
         cell,
-    )
+    ))
 }
 
 /// Runs a sweep: the starts of `grid` in `ideal`'s domain, each with the `setup`
@@ -253,7 +198,7 @@ pub fn sweep(
     spec: SweepSpec,
     shard: Option<(usize, usize)>,
     progress: bool,
-) -> SweepReport {
+) -> Result<SweepReport, SweepError> {
     let plan = setup.plan;
     sweep_with(model, ideal, &setup.world(), spec, shard, progress, &|| {
         Box::new(StaticPolicies(plan))
@@ -270,8 +215,11 @@ pub fn sweep_with<'p>(
     shard: Option<(usize, usize)>,
     progress: bool,
     policies: &(dyn Fn() -> Box<dyn Policies + 'p> + Sync),
-) -> SweepReport {
-    let (starts, grid_points, cell) = initial_conditions(ideal, &spec.grid, spec.ydot0);
+) -> Result<SweepReport, SweepError> {
+    if let Some((k, n)) = shard.filter(|(k, n)| k >= n) {
+        return Err(SweepError::Shard { k, n });
+    }
+    let (starts, grid_points, cell) = initial_conditions(ideal, &spec.grid, spec.ydot0)?;
     let mine: Vec<(usize, Apex)> = starts
         .iter()
         .copied()
@@ -310,7 +258,14 @@ pub fn sweep_with<'p>(
         })
         .collect();
     bar.finish_and_clear();
-    summarize(spec, shard, grid_points, cell, starts.len(), outcomes)
+    Ok(summarize(
+        spec,
+        shard,
+        grid_points,
+        cell,
+        starts.len(),
+        outcomes,
+    ))
 }
 
 fn summarize(
@@ -354,43 +309,4 @@ fn summarize(
             .fold(0.0, f64::max),
         outcomes,
     }
-}
-
-/// Combines the shards of one sweep into the report a single run gives.
-pub fn merge(parts: Vec<SweepReport>) -> Result<SweepReport, MergeError> {
-    let first = parts.first().ok_or(MergeError::Empty)?.clone();
-    let mut all = Vec::new();
-    for (i, p) in parts.into_iter().enumerate() {
-        if p.spec != first.spec
-            || p.initial_conditions != first.initial_conditions
-            || p.grid_points != first.grid_points
-        {
-            return Err(MergeError::Mismatch { part: i });
-        }
-        all.extend(p.outcomes);
-    }
-    all.sort_by_key(|o| o.index);
-    for w in all.windows(2) {
-        if w[0].index == w[1].index {
-            return Err(MergeError::Duplicate { index: w[0].index });
-        }
-    }
-    let total = first.initial_conditions;
-    if all.len() != total {
-        let have: std::collections::BTreeSet<usize> = all.iter().map(|o| o.index).collect();
-        let first_missing = (0..total).find(|i| !have.contains(i)).unwrap_or(total);
-        return Err(MergeError::Incomplete {
-            missing: total.saturating_sub(all.len()),
-            total,
-            first: first_missing,
-        });
-    }
-    Ok(summarize(
-        first.spec,
-        None,
-        first.grid_points,
-        first.cell,
-        total,
-        all,
-    ))
 }
