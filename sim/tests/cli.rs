@@ -254,8 +254,8 @@ fn malformed_terrain_files_are_refused_with_the_reason() {
 fn bad_noise_arguments_are_refused() {
     refused(&["run", "--wind", "nan"], "finite");
     refused(&["run", "--sensor-noise", "0.05"], "position,velocity");
-    refused(&["run", "--sensor-noise", "-0.05,0.05"], "≥ 0");
-    refused(&["sweep", "--ground-noise", "-1"], "≥ 0");
+    refused(&["run", "--sensor-noise", "-0.05,0.05"], "in [0, 10]");
+    refused(&["sweep", "--ground-noise", "-1"], "in [0, 10]");
     refused(&["sweep", "--shard", "3/3"], "0 <= K < N");
     refused(&["sweep", "--shard", "x"], "K/N");
 }
@@ -331,6 +331,8 @@ fn merge_refuses_shards_run_with_other_planning_or_control_options() {
     ] {
         let second = part(1, extra);
         refused(&["merge", "--json", &first, &second], "part 1");
+        // The message names the option that differs.
+        refused(&["merge", "--json", &first, &second], extra[0]);
         let _ = std::fs::remove_file(second);
     }
     let second = part(1, &[]);
@@ -517,7 +519,7 @@ fn collision_pruning_is_reported_and_can_be_switched_off() {
     assert!(with["pruned"]["pairs"].as_u64().unwrap() > 0, "{with}");
     assert_eq!(without["pruned"]["pairs"].as_u64().unwrap(), 0);
     assert!(with["instantiated"].as_u64().unwrap() < without["instantiated"].as_u64().unwrap());
-    refused(&["plan", "--body-radius", "-1"], "body_radius");
+    refused(&["plan", "--body-radius", "-1"], "--body-radius");
 }
 
 #[test]
@@ -649,7 +651,7 @@ fn bad_course_and_online_arguments_are_refused() {
     );
     refused(
         &["course", "--kind", "hazards", "--length", "2e6"],
-        "at most",
+        "[5, 1000000]",
     );
     refused(
         &["course", "--kind", "hazards", "--length", "nan"],

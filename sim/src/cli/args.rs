@@ -129,10 +129,10 @@ pub struct PlanArgs {
     pub pick_best: PickBestArg,
     /// With `--pick-best robust`: the bound `δ` on one stride's arrival error,
     /// `dy,dz,dydot` (m, m, m/s; half-widths of the box around each goal).
-    #[arg(long, value_parser = disturbance, default_value = "0.1,0.05,0.15")]
+    #[arg(long, allow_hyphen_values = true, value_parser = disturbance, default_value = "0.1,0.05,0.15")]
     pub disturbance: Disturbance,
     /// Body radius for collision checks, m (the body is a ball; the leg a segment).
-    #[arg(long, value_parser = body_radius, default_value = "0.1")]
+    #[arg(long, allow_hyphen_values = true, value_parser = body_radius, default_value = "0.1")]
     pub body_radius: f64,
     /// Plan for the paper's point hopper that passes through walls: no body–ground
     /// collision pruning (the simulator still detects collisions).
@@ -140,13 +140,13 @@ pub struct PlanArgs {
     pub no_collision_pruning: bool,
     /// Do not instantiate pairs whose best goal is nearer than this to the prepared
     /// domain's boundary (`d_g` of (34), in apex coordinates); 0 keeps all, as the paper.
-    #[arg(long, value_parser = tolerance, default_value = "0.01")]
+    #[arg(long, allow_hyphen_values = true, value_parser = tolerance, default_value = "0.01")]
     pub min_goal_margin: f64,
     /// Half-width of the success box around the goal (max-norm): the situated
     /// policies whose feasible goal region meets it are the goal policies; 0 is the
     /// paper's test (the region contains the goal). Keep it at most the runner's
     /// `--goal-tolerance`.
-    #[arg(long, value_parser = tolerance, default_value = "0.05")]
+    #[arg(long, allow_hyphen_values = true, value_parser = tolerance, default_value = "0.05")]
     pub goal_box: f64,
     /// With `--pick-best blend`: safety (34) lost per stride to the goal.
     #[arg(long, value_parser = depth_weight, allow_hyphen_values = true, default_value = "0.02")]

@@ -32,25 +32,25 @@ enum BenchWhat {
 #[derive(Debug, Args)]
 struct OnlineBench {
     /// Known-terrain lengths to measure at, m (comma-separated, each in [5, 5000]).
-    #[arg(long, value_delimiter = ',', value_parser = known_length, default_value = "20,100,500")]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = known_length, default_value = "20,100,500")]
     known: Vec<f64>,
     /// Ground newly sensed per update, m (a stride's worth at range 3), in (0, 10].
-    #[arg(long, value_parser = step, default_value = "0.5")]
+    #[arg(long, allow_hyphen_values = true, value_parser = step, default_value = "0.5")]
     step: f64,
     /// Updates measured at each length (1..=10000).
-    #[arg(long, value_parser = samples, default_value = "40")]
+    #[arg(long, allow_hyphen_values = true, value_parser = samples, default_value = "40")]
     samples: usize,
     /// Known length at which the rebuild from scratch is timed, m (in [5, 5000]).
-    #[arg(long, value_parser = known_length, default_value = "100")]
+    #[arg(long, allow_hyphen_values = true, value_parser = known_length, default_value = "100")]
     rebuild_at: f64,
     /// Seed of the generated course.
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Difficulty of the generated course, in [0, 1].
-    #[arg(long, value_parser = unit, default_value = "0.5")]
+    #[arg(long, allow_hyphen_values = true, value_parser = unit, default_value = "0.5")]
     difficulty: f64,
     /// How far behind the sensed edge the robot is, m (the sensor range).
-    #[arg(long, value_parser = sensor_range, default_value = "3")]
+    #[arg(long, allow_hyphen_values = true, value_parser = sensor_range, default_value = "3")]
     range: f64,
 }
 

@@ -42,7 +42,7 @@ pub fn within(s: &str, lo: f64, hi: f64) -> Result<f64, String> {
 pub fn positive_up_to(s: &str, hi: f64) -> Result<f64, String> {
     let v = within(s, 0.0, hi)?;
     if v == 0.0 {
-        return Err(format!("'{s}': expected a number in (0, {hi}], not 0"));
+        return Err(format!("'{s}': expected a positive number, in (0, {hi}]"));
     }
     Ok(v)
 }

@@ -32,7 +32,7 @@ pub struct CourseCmd {
     #[arg(long, value_enum, default_value = "rough")]
     kind: CourseKind,
     /// Length, m, in [5, 1e6].
-    #[arg(long, value_parser = length, default_value = "100")]
+    #[arg(long, allow_hyphen_values = true, value_parser = length, default_value = "100")]
     length: f64,
     /// Seed: the same seed gives the same course.
     #[arg(long, default_value_t = 1)]
@@ -40,7 +40,7 @@ pub struct CourseCmd {
     /// With `--kind rough`: difficulty in [0, 1], default 0.5: shorter platforms,
     /// taller steps, more and wider gaps (rough-10m is about 0.6). Refused with
     /// `--kind hazards`.
-    #[arg(long, value_parser = unit)]
+    #[arg(long, allow_hyphen_values = true, value_parser = unit)]
     difficulty: Option<f64>,
     /// Write the terrain JSON here (default: stdout).
     #[arg(long)]

@@ -79,20 +79,20 @@ pub struct ExperimentArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Most strides per run.
-    #[arg(long, value_parser = steps, default_value = "200")]
+    #[arg(long, allow_hyphen_values = true, value_parser = steps, default_value = "200")]
     pub max_steps: usize,
     /// Steer a measured apex that is outside every domain by less than this (by the
     /// domain margin of (34)) with the nearest domain's policy; 0 stops there, as the
     /// paper's controller does. The default, 0.1, is the largest distance a sensor
     /// error of ±5 cm, ±5 cm/s puts between a true apex and its measurement (8.7 cm).
-    #[arg(long, value_parser = tolerance, default_value = "0.1")]
+    #[arg(long, allow_hyphen_values = true, value_parser = tolerance, default_value = "0.1")]
     pub recovery: f64,
     /// Disturbance compensation gain in [0, 1]: aim past each goal by the running
     /// average of past strides' apex errors; 0 is off, as the paper.
-    #[arg(long, value_parser = unit, default_value = "0")]
+    #[arg(long, allow_hyphen_values = true, value_parser = unit, default_value = "0")]
     pub compensation: f64,
     /// Max-norm distance to the goal apex that counts as reaching it.
-    #[arg(long, value_parser = tolerance, default_value = "0.05")]
+    #[arg(long, allow_hyphen_values = true, value_parser = tolerance, default_value = "0.05")]
     pub goal_tolerance: f64,
 }
 

@@ -42,10 +42,6 @@ pub struct ReturnMapCmd {
     ground: f64,
 }
 
-/// Largest SLIP deadbeat residual (max-norm, m and m/s) that counts as reaching
-/// the target: the solver converges to about 1e-7 when the target is reachable.
-const SLIP_MISS: f64 = 1e-5;
-
 #[derive(Serialize)]
 struct DeadbeatOut {
     model: &'static str,
@@ -77,21 +73,6 @@ impl DeadbeatCmd {
             ModelKind::Slip => {
                 let d =
                     slip::deadbeat(&p, self.from, self.to, self.ground, &SlipLimits::default())?;
-                // The solver returns its best control even when it misses; a miss
-                // is no deadbeat control.
-                if d.error > SLIP_MISS {
-                    anyhow::bail!(
-                        "no SLIP control within the default limits reaches [{}, {}, {}]: the \
-                         best reaches [{:.6}, {:.6}, {:.6}] (error {:.3e} > {SLIP_MISS:e})",
-                        self.to.y,
-                        self.to.z,
-                        self.to.ydot,
-                        d.reached.y,
-                        d.reached.z,
-                        d.reached.ydot,
-                        d.error
-                    );
-                }
                 ("slip", d.u.to_array(), d.reached)
             }
         };

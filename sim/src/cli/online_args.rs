@@ -49,13 +49,13 @@ pub struct OnlineArgs {
     #[arg(long, value_enum, default_value = "static")]
     pub planner: PlannerKind,
     /// Online: how far ahead of the apex the sensor sees, m.
-    #[arg(long, value_parser = sensor_range, default_value = "3")]
+    #[arg(long, allow_hyphen_values = true, value_parser = sensor_range, default_value = "3")]
     pub range: f64,
     /// Online: how far behind the apex the sensor sees, m.
-    #[arg(long, value_parser = sensor_behind, default_value = "0.5")]
+    #[arg(long, allow_hyphen_values = true, value_parser = sensor_behind, default_value = "0.5")]
     pub sensor_behind: f64,
     /// Online: policies further than this behind the robot are retired, m.
-    #[arg(long, value_parser = keep_behind, default_value = "1")]
+    #[arg(long, allow_hyphen_values = true, value_parser = keep_behind, default_value = "1")]
     pub keep_behind: f64,
     /// Online: which policies stand in for a goal not yet sensed. `viable`: only
     /// those from which the robot can go on hopping on sensed ground, with unsensed

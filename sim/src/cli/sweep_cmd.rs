@@ -69,7 +69,7 @@ pub struct SweepCmd {
     #[arg(long, value_parser = coordinate, allow_hyphen_values = true, default_value = "0.5")]
     ydot0: f64,
     /// Spacing `dy,dz` of the grid over the whole course (the global domain), m.
-    #[arg(long, value_parser = spacing, default_value = "0.05,0.05", conflicts_with_all = ["y", "z", "n"])]
+    #[arg(long, allow_hyphen_values = true, value_parser = spacing, default_value = "0.05,0.05", conflicts_with_all = ["y", "z", "n"])]
     spacing: (f64, f64),
     /// Instead of the whole course, a box: range of start positions `lo,hi`, m.
     #[arg(long, value_parser = start_range, allow_hyphen_values = true, requires_all = ["z", "n"])]
@@ -78,10 +78,10 @@ pub struct SweepCmd {
     #[arg(long, value_parser = start_range, allow_hyphen_values = true, requires_all = ["y", "n"])]
     z: Option<(f64, f64)>,
     /// Box: grid points `ny,nz`.
-    #[arg(long, value_parser = counts, requires_all = ["y", "z"])]
+    #[arg(long, allow_hyphen_values = true, value_parser = counts, requires_all = ["y", "z"])]
     n: Option<(usize, usize)>,
     /// Run only the K-th of N disjoint parts (`K/N`, 0-based); combine with `stride merge`.
-    #[arg(long, value_parser = shard)]
+    #[arg(long, allow_hyphen_values = true, value_parser = shard)]
     shard: Option<(usize, usize)>,
     /// Write a domain-of-attraction map to this SVG file.
     #[arg(long)]
