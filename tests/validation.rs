@@ -15,9 +15,12 @@ fn rough() -> Terrain {
 
 const GOAL: Apex = Apex::new(9.5, 1.3, 0.0);
 
+/// A named change to a configuration.
+type Change = (&'static str, fn(&mut PlanConfig));
+
 #[test]
 fn a_nan_or_negative_plan_setting_is_refused_before_planning() {
-    let bad: [(&str, fn(&mut PlanConfig)); 6] = [
+    let bad: [Change; 6] = [
         ("margin NaN", |c| c.min_goal_margin = f64::NAN),
         ("margin < 0", |c| c.min_goal_margin = -0.1),
         ("w_e NaN", |c| c.weights.edge = f64::NAN),

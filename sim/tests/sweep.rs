@@ -12,6 +12,9 @@ use stride_sim::sweep::{
     MAX_GRID_POINTS,
 };
 
+/// A named change to a sweep's spec.
+type Change = (&'static str, fn(&mut SweepSpec));
+
 fn small_sweep(noise: Noise, seed: u64, shard: Option<(usize, usize)>) -> SweepReport {
     let terrain = Terrain::builtin("rough-10m").unwrap();
     let plan = Plan::build(
@@ -123,7 +126,7 @@ fn merge_names_the_differing_option_and_refuses_foreign_outcomes() {
         .map(|k| small_sweep(Noise::default(), 1, Some((k, 2))))
         .collect();
     assert!(merge(parts.clone()).is_ok());
-    let changes: [(&str, fn(&mut SweepSpec)); 9] = [
+    let changes: [Change; 9] = [
         ("spec.options.recovery", |s| s.options.recovery = 0.3),
         ("spec.options.compensation", |s| {
             s.options.compensation = 0.5

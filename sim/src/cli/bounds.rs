@@ -11,9 +11,10 @@ use stride_core::model::MAX_APEX_COMPONENT;
 /// a tolerance this large already accepts any apex near the course.
 pub const MAX_TOLERANCE: f64 = 10.0;
 
-/// Most strides of one run. Each stride records its apex, control, policy and
-/// path samples (about 0.5 kB with `--svg`'s 16 samples), so a run stays under
-/// 50 MB; the built-in courses take under 40 strides.
+/// Most strides of one run. Each stride records its apex, control, goal, policy
+/// and 16 path points of 16 B (a few hundred bytes), so even a run that uses them
+/// all stays within tens of MB; the default is 200, and the runs of a small
+/// `rough-10m` sweep take 16 on average.
 pub const MAX_STEPS: usize = 100_000;
 
 /// Largest body radius, m: the leg's rest length `ρ0`. A body wider than its leg

@@ -5,9 +5,10 @@ use stride_core::model::Apex;
 use stride_core::plan::Plan;
 use thiserror::Error;
 
-/// Most grid points of one sweep: 2000 × 2000, the `--n` box's own limit. The
-/// points alone take 96 MB and each is tested against the deployment before any
-/// run; the default global grid on `rough-10m` has about 10 000.
+/// Most grid points of one sweep: 2000 × 2000, the `--n` box's own limit. Testing
+/// that many against the `rough-10m` deployment took 1.1 s and 126 MB (release
+/// build, a box below the domain so nothing ran); the default global grid on
+/// `rough-10m` has 10 395 points (4 714 in the domain).
 pub const MAX_GRID_POINTS: usize = 4_000_000;
 
 /// Why a grid cannot be swept.

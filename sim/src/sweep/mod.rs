@@ -169,23 +169,30 @@ pub struct SweepReport {
     pub outcomes: Vec<StartOutcome>,
 }
 
-/// The starts of a grid that lie in the (noiseless) deployment's domain, the
-/// grid's size and its cell.
-pub fn initial_conditions(
-    ideal: &Plan,
-    grid: &Grid,
-    ydot0: f64,
-) -> Result<(Vec<Apex>, usize, (f64, f64)), GridError> {
+/// The starts of a grid in a deployment's domain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Starts {
+    /// The grid points in the domain, in grid order.
+    pub starts: Vec<Apex>,
+    /// Points of the whole grid.
+    pub grid_points: usize,
+    /// The grid's cell `(dy, dz)`, m.
+    pub cell: (f64, f64),
+}
+
+/// The starts of a grid that lie in the (noiseless) deployment's domain.
+pub fn initial_conditions(ideal: &Plan, grid: &Grid, ydot0: f64) -> Result<Starts, GridError> {
     let ctl = StrideController::new(ideal);
     let (pts, cell) = grid.points(ideal, ydot0)?;
-    let n = pts.len();
-    Ok((
-        pts.into_iter()
+    let grid_points = pts.len();
+    Ok(Starts {
+        starts: pts
+            .into_iter()
             .filter(|z| ctl.select(*z).is_some())
             .collect(),
-        n,
+        grid_points,
         cell,
-    ))
+    })
 }
 
 /// Runs a sweep: the starts of `grid` in `ideal`'s domain, each with the `setup`
@@ -219,7 +226,11 @@ pub fn sweep_with<'p>(
     if let Some((k, n)) = shard.filter(|(k, n)| k >= n) {
         return Err(SweepError::Shard { k, n });
     }
-    let (starts, grid_points, cell) = initial_conditions(ideal, &spec.grid, spec.ydot0)?;
+    let Starts {
+        starts,
+        grid_points,
+        cell,
+    } = initial_conditions(ideal, &spec.grid, spec.ydot0)?;
     let mine: Vec<(usize, Apex)> = starts
         .iter()
         .copied()
