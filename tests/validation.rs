@@ -20,7 +20,8 @@ type Change = (&'static str, fn(&mut PlanConfig));
 
 #[test]
 fn a_nan_or_negative_plan_setting_is_refused_before_planning() {
-    let bad: [Change; 6] = [
+    let bad: [Change; 7] = [
+        ("δ too large", |c| c.disturbance.y = 1e6),
         ("margin NaN", |c| c.min_goal_margin = f64::NAN),
         ("margin < 0", |c| c.min_goal_margin = -0.1),
         ("w_e NaN", |c| c.weights.edge = f64::NAN),

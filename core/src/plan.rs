@@ -19,6 +19,12 @@ use serde::Serialize;
 use slotmap::SlotMap;
 use thiserror::Error;
 
+/// Largest component of the disturbance bound `δ` (m, m, m/s): every instance's
+/// robust cost looks up the cells its goal's δ-box can meet, so their number grows
+/// with `δ`. At 10 (ten leg lengths) `stride plan` on `rough-10m` took 2.8 s
+/// against 1.6 s at the default `δ`; a bound that large already covers the course.
+pub const MAX_DISTURBANCE: f64 = 10.0;
+
 /// What the planner is built from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanConfig {
@@ -137,10 +143,11 @@ impl PlanConfig {
                 self.half_length
             )));
         }
-        if !self.disturbance.is_valid() {
+        let d = self.disturbance;
+        if !(d.is_valid() && [d.y, d.z, d.ydot].iter().all(|v| *v <= MAX_DISTURBANCE)) {
             return Err(PlanError::Config(format!(
-                "the disturbance bound must be finite and non-negative, got {:?}",
-                self.disturbance
+                "the disturbance bound must be finite, non-negative and at most \
+                 {MAX_DISTURBANCE}, got {d:?}"
             )));
         }
         if !(self.goal_tolerance.is_finite() && self.goal_tolerance >= 0.0) {

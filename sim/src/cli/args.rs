@@ -5,7 +5,7 @@ use stride_core::model::Apex;
 use stride_core::robust::Disturbance;
 use stride_core::terrain::Terrain;
 
-use super::bounds::{body_radius, depth_weight, tolerance, MAX_TOLERANCE};
+use super::bounds::{body_radius, depth_weight, tolerance};
 
 /// Parses `a,b,c` into three finite numbers.
 pub fn triple(s: &str) -> Result<[f64; 3], String> {
@@ -40,15 +40,16 @@ pub fn apex(s: &str) -> Result<Apex, String> {
 }
 
 /// Parses a disturbance bound `dy,dz,dydot`: three numbers in
-/// `[0, MAX_TOLERANCE]`.
+/// `[0, stride_core::plan::MAX_DISTURBANCE]`.
 pub fn disturbance(s: &str) -> Result<Disturbance, String> {
     let [y, z, ydot] = triple(s)?;
     let d = Disturbance { y, z, ydot };
-    if d.is_valid() && [y, z, ydot].iter().all(|v| *v <= MAX_TOLERANCE) {
+    let max = stride_core::plan::MAX_DISTURBANCE;
+    if d.is_valid() && [y, z, ydot].iter().all(|v| *v <= max) {
         Ok(d)
     } else {
         Err(format!(
-            "'{s}': the disturbance bound must be three numbers in [0, {MAX_TOLERANCE}]"
+            "'{s}': the disturbance bound must be three numbers in [0, {max}]"
         ))
     }
 }

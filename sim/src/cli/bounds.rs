@@ -6,8 +6,8 @@ use super::args::finite;
 use stride_core::model::MAX_APEX_COMPONENT;
 
 /// Largest distance-like tolerance, m (or m/s in apex coordinates): the recovery
-/// radius, the goal box and tolerance, the goal margin, the disturbance bound
-/// `δ`. Ten leg lengths: the templates' domains are about half a metre wide, so
+/// radius, the goal box and tolerance, the goal margin (`δ` has the planner's own
+/// bound, `stride_core::plan::MAX_DISTURBANCE`). Ten leg lengths: the templates' domains are about half a metre wide, so
 /// a tolerance this large already accepts any apex near the course.
 pub const MAX_TOLERANCE: f64 = 10.0;
 
