@@ -278,9 +278,9 @@ impl Walk<'_> {
 }
 
 /// The smallest vertical clearance of the contact point over the ground edges it
-/// passes during `(t0, t1)`, in still air: at every region boundary crossed, its
-/// height above the higher side (a hole side counts as infinitely low). `+∞` when it
-/// crosses no boundary; negative when the arc strikes an edge. Used as a safety
+/// passes during `(t0, t1)`, in still air: at every region boundary crossed where
+/// the height changes or a hole begins, its height above the higher side (a hole
+/// side counts as infinitely low). `+∞` when it crosses no such edge; negative when the arc strikes an edge. Used as a safety
 /// margin: a perturbed flight needs this much room not to clip a riser.
 pub fn edge_clearance(terrain: &Terrain, arc: &BallisticArc, t0: f64, t1: f64) -> f64 {
     debug_assert!(arc.ay == 0.0, "edge clearance is for still-air arcs");
@@ -290,8 +290,10 @@ pub fn edge_clearance(terrain: &Terrain, arc: &BallisticArc, t0: f64, t1: f64) -
     let (ya, _) = arc.at(t0);
     let (yb, _) = arc.at(t1);
     let (lo, hi) = (ya.min(yb), ya.max(yb));
+    // A level boundary (touching ground of one height) is no edge: the flight's
+    // clearance over it is its height over flat ground, which the touchdown sets.
     ground_edges(terrain.regions_overlapping(lo, hi))
-        .filter(|e| lo < e.y && e.y < hi)
+        .filter(|e| !e.level && lo < e.y && e.y < hi)
         .map(|e| arc.at((e.y - arc.y0) / arc.vy).1 - e.height)
         .fold(f64::INFINITY, f64::min)
 }
@@ -426,6 +428,22 @@ mod tests {
         assert!(c2 <= c && (c2 - c.min(a.at(0.3).1 - 0.5)).abs() < 1e-12);
         // No edge crossed.
         assert_eq!(edge_clearance(&steps(), &a, 0.0, 0.05), f64::INFINITY);
+        // A seam between touching regions of one height (within 1e-9 m) is no edge.
+        let seam = Terrain::new(vec![
+            Region {
+                from: 0.0,
+                to: 1.0,
+                height: 0.0,
+            },
+            Region {
+                from: 1.0,
+                to: 2.0,
+                height: 1e-10,
+            },
+        ])
+        .unwrap();
+        assert_eq!(seam.regions().len(), 2);
+        assert_eq!(edge_clearance(&seam, &a, 0.0, 0.25), f64::INFINITY);
     }
 
     #[test]

@@ -68,7 +68,8 @@ mod tests {
             ("rough-10m", 11),
             ("well-14m", 11),
             ("risers-12m", 11),
-            ("deadend-40m", 35),
+            // 35 in the file; two touching regions of one height are one.
+            ("deadend-40m", 34),
         ] {
             let t = Terrain::builtin(name).unwrap_or_else(|| panic!("{name} parses"));
             assert_eq!(t.regions().len(), count, "{name}");

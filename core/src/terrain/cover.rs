@@ -245,10 +245,12 @@ mod tests {
             Region {
                 from: 1.0,
                 to: 2.0,
-                height: 0.0,
+                // Level within HEIGHT_TOLERANCE but not equal: two regions, one extent.
+                height: 1e-13,
             },
         ])
         .unwrap();
+        assert_eq!(t.regions().len(), 2);
         let segs = t.segments(0.3);
         // Slots [0, .6], [.6, 1.2], [1.2, 1.8]: the middle one spans the seam.
         assert_eq!(segs.iter().map(|s| s.index).collect::<Vec<_>>(), [0, 1, 2]);

@@ -21,6 +21,19 @@ pub enum TerrainError {
         /// The offending value.
         value: f64,
     },
+    /// A region field beyond the terrain's limit ([`MAX_POSITION`](super::MAX_POSITION)
+    /// for `from` and `to`, [`MAX_HEIGHT`](super::MAX_HEIGHT) for `height`).
+    #[error("region {region}: `{field}` = {value} is beyond the terrain's limit of ±{limit} m")]
+    OutOfBounds {
+        /// Index of the offending region.
+        region: usize,
+        /// Name of the offending field (`from`, `to` or `height`).
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The limit, m.
+        limit: f64,
+    },
     /// A region with `from >= to`.
     #[error("region {region} (from {from:?} to {to:?}): `from` must be less than `to`")]
     EmptyRegion {
@@ -61,6 +74,29 @@ pub enum TerrainError {
         /// The underlying error; its message carries line and column.
         #[source]
         source: serde_json::Error,
+    },
+    /// A terrain path that is not a regular file (a directory, FIFO, device, socket):
+    /// reading one could block forever or never end.
+    #[error("terrain file {} is not a regular file ({kind}): give a JSON file", path.display())]
+    NotAFile {
+        /// The path.
+        path: PathBuf,
+        /// What it is instead.
+        kind: &'static str,
+    },
+    /// A terrain file larger than [`MAX_FILE_BYTES`](super::MAX_FILE_BYTES).
+    #[error(
+        "terrain file {} is larger than the limit of {max} bytes{}",
+        path.display(),
+        size.map_or_else(String::new, |s| format!(" ({s} bytes)"))
+    )]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Its size, when known (a file growing while read has none).
+        size: Option<u64>,
+        /// The limit, bytes.
+        max: u64,
     },
     /// A terrain file could not be read.
     #[error("cannot read terrain file {}: {source}", path.display())]

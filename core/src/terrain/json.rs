@@ -27,11 +27,12 @@ impl Terrain {
     }
 
     /// Reads, parses and validates a terrain JSON file.
+    ///
+    /// The path must be a regular file (checked before it is opened, so a FIFO
+    /// never blocks) of at most [`MAX_FILE_BYTES`](super::MAX_FILE_BYTES) (the read stops there, so a
+    /// device or a growing file cannot exhaust memory).
     pub fn from_path(path: &Path) -> Result<Terrain, TerrainError> {
-        let text = std::fs::read_to_string(path).map_err(|source| TerrainError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = super::file::read_capped(path)?;
         parse(&text, Some(path))
     }
 

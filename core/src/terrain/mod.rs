@@ -3,19 +3,25 @@
 //! A [`Terrain`] is a sorted list of non-overlapping [`Region`]s, each a flat
 //! stretch of ground `[from, to)` at a constant `height`; the last region is
 //! closed, `[from, to]`. Gaps between regions and everything outside them are
-//! holes. Touching regions of equal height form one *flat extent*, from which
+//! holes. Touching regions of exactly equal height are joined on construction
+//! (the canonical form); touching regions whose heights agree within
+//! [`HEIGHT_TOLERANCE`] form one *flat extent*, from which
 //! the edge distance `d_e` of eq. (34) and the segment cover of Section III-C
 //! ([`Terrain::segments`]) are derived.
 
 mod builtin;
 mod cover;
 mod error;
+mod file;
 pub mod generate;
 pub mod hazards;
 mod json;
+mod validate;
 
 pub use cover::{Segment, COVER_TOLERANCE};
 pub use error::TerrainError;
+pub use file::MAX_FILE_BYTES;
+pub use validate::{MAX_HEIGHT, MAX_POSITION};
 
 use serde::{Deserialize, Serialize};
 
@@ -61,46 +67,15 @@ pub struct Terrain {
 impl Terrain {
     /// Validates `regions` (which must already be sorted by `from`) into a terrain.
     ///
-    /// Checks, region by region: finiteness, `from < to`, order (`from` not
-    /// below the previous `from`) and then overlap (`from` not below the
-    /// previous `to`; touching is fine).
+    /// Checks, region by region: finiteness, magnitude (`|from|`, `|to|` at most
+    /// [`MAX_POSITION`], `|height|` at most [`MAX_HEIGHT`]), `from < to`, order
+    /// (`from` not below the previous `from`) and then overlap (`from` not below
+    /// the previous `to`; touching is fine). Touching regions (`to == from`) of
+    /// exactly equal height are joined into one region, so [`Terrain::regions`]
+    /// is canonical: the same ground, however split, is the same terrain and
+    /// gets the same plan.
     pub fn new(regions: Vec<Region>) -> Result<Terrain, TerrainError> {
-        if regions.is_empty() {
-            return Err(TerrainError::NoRegions);
-        }
-        for (i, r) in regions.iter().enumerate() {
-            for (field, value) in [("from", r.from), ("to", r.to), ("height", r.height)] {
-                if !value.is_finite() {
-                    return Err(TerrainError::NonFinite {
-                        region: i,
-                        field,
-                        value,
-                    });
-                }
-            }
-            if r.from >= r.to {
-                return Err(TerrainError::EmptyRegion {
-                    region: i,
-                    from: r.from,
-                    to: r.to,
-                });
-            }
-            if let Some(prev) = i.checked_sub(1).map(|j| regions[j]) {
-                if r.from < prev.from {
-                    return Err(TerrainError::OutOfOrder {
-                        region: i,
-                        from: r.from,
-                        previous_from: prev.from,
-                    });
-                }
-                if r.from < prev.to {
-                    return Err(TerrainError::Overlap {
-                        region: i,
-                        at: r.from,
-                    });
-                }
-            }
-        }
+        let regions = validate::canonical(regions)?;
         let mut runs: Vec<FlatRun> = Vec::new();
         let mut run_of = Vec::with_capacity(regions.len());
         for (i, r) in regions.iter().enumerate() {
@@ -249,14 +224,17 @@ mod tests {
         Region { from, to, height }
     }
 
-    /// [0,1)@0, [1,2)@0, [2,3)@0.5, hole, [4,5)@0.5, [5,6]@0.5 (touching, last).
+    /// Within [`HEIGHT_TOLERANCE`] of this height, but not equal: not joined into one region.
+    const LEVEL: f64 = 1e-13;
+
+    /// [0,1)@0, [1,2)@LEVEL, [2,3)@0.5, hole, [4,5)@0.5, [5,6]@0.5 + LEVEL (touching, last).
     fn sample() -> Terrain {
         Terrain::new(vec![
             r(0.0, 1.0, 0.0),
-            r(1.0, 2.0, 0.0),
+            r(1.0, 2.0, LEVEL),
             r(2.0, 3.0, 0.5),
             r(4.0, 5.0, 0.5),
-            r(5.0, 6.0, 0.5),
+            r(5.0, 6.0, 0.5 + LEVEL),
         ])
         .unwrap()
     }
@@ -304,7 +282,7 @@ mod tests {
         assert_eq!(t.region_index_at(1.0), Some(1));
         assert_eq!(t.region_index_at(2.0), Some(2));
         assert_eq!(t.height_at(2.0), Some(0.5));
-        assert_eq!(t.height_at(1.999), Some(0.0));
+        assert_eq!(t.height_at(1.999), Some(LEVEL));
         // [2,3) is half-open and followed by a hole.
         assert_eq!(t.region_index_at(3.0), None);
         assert_eq!(t.height_at(3.5), None);
