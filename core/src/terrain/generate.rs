@@ -19,7 +19,7 @@ use thiserror::Error;
 /// What to generate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CourseSpec {
-    /// Length of the course, m (≥ 5).
+    /// Length of the course, m (in `[5, MAX_LENGTH]`).
     pub length: f64,
     /// Seed.
     pub seed: u64,
@@ -57,15 +57,36 @@ pub struct Course {
     pub goal: Apex,
 }
 
+/// The longest course either generator makes, m (1 000 km).
+///
+/// A hundred times the online planner's longest tested course (10 km). A course
+/// this long takes 1.5 s and 120 MB to generate and is 37 MB of JSON (rough) or
+/// 45 MB (hazards), under the terrain file limit
+/// [`super::MAX_FILE_BYTES`], and its positions stay within
+/// [`super::MAX_POSITION`].
+pub const MAX_LENGTH: f64 = 1e6;
+
+/// Whether `length` is one the generators make: finite, at least 5 m, at most [`MAX_LENGTH`].
+pub(super) fn check_length(length: f64) -> Result<(), CourseError> {
+    if !(length.is_finite() && length >= 5.0) {
+        return Err(CourseError::Length(length));
+    }
+    if length > MAX_LENGTH {
+        return Err(CourseError::TooLong {
+            length,
+            max: MAX_LENGTH,
+        });
+    }
+    Ok(())
+}
+
 /// Apex height above the ground of the generated goal, m (as `rough-10m`'s goal).
 pub const GOAL_HEIGHT: f64 = 1.3;
 
 impl CourseSpec {
     /// Generates the course; see the [module docs](self).
     pub fn generate(&self) -> Result<Course, CourseError> {
-        if !(self.length.is_finite() && self.length >= 5.0) {
-            return Err(CourseError::Length(self.length));
-        }
+        check_length(self.length)?;
         if !(0.0..=1.0).contains(&self.difficulty) {
             return Err(CourseError::Difficulty(self.difficulty));
         }
@@ -202,5 +223,16 @@ mod tests {
             .generate(),
             Err(CourseError::Difficulty(_))
         ));
+        // The same cap as the hazards generator: 1e12 m would exhaust memory.
+        for length in [MAX_LENGTH * 1.01, 1e12] {
+            let e = CourseSpec { length, ..ok }.generate().unwrap_err();
+            assert_eq!(
+                e,
+                CourseError::TooLong {
+                    length,
+                    max: MAX_LENGTH
+                }
+            );
+        }
     }
 }

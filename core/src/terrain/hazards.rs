@@ -28,7 +28,7 @@
 //! other way. The course ends with 2 m of flat ground, where [`Course::goal`]
 //! puts the goal. The same `(length, seed)` always gives the same course.
 
-use super::generate::{finish, round, Course, CourseError};
+use super::generate::{check_length, finish, round, Course, CourseError};
 use super::Region;
 use rand::Rng;
 use rand_chacha::rand_core::SeedableRng;
@@ -44,9 +44,7 @@ pub struct HazardSpec {
     pub seed: u64,
 }
 
-/// The longest course generated, m: about 70 bytes of JSON per metre, so this
-/// bounds a course file to tens of megabytes.
-pub const MAX_LENGTH: f64 = 1e6;
+pub use super::generate::MAX_LENGTH;
 /// The narrowest platform, m: room for one stance with some margin.
 pub const MIN_PLATFORM: f64 = 0.3;
 /// The widest gap, m.
@@ -94,15 +92,7 @@ struct Builder {
 impl HazardSpec {
     /// Generates the course; see the [module docs](self).
     pub fn generate(&self) -> Result<Course, CourseError> {
-        if !(self.length.is_finite() && self.length >= 5.0) {
-            return Err(CourseError::Length(self.length));
-        }
-        if self.length > MAX_LENGTH {
-            return Err(CourseError::TooLong {
-                length: self.length,
-                max: MAX_LENGTH,
-            });
-        }
+        check_length(self.length)?;
         let mut b = Builder {
             rng: ChaCha8Rng::seed_from_u64(self.seed),
             regions: vec![Region {
