@@ -60,6 +60,7 @@ pub mod index;
 pub mod instantiate;
 pub mod model;
 pub mod plan;
+mod plan_limits;
 pub mod policy;
 pub mod prepares;
 pub mod region;

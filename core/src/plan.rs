@@ -19,6 +19,8 @@ use serde::Serialize;
 use slotmap::SlotMap;
 use thiserror::Error;
 
+pub use crate::plan_limits::{MAX_STATIC_REGIONS, MAX_STATIC_SPAN};
+
 /// What the planner is built from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanConfig {
@@ -170,6 +172,28 @@ pub enum PlanError {
     /// Bad collision parameters.
     #[error(transparent)]
     Collision(#[from] CollisionError),
+    /// The terrain is longer than [`MAX_STATIC_SPAN`].
+    #[error(
+        "the terrain spans {span} m, longer than the static planner's limit of {max} m \
+         (its plan would not fit in memory): plan it with the online planner (`--planner online`)"
+    )]
+    TerrainTooLong {
+        /// The terrain's span, m.
+        span: f64,
+        /// The limit, m.
+        max: f64,
+    },
+    /// The terrain has more regions than [`MAX_STATIC_REGIONS`].
+    #[error(
+        "the terrain has {regions} regions, more than the static planner's limit of {max}: \
+         plan it with the online planner (`--planner online`)"
+    )]
+    TooManyRegions {
+        /// The terrain's region count.
+        regions: usize,
+        /// The limit.
+        max: usize,
+    },
 }
 
 /// Counters of a build, comparable with Section VI-B.
@@ -249,12 +273,16 @@ pub struct Plan {
 impl Plan {
     /// Plans on `terrain` towards `goal`.
     ///
+    /// Refuses a terrain longer than [`MAX_STATIC_SPAN`] or with more than
+    /// [`MAX_STATIC_REGIONS`] regions: its plan would not fit in memory.
+    ///
     /// # Complexity
     /// Linear in the terrain length: every region query goes through a bounding-box
     /// index bucketed along `y`, so each policy is compared only with its neighbours.
     pub fn build(config: PlanConfig, terrain: Terrain, goal: Apex) -> Result<Plan, PlanError> {
         let start = std::time::Instant::now();
         goal.check_finite()?;
+        crate::plan_limits::check_size(&terrain)?;
         let regions = config.template_regions()?;
         let geometry = match config.collision {
             Some(c) => Some(TerrainGeometry::new(&terrain, c)?),
