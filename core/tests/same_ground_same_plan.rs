@@ -53,9 +53,12 @@ fn split(regions: &[Region], cuts: &[Vec<f64>]) -> Vec<Region> {
     out
 }
 
-/// What a plan is, for comparison: its counts and its deployed list (segment,
-/// template and goal of each deployed instance, in order).
-fn summary(plan: &Plan) -> (usize, usize, usize, Vec<(i64, usize, [f64; 3])>) {
+/// A deployed instance: its segment's grid index, its template and its goal.
+type Deployed = (i64, usize, [f64; 3]);
+
+/// What a plan is, for comparison: its counts (situated, instantiated, deployed)
+/// and its deployed list, in order.
+fn summary(plan: &Plan) -> (usize, usize, usize, Vec<Deployed>) {
     let deployed = plan
         .deployment
         .order
