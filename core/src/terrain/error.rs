@@ -23,7 +23,7 @@ pub enum TerrainError {
     },
     /// A region field beyond the terrain's limit ([`MAX_POSITION`](super::MAX_POSITION)
     /// for `from` and `to`, [`MAX_HEIGHT`](super::MAX_HEIGHT) for `height`).
-    #[error("region {region}: `{field}` = {value} is beyond the terrain's limit of ±{limit} m")]
+    #[error("region {region}: `{field}` = {value:?} is beyond the terrain's limit of ±{limit} m")]
     OutOfBounds {
         /// Index of the offending region.
         region: usize,

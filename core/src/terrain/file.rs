@@ -9,7 +9,7 @@ use super::TerrainError;
 ///
 /// The generators' longest course ([`super::generate::MAX_LENGTH`], 1 000 km) is
 /// 37 MB of JSON (rough, 607 k regions) or 45 MB (hazards, 733 k regions), so
-/// every course they write reads back (the 45 MB one in 0.9 s at a 110 MB peak).
+/// every course they write reads back (the 45 MB one in 1.3 s at a 110 MB peak).
 /// Anything larger is not a course this project makes.
 pub const MAX_FILE_BYTES: u64 = 64 << 20;
 
