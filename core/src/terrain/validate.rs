@@ -58,6 +58,16 @@ pub(super) fn canonical(regions: Vec<Region>) -> Result<Vec<Region>, TerrainErro
     Ok(out)
 }
 
+impl Region {
+    /// The checks [`Terrain::new`](super::Terrain::new) makes of one region on its
+    /// own (finite, within [`MAX_POSITION`] and [`MAX_HEIGHT`], `from < to`), with
+    /// errors naming it as region `index`: for lists that become a terrain later,
+    /// such as terrain patches, so that they are refused on arrival.
+    pub fn check(&self, index: usize) -> Result<(), TerrainError> {
+        check_region(index, self)
+    }
+}
+
 /// One region on its own: finite, within the limits, non-empty.
 fn check_region(i: usize, r: &Region) -> Result<(), TerrainError> {
     let fields = [
@@ -150,6 +160,11 @@ mod tests {
             ),
             "{e}"
         );
+        assert!(matches!(
+            r(0.0, 1.0, 2e4).check(7),
+            Err(TerrainError::OutOfBounds { region: 7, .. })
+        ));
+        assert!(r(0.0, 1.0, 0.0).check(0).is_ok());
         // The limits themselves are fine.
         let edge = [
             r(-MAX_POSITION, 0.0, MAX_HEIGHT),
