@@ -96,6 +96,10 @@ pub struct Cells {
     /// Parts of the box that lie in no domain (0: the box lies in the union of the
     /// cells' domains).
     pub missing: u32,
+    /// Of the missing parts, those missing only because they reach past the known
+    /// span ([`CoverageMap::with_known_span`]): ground not sensed yet, which may
+    /// still hold domains. Always 0 without a known span.
+    pub unknown: u32,
     /// The span of ground `[lo, hi]` (m) the answer was read from: ground, and the
     /// slots whose situated policies were looked up. A change of ground or of
     /// situated policies wholly outside it leaves the answer as it is, so an
@@ -108,6 +112,7 @@ impl Default for Cells {
         Cells {
             cells: Vec::new(),
             missing: 0,
+            unknown: 0,
             reads: (f64::INFINITY, f64::NEG_INFINITY),
         }
     }
@@ -117,6 +122,13 @@ impl Cells {
     /// Whether the box lies in the union of the cells' domains.
     pub fn closed(&self) -> bool {
         self.missing == 0
+    }
+
+    /// Whether every missing part reaches ground not sensed yet (and one does):
+    /// the box may close once the ground is sensed, where a part that falls into a
+    /// known hole or off known ground will not.
+    pub fn open_only_at_unknown(&self) -> bool {
+        self.missing > 0 && self.unknown == self.missing
     }
 
     /// Whether the span read meets `[a, b]` (touching counts).
@@ -170,7 +182,15 @@ pub struct CoverageMap<'a> {
     /// The templates' bounding `E × ẏ` rectangle, when their union fills it (the
     /// paper's grid (33) does): then a rectangle inside it is covered.
     tiled: Option<(Interval, Interval)>,
+    /// The span of ground sensed so far, for a partial map; `None`: all is known.
+    known: Option<(f64, f64)>,
+    /// The lowest ground, m: a fall that meets nothing has fallen past it.
+    lowest: f64,
 }
+
+/// How close to the known span's end a stretch's end or a slot must be, m, to be
+/// the sensed edge rather than a known one.
+const EDGE_TOLERANCE: f64 = 1e-6;
 
 impl<'a> CoverageMap<'a> {
     /// The map over `situated` on `terrain`.
@@ -222,7 +242,36 @@ impl<'a> CoverageMap<'a> {
             bands,
             slip: first.and_then(|r| r.slip),
             by_slot,
+            known: None,
+            lowest: terrain
+                .regions()
+                .iter()
+                .map(|r| r.height)
+                .fold(f64::INFINITY, f64::min),
         }
+    }
+
+    /// The same map for a partial map whose sensed ground spans `[lo, hi]`: parts
+    /// of a box missing only because they reach past it are counted as
+    /// [`Cells::unknown`] too.
+    pub fn with_known_span(mut self, lo: f64, hi: f64) -> Self {
+        self.known = Some((lo, hi));
+        self
+    }
+
+    /// Whether `[lo, hi]` reaches an end of the known span.
+    fn reaches_unknown(&self, lo: f64, hi: f64) -> bool {
+        self.at_known_lo(lo) || self.at_known_hi(hi)
+    }
+
+    /// Whether `y` lies at or before the known span's lower end.
+    fn at_known_lo(&self, y: f64) -> bool {
+        self.known.is_some_and(|(a, _)| y <= a + EDGE_TOLERANCE)
+    }
+
+    /// Whether `y` lies at or past the known span's upper end.
+    fn at_known_hi(&self, y: f64) -> bool {
+        self.known.is_some_and(|(_, b)| y >= b - EDGE_TOLERANCE)
     }
 
     /// Whether the stride from liftoff on `si` to `goal`, landing at height
@@ -335,6 +384,10 @@ impl<'a> CoverageMap<'a> {
             };
             out.read(lo, hi);
             out.missing += 1;
+            // Past the lowest ground the fall has travelled at most this far.
+            let reach =
+                mid.ydot.abs() * (2.0 * (mid.z - self.lowest - p.rho0).max(0.0) / p.g).sqrt();
+            out.unknown += u32::from(self.reaches_unknown(mid.y - reach, mid.y + reach));
             return;
         };
         out.read(y_mid, y_mid);
@@ -354,6 +407,11 @@ impl<'a> CoverageMap<'a> {
         out.read(fall.lo, fall.hi);
         if fall.lo < a || fall.hi > e {
             out.missing += 1;
+            // Unknown when each side that leaves the stretch leaves it at the
+            // sensed edge.
+            let lo_ok = fall.lo >= a || self.at_known_lo(a);
+            let hi_ok = fall.hi <= e || self.at_known_hi(e);
+            out.unknown += u32::from(lo_ok && hi_ok);
         }
         if self.intercepted(b.y, fall, (a, e), h) {
             out.missing += 1;
@@ -375,10 +433,15 @@ impl<'a> CoverageMap<'a> {
         );
         out.read(k0 as f64 * two_l, (k1 + 1) as f64 * two_l);
         for k in k0..=k1 {
+            // A slot the sensed edge cuts may hold a segment once it is sensed.
+            let edge = self.reaches_unknown(k as f64 * two_l, (k + 1) as f64 * two_l);
             for &t in &templates {
                 match self.by_slot.get(k, t) {
                     Some(id) => out.cells.push(id),
-                    None => out.missing += 1,
+                    None => {
+                        out.missing += 1;
+                        out.unknown += u32::from(edge);
+                    }
                 }
             }
         }

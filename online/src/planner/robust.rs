@@ -8,7 +8,9 @@
 //! [`CoverageMap::cells_of`]) and whose stride clears every edge it passes when
 //! its arrival is off by δ ([`CoverageMap::stride_is_robust`]),
 //! `R(a) = 1 + max { R(t) : t a cell of a }`; otherwise the same plus
-//! [`OPEN_PENALTY`]; for a goal policy 0; ∞ if it has no cells (or one behind the
+//! [`OPEN_PENALTY`], or [`UNKNOWN_PENALTY`] when every part of the box that lies in
+//! no domain reaches ground not sensed yet (it may close once sensed; a part over
+//! a known hole or off known ground will not); for a goal policy 0; ∞ if it has no cells (or one behind the
 //! robot's window). A situated policy's `R(s)` is the least over its
 //! instances, or its provisional cost at the frontier. It is a min-max
 //! shortest path (an AND–OR graph), solved like Knuth's generalisation of
@@ -48,6 +50,13 @@ use stride_core::robust::{CoverageMap, SlotLookup};
 /// this many strides longer is preferred, and an open one still ranks by where its
 /// arrivals can land.
 pub const OPEN_PENALTY: f64 = 20.0;
+
+/// What a stride adds whose δ-box is open only where it reaches ground not sensed
+/// yet ([`stride_core::robust::Cells::open_only_at_unknown`]): less than
+/// [`OPEN_PENALTY`], so that near the sensed edge a way whose boxes may still
+/// close outranks a shorter one whose box is known to fall into a hole or off its
+/// ground. Unsensed ground is unknown: neither free nor lost.
+pub const UNKNOWN_PENALTY: f64 = 10.0;
 
 /// The window's AND–OR graph in compressed rows: cell `t`'s instances are
 /// `by_cell[start[t]..start[t + 1]]`, indices into `insts` (instance, cells left).
@@ -106,7 +115,10 @@ impl OnlinePlanner {
         let slots = &self.slots;
         let lookup = |k: i64, t: usize| slots.get(&k).and_then(|s| s.situated.get(t)).copied();
         let lookup: SlotLookup = &lookup;
-        let map = CoverageMap::with_lookup(&terrain, &self.regions, lookup);
+        let mut map = CoverageMap::with_lookup(&terrain, &self.regions, lookup);
+        if let Some((lo, hi)) = self.known.span() {
+            map = map.with_known_span(lo, hi);
+        }
         let delta = self.config.plan.disturbance;
         let fresh = par_map(&ids, 256, 64, |&a| {
             // As the static robust order reads it.
@@ -192,8 +204,11 @@ impl OnlinePlanner {
                 if *left == 0 {
                     // Cells settle in increasing R: the last is the largest. A box
                     // not wholly in the cells pays the open penalty.
-                    let open = if self.inst_cells[*a].closed() {
+                    let c = &self.inst_cells[*a];
+                    let open = if c.closed() {
                         0.0
+                    } else if c.open_only_at_unknown() {
+                        UNKNOWN_PENALTY
                     } else {
                         OPEN_PENALTY
                     };
@@ -353,7 +368,8 @@ mod tests {
         let terrain = o.terrain.clone().expect("terrain");
         let slots = &o.slots;
         let lookup = |k: i64, t: usize| slots.get(&k).and_then(|s| s.situated.get(t)).copied();
-        let map = CoverageMap::with_lookup(&terrain, &o.regions, &lookup);
+        let (lo, hi) = o.known.span().expect("sensed");
+        let map = CoverageMap::with_lookup(&terrain, &o.regions, &lookup).with_known_span(lo, hi);
         let delta = o.config.plan.disturbance;
         let mut checked = 0;
         for (a, inst) in o.instantiated.iter() {
