@@ -23,6 +23,14 @@ pub struct DeployKey {
 }
 
 impl DeployKey {
+    /// The same key with the robust cost `r` ([`super::robust`]).
+    pub(super) fn with_robust(self, r: f64) -> Self {
+        DeployKey {
+            robust: r.to_bits(),
+            ..self
+        }
+    }
+
     /// The cost-to-goal, strides.
     pub fn cost(&self) -> f64 {
         f64::from_bits(self.cost)

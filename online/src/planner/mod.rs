@@ -434,8 +434,12 @@ impl OnlinePlanner {
         report.changed_metres = changed.iter().map(|(a, b)| b - a).sum();
         // Cells that reached past the old span's ends read them as unknown.
         if let (Some((a0, b0)), Some((a1, b1))) = (span_before, self.known.span()) {
-            self.cells_stale_around(a0.min(a1), a0.max(a1));
-            self.cells_stale_around(b0.min(b1), b0.max(b1));
+            if a0 != a1 {
+                self.cells_stale_around(a0.min(a1), a0.max(a1));
+            }
+            if b0 != b1 {
+                self.cells_stale_around(b0.min(b1), b0.max(b1));
+            }
         }
         let moved = self.move_walls();
         if !moved.is_empty() {

@@ -301,7 +301,8 @@ impl OnlinePlanner {
         );
         for a in again {
             if let Some(k) = self.inst_key.get(a).copied() {
-                let fresh = self.fresh_key(a, k.cost());
+                // Only the robust part of the key reads `R`.
+                let fresh = k.with_robust(self.robust_cost(a));
                 if fresh != k {
                     self.inst_key.insert(a, fresh);
                     touched.push(self.instantiated[a].situated);
