@@ -98,9 +98,11 @@ impl KnownTerrain {
         cuts.retain(|&x| a <= x && x <= b);
         cuts.sort_by(f64::total_cmp);
         cuts.dedup();
+        // Every piece boundary is a cut, so each window lies inside one piece or
+        // none. Not by the midpoint: between two cuts one ulp apart it rounds
+        // onto the right end and finds nothing (a 350-patch burst hit this).
         let at = |ps: &[Piece], x0: f64, x1: f64| {
-            let m = 0.5 * (x0 + x1);
-            ps.iter().find(|p| p.from <= m && m < p.to).copied()
+            ps.iter().find(|p| p.from <= x0 && x1 <= p.to).copied()
         };
         let mut out: Vec<Piece> = Vec::new();
         let mut changed: Vec<(f64, f64)> = Vec::new();
@@ -159,6 +161,12 @@ impl KnownTerrain {
         if let Some(p) = self.pieces.first_mut() {
             p.from = p.from.max(y);
         }
+    }
+
+    /// Accepts patches left of the retirement line again (the robot was
+    /// relocated behind it); nothing retired comes back until it is sent again.
+    pub fn reopen(&mut self) {
+        self.floor = f64::NEG_INFINITY;
     }
 
     /// The retirement line.
@@ -233,6 +241,17 @@ mod tests {
             k2.merge(p).unwrap();
         }
         assert_eq!(regions(&k2), whole.to_vec());
+    }
+
+    /// Cuts one ulp apart (0.6 and 12 · 0.05 = 0.6000000000000001) merge.
+    #[test]
+    fn windows_one_ulp_wide_merge() {
+        let mut k = KnownTerrain::new();
+        k.merge(&patch(0.0, 0.6, 1, &[(0.0, 0.6, 0.0)])).unwrap();
+        let b = 12.0 * 0.05;
+        assert!(b > 0.6);
+        k.merge(&patch(0.55, b, 2, &[(0.55, 0.6, 0.0)])).unwrap();
+        assert_eq!(regions(&k), vec![(0.0, 0.6, 0.0)]);
     }
 
     #[test]
