@@ -8,8 +8,10 @@
 //! [`runtime`] runs it behind a crossbeam event loop and publishes versioned
 //! [`snapshot::PolicyList`]s.
 
+pub mod batch;
 pub mod cost;
 pub mod known;
+pub mod limits;
 pub mod patch;
 pub mod planner;
 pub mod runtime;

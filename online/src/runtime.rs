@@ -296,23 +296,13 @@ impl Runtime {
         }
         if !patches.is_empty() {
             stats.terrain_updates += 1;
-            // One malformed patch must not cost the others: on refusal, retry
-            // without the bad ones.
-            match self.planner.update(&patches) {
-                Ok(_) => {}
-                Err(_) => {
-                    let good: Vec<TerrainPatch> = patches
-                        .into_iter()
-                        .filter(|p| match p.validate() {
-                            Ok(()) => true,
-                            Err(e) => {
-                                stats.errors.push(e.to_string());
-                                false
-                            }
-                        })
-                        .collect();
-                    record(stats, self.planner.update(&good));
-                }
+            // One malformed patch must not cost the others (crate::batch).
+            let out = crate::batch::apply_patches(&mut self.planner, &patches);
+            stats
+                .errors
+                .extend(out.refused.iter().map(|(_, e)| e.to_string()));
+            if let Some(r) = out.update {
+                record(stats, r);
             }
         }
         if let Some(g) = goal {

@@ -154,6 +154,30 @@ pub enum OnlineError {
     /// The apex state has a NaN or infinite component.
     #[error("apex state: {0}")]
     Apex(ModelError),
+    /// The apex lies beyond [`crate::limits::MAX_COORDINATE`].
+    #[error("apex state at y = {y} m: |y| must be at most {max} m")]
+    ApexRange {
+        /// The apex's `y`, m.
+        y: f64,
+        /// [`crate::limits::MAX_COORDINATE`].
+        max: f64,
+    },
+    /// The apex lies further from the last accepted one (or, for the first, from
+    /// the known ground) than a stride can take the robot; refused until the next
+    /// apex confirms it ([`OnlinePlanner::apex`]).
+    #[error("apex state at y = {y} m lies {distance} m from the robot's last position [{lo}, {hi}], more than a stride can take it ({limit} m); ignored unless the next apex confirms it")]
+    ApexJump {
+        /// The apex's `y`, m.
+        y: f64,
+        /// Where the robot was known to be (the last apex, or the known ground), m.
+        lo: f64,
+        /// …
+        hi: f64,
+        /// How far the apex lies from it, m.
+        distance: f64,
+        /// The longest stride of the templates plus [`crate::limits::APEX_JUMP_SLACK`], m.
+        limit: f64,
+    },
 }
 
 /// What one update did.
@@ -300,6 +324,8 @@ pub struct OnlinePlanner {
     /// Situated policies whose instances changed, to re-deploy after the repair.
     dirty: SecondaryMap<SituatedId, ()>,
     robot: Option<Apex>,
+    /// An apex refused as a jump, which the next apex may confirm ([`OnlinePlanner::apex`]).
+    pending_apex: Option<Apex>,
     /// Stop the cost repair at the robot (LPA*'s termination); off: settle all.
     focus: bool,
     version: u64,
@@ -398,6 +424,7 @@ impl OnlinePlanner {
             touched: Vec::new(),
             dirty: SecondaryMap::new(),
             robot: None,
+            pending_apex: None,
             focus: true,
             version: 0,
             peak_policies: 0,

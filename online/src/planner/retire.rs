@@ -2,6 +2,7 @@
 //! behind, so memory follows the sensed window and not the course length.
 
 use super::{OnlineError, OnlinePlanner, UpdateReport};
+use crate::limits::{APEX_JUMP_SLACK, MAX_COORDINATE};
 use slotmap::SecondaryMap;
 use std::time::Instant;
 use stride_core::model::Apex;
@@ -39,6 +40,10 @@ impl OnlinePlanner {
     /// `keep_behind` behind `z`, and those behind `z` of which forward chaining
     /// reaches no policy; the known terrain well behind them is forgotten.
     /// Retirement is not a change of the ground: nothing else is recomputed.
+    ///
+    /// An apex the robot cannot have reached (a sensor glitch) is refused before it
+    /// retires anything, so a glitch never costs known ground: see
+    /// [`OnlineError::ApexRange`] and [`OnlineError::ApexJump`].
     pub fn apex(&mut self, z: Apex) -> Result<UpdateReport, OnlineError> {
         super::par::on_pool(|| self.apex_here(z))
     }
@@ -46,6 +51,7 @@ impl OnlinePlanner {
     fn apex_here(&mut self, z: Apex) -> Result<UpdateReport, OnlineError> {
         let start = Instant::now();
         z.check_finite().map_err(OnlineError::Apex)?;
+        self.admit_apex(z)?;
         self.robot = Some(z);
         let mut report = UpdateReport::default();
         if !self.config.retire {
@@ -94,6 +100,42 @@ impl OnlinePlanner {
         self.finish(&mut report);
         report.seconds = start.elapsed().as_secs_f64();
         Ok(report)
+    }
+
+    /// Refuses an apex the robot cannot have reached, before it retires anything:
+    /// beyond [`MAX_COORDINATE`], or further than a stride (plus
+    /// [`APEX_JUMP_SLACK`]) from the last accepted apex (from the known ground
+    /// for the first). A refused jump is held; if the next apex lies within a
+    /// stride of it, the robot really was moved (a reset, a relocation): it is
+    /// accepted and ground behind the retirement line is taken again.
+    fn admit_apex(&mut self, z: Apex) -> Result<(), OnlineError> {
+        if z.y.abs() > MAX_COORDINATE {
+            return Err(OnlineError::ApexRange {
+                y: z.y,
+                max: MAX_COORDINATE,
+            });
+        }
+        let limit = self.reach.stride + APEX_JUMP_SLACK;
+        let pending = self.pending_apex.take();
+        let Some((lo, hi)) = self.robot.map(|a| (a.y, a.y)).or(self.known.span()) else {
+            return Ok(());
+        };
+        let distance = (lo - z.y).max(z.y - hi).max(0.0);
+        if distance <= limit {
+            return Ok(());
+        }
+        if pending.is_some_and(|p| (p.y - z.y).abs() <= limit) {
+            self.known.reopen();
+            return Ok(());
+        }
+        self.pending_apex = Some(z);
+        Err(OnlineError::ApexJump {
+            y: z.y,
+            lo,
+            hi,
+            distance,
+            limit,
+        })
     }
 
     /// Costs queued while the robot was elsewhere may be needed where it is now.
