@@ -43,8 +43,10 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::port::update_connections::UpdateConnections;
+use iceoryx2::port::{BackpressureAction, BackpressureInfo, SendError};
 use iceoryx2::prelude::{
-    AllocationStrategy, CallbackProgression, EventId, LogLevel, NodeName, ServiceName, ZeroCopySend,
+    AllocationStrategy, CallbackProgression, EventId, LogLevel, NodeName, PortFactory, ServiceName,
+    ZeroCopySend,
 };
 use iceoryx2::sample::Sample;
 use iceoryx2::service::ipc;
@@ -73,6 +75,28 @@ pub const EVENT_TERRAIN: usize = 3;
 
 /// Regions a [`TerrainPatchMsg`] holds at most.
 pub const PATCH_REGIONS: usize = 64;
+
+/// Readers (`PolicySubscriber`s) the `{prefix}/policies` service admits unless
+/// `IpcOptions::max_readers` says otherwise (`stride planner --max-readers`).
+pub const DEFAULT_MAX_READERS: usize = 4;
+
+/// Most readers `IpcOptions::max_readers` may ask for. The publisher
+/// preallocates about three list samples per reader (its buffer and borrowed
+/// samples) in shared memory, each as large as the longest list; 64 readers of a
+/// 10 000-entry list (184 B an entry) need about 350 MB.
+pub const MAX_READERS: usize = 64;
+
+/// Patches `{prefix}/terrain` buffers for the planner. A sender whose patch finds
+/// the buffer full waits for the planner to take some (back-pressure, nothing is
+/// dropped), up to [`TERRAIN_SEND_PATIENCE`].
+pub const TERRAIN_BUFFER: usize = 256;
+
+/// How long a terrain sender waits for room in a full [`TERRAIN_BUFFER`] before
+/// the send fails with [`IpcError::TerrainUndelivered`]: longer than the
+/// planner's longest update of one batch (a 50 m patch, the online crate's
+/// `limits::MAX_PATCH_LENGTH`, takes about 3 s), short enough that a planner that
+/// died without cleaning up does not stop the robot side for long.
+pub const TERRAIN_SEND_PATIENCE: Duration = Duration::from_secs(5);
 
 /// Why an IPC operation failed.
 #[derive(Debug, Error)]
@@ -105,6 +129,46 @@ pub enum IpcError {
         /// [`PATCH_REGIONS`].
         max: usize,
     },
+    /// The policies service has all the readers it admits.
+    #[error("the policies service '{service}' admits at most {max} readers and has them all; start `stride planner` with a larger --max-readers (at most {limit})", limit = MAX_READERS)]
+    TooManyReaders {
+        /// The service.
+        service: String,
+        /// Readers it admits.
+        max: usize,
+    },
+    /// The policies service has all the nodes it admits (readers, planners).
+    #[error("the policies service '{service}' has all the processes it admits (twice its readers, plus 4); start `stride planner` with a larger --max-readers (at most {limit})", limit = MAX_READERS)]
+    TooManyNodes {
+        /// The service.
+        service: String,
+    },
+    /// The policies service exists (opened first by a reader) with room for
+    /// fewer readers than asked for.
+    #[error("the policies service '{service}' already exists with room for fewer than {asked} readers (a controller started before the planner creates it for {default}); start the planner first, or with --max-readers {default}", default = DEFAULT_MAX_READERS)]
+    ReadersUnavailable {
+        /// The service.
+        service: String,
+        /// Readers asked for.
+        asked: usize,
+    },
+    /// `IpcOptions::max_readers` out of range.
+    #[error("max readers must be in 1..={max}, got {got}")]
+    ReadersOutOfRange {
+        /// Asked for.
+        got: usize,
+        /// [`MAX_READERS`].
+        max: usize,
+    },
+    /// The planner did not take a terrain patch for [`TERRAIN_SEND_PATIENCE`]
+    /// (its buffer of [`TERRAIN_BUFFER`] stayed full): the patch is not delivered.
+    #[error("a terrain patch was not delivered: the planner's buffer of {buffer} patches stayed full for {patience:?} (planner busy or gone)")]
+    TerrainUndelivered {
+        /// [`TERRAIN_BUFFER`].
+        buffer: usize,
+        /// [`TERRAIN_SEND_PATIENCE`].
+        patience: Duration,
+    },
 }
 
 fn ice<E: Debug>(op: &'static str) -> impl FnOnce(E) -> IpcError {
@@ -123,6 +187,10 @@ pub struct IpcOptions {
     /// iceoryx2 configuration of the nodes (default: iceoryx2's defaults, with no
     /// configuration file looked up).
     pub config: Config,
+    /// Readers the policies service admits when this side creates it (default
+    /// [`DEFAULT_MAX_READERS`], at most [`MAX_READERS`]); a planner also requires
+    /// it of an existing service.
+    pub max_readers: usize,
 }
 
 impl Default for IpcOptions {
@@ -140,6 +208,7 @@ impl Default for IpcOptions {
         IpcOptions {
             prefix: DEFAULT_PREFIX.to_string(),
             config,
+            max_readers: DEFAULT_MAX_READERS,
         }
     }
 }
@@ -210,6 +279,23 @@ impl IpcOptions {
         Ok(out)
     }
 
+    /// Names of the services of this prefix that exist (none once every
+    /// process using them has left cleanly).
+    pub fn services(&self) -> Result<Vec<String>, IpcError> {
+        use iceoryx2::prelude::Service as _;
+        let mut out = Vec::new();
+        let mine = format!("{}/", self.prefix);
+        Ipc::list(&self.config, |d| {
+            let name = d.static_details.name().as_str().to_string();
+            if name.starts_with(&mine) {
+                out.push(name);
+            }
+            CallbackProgression::Continue
+        })
+        .map_err(ice("listing services"))?;
+        Ok(out)
+    }
+
     /// Removes the stale resources (shared memory, ports, node records) of the
     /// dead nodes of this prefix.
     pub fn cleanup_dead_nodes(&self) -> Result<Cleanup, IpcError> {
@@ -265,19 +351,62 @@ type PoliciesFactory = iceoryx2::service::port_factory::publish_subscribe::PortF
 >;
 type EventFactory = iceoryx2::service::port_factory::event::PortFactory<Ipc>;
 
-fn policies_service(node: &Node<Ipc>, o: &IpcOptions) -> Result<PoliciesFactory, IpcError> {
-    node.service_builder(&o.name("policies")?)
-        .publish_subscribe::<[PolicyEntry]>()
-        .user_header::<PolicyListHeader>()
-        .history_size(1)
-        .subscriber_max_buffer_size(1)
-        .subscriber_max_borrowed_samples(2)
-        .enable_safe_overflow(true)
-        .max_publishers(2)
-        .max_subscribers(4)
-        .max_nodes(8)
+/// Opens `{prefix}/policies`. A reader opens whatever exists (admitting however
+/// many readers its creator chose) and creates it only if it does not exist; the
+/// planner opens or creates it and requires room for `o.max_readers` readers.
+fn policies_service(
+    node: &Node<Ipc>,
+    o: &IpcOptions,
+    reader: bool,
+) -> Result<PoliciesFactory, IpcError> {
+    use iceoryx2::service::builder::publish_subscribe::PublishSubscribeOpenError as Open;
+    use iceoryx2::service::builder::publish_subscribe::PublishSubscribeOpenOrCreateError as OpenOrCreate;
+    if !(1..=MAX_READERS).contains(&o.max_readers) {
+        return Err(IpcError::ReadersOutOfRange {
+            got: o.max_readers,
+            max: MAX_READERS,
+        });
+    }
+    let name = o.name("policies")?;
+    let base = || {
+        node.service_builder(&name)
+            .publish_subscribe::<[PolicyEntry]>()
+            .user_header::<PolicyListHeader>()
+            .history_size(1)
+            .subscriber_max_buffer_size(1)
+            .subscriber_max_borrowed_samples(2)
+            .enable_safe_overflow(true)
+            .max_publishers(2)
+    };
+    if reader {
+        match base().open() {
+            Ok(f) => return Ok(f),
+            Err(Open::DoesNotExist) => {}
+            Err(Open::ExceedsMaxNumberOfNodes) => {
+                return Err(IpcError::TooManyNodes {
+                    service: o.policies(),
+                })
+            }
+            Err(e) => return Err(ice("opening the policies service")(e)),
+        }
+    }
+    base()
+        .max_subscribers(o.max_readers)
+        // The planner, a restarted one while the dead one is cleaned up, the
+        // readers, and readers turned away (a node counts before its port is
+        // refused): twice the readers plus 4, so a reader too many is told so.
+        .max_nodes(2 * o.max_readers + 4)
         .open_or_create()
-        .map_err(ice("opening the policies service"))
+        .map_err(|e| match e {
+            OpenOrCreate::PublishSubscribeOpenError(
+                Open::DoesNotSupportRequestedAmountOfSubscribers
+                | Open::DoesNotSupportRequestedAmountOfNodes,
+            ) if !reader => IpcError::ReadersUnavailable {
+                service: o.policies(),
+                asked: o.max_readers,
+            },
+            e => ice("opening the policies service")(e),
+        })
 }
 
 fn event_service(node: &Node<Ipc>, o: &IpcOptions, suffix: &str) -> Result<EventFactory, IpcError> {
@@ -298,6 +427,7 @@ pub struct PolicyPublisher {
     publisher: Publisher<Ipc, [PolicyEntry], PolicyListHeader>,
     ready: Notifier<Ipc>,
     last_version: u64,
+    terminated: bool,
     _services: (PoliciesFactory, EventFactory),
     node: Node<Ipc>,
 }
@@ -315,7 +445,7 @@ impl PolicyPublisher {
     /// named `{prefix}/planner`.
     pub fn new(o: &IpcOptions) -> Result<Self, IpcError> {
         let (node, _) = o.node("planner")?;
-        let policies = policies_service(&node, o)?;
+        let policies = policies_service(&node, o, false)?;
         let ready_service = event_service(&node, o, "policies/ready")?;
         let publisher = policies
             .publisher_builder()
@@ -331,9 +461,20 @@ impl PolicyPublisher {
             publisher,
             ready,
             last_version: 0,
+            terminated: false,
             _services: (policies, ready_service),
             node,
         })
+    }
+
+    /// Whether SIGTERM or SIGINT arrived, now or at an earlier call, as
+    /// iceoryx2's signal handler reports it (`Node::wait`). iceoryx2 installs its
+    /// handler on the first check and *consumes* a signal when it reports it, so
+    /// the answer is kept: a check after a signal interrupted a wait, then
+    /// another, both say so. Call it once before announcing readiness.
+    pub fn termination_requested(&mut self) -> bool {
+        self.terminated = self.terminated || self.node.wait(Duration::ZERO).is_err();
+        self.terminated
     }
 
     /// Publishes `list` with the next version and the current time, wakes the
@@ -459,13 +600,21 @@ impl PolicySubscriber {
         stale_after: Duration,
     ) -> Result<Self, IpcError> {
         let (node, _) = o.node("controller")?;
-        let policies = policies_service(&node, o)?;
+        let policies = policies_service(&node, o, true)?;
         let ready_service = event_service(&node, o, "policies/ready")?;
         let wake_service = event_service(&node, o, "planner/wake")?;
-        let subscriber = policies
-            .subscriber_builder()
-            .create()
-            .map_err(ice("creating the policies subscriber"))?;
+        let subscriber =
+            policies.subscriber_builder().create().map_err(|e| {
+                match e {
+            iceoryx2::port::subscriber::SubscriberCreateError::ExceedsMaxSupportedSubscribers => {
+                IpcError::TooManyReaders {
+                    service: o.policies(),
+                    max: policies.static_config().max_subscribers(),
+                }
+            }
+            e => ice("creating the policies subscriber")(e),
+        }
+            })?;
         let listener = ready_service
             .listener_builder()
             .create()
@@ -695,6 +844,20 @@ impl TerrainPatchMsg {
         Ok(m)
     }
 
+    /// The regions in use, or [`IpcError::PatchTooLarge`] if `count` says more
+    /// than [`PATCH_REGIONS`] (a malformed message: the receiver refuses it
+    /// rather than guess which regions were meant).
+    pub fn checked_regions(&self) -> Result<Vec<Region>, IpcError> {
+        let got = self.count as usize;
+        if got > PATCH_REGIONS {
+            return Err(IpcError::PatchTooLarge {
+                got,
+                max: PATCH_REGIONS,
+            });
+        }
+        Ok(self.regions())
+    }
+
     /// The regions in use (at most [`PATCH_REGIONS`] whatever `count` says).
     pub fn regions(&self) -> Vec<Region> {
         let n = (self.count as usize).min(PATCH_REGIONS);
@@ -729,8 +892,9 @@ fn apex_service(node: &Node<Ipc>, o: &IpcOptions) -> Result<ApexFactory, IpcErro
 fn terrain_service(node: &Node<Ipc>, o: &IpcOptions) -> Result<TerrainFactory, IpcError> {
     node.service_builder(&o.name("terrain")?)
         .publish_subscribe::<TerrainPatchMsg>()
-        .subscriber_max_buffer_size(64)
-        .enable_safe_overflow(true)
+        .subscriber_max_buffer_size(TERRAIN_BUFFER)
+        // No patch is overwritten: a full buffer holds the sender back.
+        .enable_safe_overflow(false)
         .max_publishers(4)
         .max_subscribers(4)
         .max_nodes(8)
@@ -768,6 +932,13 @@ impl PlannerLink {
                 .map_err(ice("creating the apex publisher"))?,
             terrain: terrain_s
                 .publisher_builder()
+                .set_backpressure_handler(|info: &BackpressureInfo| {
+                    if info.elapsed_time < TERRAIN_SEND_PATIENCE {
+                        BackpressureAction::Retry
+                    } else {
+                        BackpressureAction::DiscardDataAndFail
+                    }
+                })
                 .create()
                 .map_err(ice("creating the terrain publisher"))?,
             wake: wake_s
@@ -785,11 +956,34 @@ impl PlannerLink {
         notify(&self.wake, EVENT_APEX)
     }
 
-    /// Sends a terrain patch and wakes the planner.
+    /// Sends a terrain patch and wakes the planner. If the planner's buffer
+    /// ([`TERRAIN_BUFFER`]) is full, waits for room up to
+    /// [`TERRAIN_SEND_PATIENCE`], then fails with [`IpcError::TerrainUndelivered`]:
+    /// a patch is delivered or reported, never dropped silently.
     pub fn send_terrain(&self, m: &TerrainPatchMsg) -> Result<(), IpcError> {
-        self.terrain
-            .send_copy(*m)
-            .map_err(ice("sending a terrain patch"))?;
+        let undelivered = || IpcError::TerrainUndelivered {
+            buffer: TERRAIN_BUFFER,
+            patience: TERRAIN_SEND_PATIENCE,
+        };
+        let end = Instant::now() + TERRAIN_SEND_PATIENCE;
+        loop {
+            let delivered = self.terrain.send_copy(*m).map_err(|e| match e {
+                SendError::UnableToDeliver => undelivered(),
+                e => ice("sending a terrain patch")(e),
+            })?;
+            // iceoryx2 holds the sender back only on a connection both ends have
+            // established; a subscriber that has not taken a sample since this
+            // publisher appeared is not connected yet, and a full buffer there
+            // drops the sample (0 recipients). Try again until it is.
+            let readers = self._services.1.dynamic_config().number_of_subscribers();
+            if delivered > 0 || readers == 0 {
+                break;
+            }
+            if Instant::now() >= end {
+                return Err(undelivered());
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
         notify(&self.wake, EVENT_TERRAIN)
     }
 }

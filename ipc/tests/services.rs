@@ -185,3 +185,32 @@ fn an_empty_list_goes_through() {
     let controller = stride_ipc::wire::ListController::new(&config).expect("regions");
     assert!(controller.select(&view, Apex::new(1.0, 1.5, 0.5)).is_none());
 }
+
+/// A burst longer than the terrain buffer is held back, not dropped: the
+/// sender waits while the planner takes patches (here a thread draining slowly).
+#[test]
+fn a_burst_longer_than_the_terrain_buffer_loses_nothing() {
+    use stride_ipc::service::TERRAIN_BUFFER;
+    let o = options("burst");
+    let inbox = PlannerInbox::new(&o).expect("inbox");
+    let n = TERRAIN_BUFFER + 100;
+    let o2 = o.clone();
+    let sender = std::thread::spawn(move || {
+        let link = PlannerLink::new(&o2).expect("link");
+        for i in 0..n {
+            let m = TerrainPatchMsg::new(i as f64, i as f64 + 1.0, &[]).unwrap();
+            link.send_terrain(&m).expect("delivered");
+        }
+    });
+    // Let the sender fill the buffer and wait, then drain.
+    std::thread::sleep(Duration::from_millis(300));
+    let mut got = Vec::new();
+    let end = std::time::Instant::now() + WAIT;
+    while got.len() < n && std::time::Instant::now() < end {
+        let inb = inbox.wait(Duration::from_millis(50)).expect("inbox");
+        got.extend(inb.patches.iter().map(|p| p.from));
+    }
+    sender.join().unwrap();
+    let want: Vec<f64> = (0..n).map(|i| i as f64).collect();
+    assert_eq!(got, want);
+}
