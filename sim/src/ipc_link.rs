@@ -37,6 +37,9 @@ pub struct LinkStats {
     pub wait_ms: Vec<f64>,
     /// Time of each selection on the borrowed slice, µs.
     pub decision_us: Vec<f64>,
+    /// Terrain patches the planner did not take within the send patience
+    /// ([`stride_ipc::service::TERRAIN_SEND_PATIENCE`]): not delivered.
+    pub undelivered_patches: u64,
     /// IPC errors (the run goes on with the last list).
     pub errors: Vec<String>,
 }
@@ -167,19 +170,30 @@ impl IpcPolicies {
                 p.to
             };
             match TerrainPatchMsg::new(from, to, chunk) {
-                Ok(m) => {
-                    if let Err(e) = self.link.send_terrain(&m) {
-                        self.stats.errors.push(e.to_string());
-                    }
-                }
+                Ok(m) => self.send_one(&m),
                 Err(e) => self.stats.errors.push(e.to_string()),
             }
             from = to;
         }
         if p.regions.is_empty() {
             if let Ok(m) = TerrainPatchMsg::new(p.from, p.to, &[]) {
-                let _ = self.link.send_terrain(&m);
+                self.send_one(&m);
             }
+        }
+    }
+
+    fn send_one(&mut self, m: &TerrainPatchMsg) {
+        match self.link.send_terrain(m) {
+            Ok(()) => {}
+            Err(e @ IpcError::TerrainUndelivered { .. }) => {
+                self.stats.undelivered_patches += 1;
+                eprintln!(
+                    "controller: warning: {e} ({} so far)",
+                    self.stats.undelivered_patches
+                );
+                self.stats.errors.push(e.to_string());
+            }
+            Err(e) => self.stats.errors.push(e.to_string()),
         }
     }
 }

@@ -42,9 +42,13 @@ pub struct PlannerCmd {
     heartbeat_ms: u64,
     /// Exit (cleanly, releasing the shared memory) after this long without a
     /// message from the robot side, s (0: never). SIGTERM and SIGINT also end it
-    /// cleanly when iceoryx2's handler reports them.
+    /// cleanly, idle or not.
     #[arg(long, default_value_t = 0)]
     max_idle_s: u64,
+    /// Readers (controllers, monitors) the policies service admits, 1 to 64; one
+    /// more is refused with an error naming this option.
+    #[arg(long, default_value_t = stride_ipc::service::DEFAULT_MAX_READERS)]
+    max_readers: usize,
 }
 
 impl PlannerCmd {
@@ -55,29 +59,40 @@ impl PlannerCmd {
             .goal
             .context("the planner needs --goal: it knows no terrain to put a default on")?;
         let mut planner = self.online.planner(&self.plan, None, goal)?;
-        let o = IpcOptions::with_prefix(self.prefix.clone());
+        let o = IpcOptions {
+            max_readers: self.max_readers,
+            ..IpcOptions::with_prefix(self.prefix.clone())
+        };
         let inbox = PlannerInbox::new(&o)?;
         let mut publisher = PolicyPublisher::new(&o)?;
+        let mut updates = 0usize;
+        let bye = |updates: usize| {
+            stderr_line(format_args!(
+                "planner: termination requested, exiting after {updates} updates"
+            ));
+        };
+        // The first check installs iceoryx2's handler: before "ready", so a signal
+        // sent once the planner says it is ready is caught.
+        if publisher.termination_requested() {
+            bye(updates);
+            return Ok(());
+        }
         let v = publisher.publish_prepared(&prepare_list(&planner)?)?;
         stderr_line(format_args!(
             "planner: ready on prefix '{}', list version {v}",
             self.prefix
         ));
         let mut last_heard = Instant::now();
-        let mut updates = 0usize;
         loop {
-            // SIGTERM / SIGINT (iceoryx2 catches them): leave cleanly, so the
-            // nodes' shared memory is released.
-            if publisher.node().wait(Duration::ZERO).is_err() {
-                stderr_line(format_args!(
-                    "planner: termination requested, exiting after {updates} updates"
-                ));
+            // SIGTERM / SIGINT: leave cleanly, so the nodes' shared memory is
+            // released. A signal also interrupts the wait below.
+            if publisher.termination_requested() {
+                bye(updates);
                 return Ok(());
             }
             let inb = match inbox.wait(Duration::from_millis(self.heartbeat_ms)) {
                 Ok(inb) => inb,
-                // A signal interrupts the wait: the check above ends the loop.
-                Err(_) if publisher.node().wait(Duration::ZERO).is_err() => continue,
+                Err(_) if publisher.termination_requested() => continue,
                 Err(e) => return Err(e.into()),
             };
             if inb.hello {
@@ -96,21 +111,28 @@ impl PlannerCmd {
             }
             last_heard = Instant::now();
             // A burst is one update: every patch that arrived, then the newest apex.
-            let patches: Vec<TerrainPatch> = inb
-                .patches
-                .iter()
-                .map(|m| TerrainPatch {
-                    from: m.from,
-                    to: m.to,
-                    stamp: m.stamp_ns,
-                    regions: m.regions(),
-                })
-                .collect();
+            let mut patches: Vec<TerrainPatch> = Vec::with_capacity(inb.patches.len());
+            for m in &inb.patches {
+                match m.checked_regions() {
+                    Ok(regions) => patches.push(TerrainPatch {
+                        from: m.from,
+                        to: m.to,
+                        stamp: m.stamp_ns,
+                        regions,
+                    }),
+                    Err(e) => stderr_line(format_args!("planner: refused a terrain patch: {e}")),
+                }
+            }
             let t = Instant::now();
-            if let Err(e) = planner.update(&patches) {
+            // One rule with the in-process runtime: a refused patch costs only itself.
+            let out = stride_online::batch::apply_patches(&mut planner, &patches);
+            for (_, e) in &out.refused {
+                stderr_line(format_args!("planner: refused a terrain patch: {e}"));
+            }
+            if let Some(Err(e)) = out.update {
                 stderr_line(format_args!(
-                    "planner: refused a batch of {} patches: {e}",
-                    patches.len()
+                    "planner: update of {} patches failed: {e}",
+                    out.applied
                 ));
             }
             if let Some(a) = inb.apexes.last() {
@@ -128,8 +150,12 @@ impl PlannerCmd {
             let list = prepare_list(&planner)?;
             let v = publisher.publish_prepared(&list)?;
             updates += 1;
+            let (regions, metres) = planner.terrain().map_or((0, 0.0), |g| {
+                let r = g.regions();
+                (r.len(), r.iter().map(|r| r.to - r.from).sum::<f64>())
+            });
             stderr_line(format_args!(
-                "planner: list {v}: {} entries, {} live policies, update {:.1} ms",
+                "planner: list {v}: {} entries, {} live policies, ground {regions} regions {metres:.4} m, update {:.1} ms",
                 list.len(),
                 planner.live_policies(),
                 t.elapsed().as_secs_f64() * 1e3
@@ -175,6 +201,8 @@ struct ControllerOut {
     list_versions: usize,
     stale_waits: usize,
     refused: u64,
+    /// Terrain patches the planner did not take in time (not delivered).
+    undelivered_patches: u64,
     wait_ms_p50: f64,
     decision_us_p50: f64,
     decision_us_p99: f64,
@@ -252,6 +280,7 @@ impl ControllerCmd {
             list_versions: s.list_versions,
             stale_waits: s.stale_waits,
             refused: s.refused,
+            undelivered_patches: s.undelivered_patches,
             wait_ms_p50: quantile(&s.wait_ms, 0.5),
             decision_us_p50: quantile(&s.decision_us, 0.5),
             decision_us_p99: quantile(&s.decision_us, 0.99),
