@@ -14,6 +14,12 @@
 //! (only the newest matters). Goal changes and shutdown travel on their own
 //! unbounded control channel, so they are never stuck behind terrain.
 //!
+//! # Refusals
+//! A batch's patches go through [`crate::batch::apply_patches`], the rule the
+//! `stride planner` process follows too: a malformed patch, or one outside the
+//! [`crate::limits`], is refused (its reason lands in [`RuntimeStats::errors`])
+//! and the others are merged. A refused apex or goal is recorded the same way.
+//!
 //! # What is recorded
 //! Every update's latency (from the first event of the batch being taken to the
 //! list being published) and the batch sizes, in [`RuntimeStats`].

@@ -18,6 +18,7 @@ use stride_core::terrain::Terrain;
 use stride_ipc::service::{now_ns, ApexMsg, PlannerLink, PolicySubscriber, TerrainPatchMsg};
 use stride_ipc::service::{IpcError, PATCH_REGIONS};
 use stride_ipc::wire::ListController;
+use stride_online::limits::MAX_PATCH_LENGTH;
 use stride_online::sensing::Sensor;
 use stride_online::TerrainPatch;
 
@@ -161,6 +162,13 @@ impl IpcPolicies {
     }
 
     fn send_patch(&mut self, p: &TerrainPatch) {
+        // A window longer than the planner takes goes in several.
+        for piece in split(p, MAX_PATCH_LENGTH) {
+            self.send_window(&piece);
+        }
+    }
+
+    fn send_window(&mut self, p: &TerrainPatch) {
         // A patch travels in pieces of at most PATCH_REGIONS regions.
         let mut from = p.from;
         for chunk in p.regions.chunks(PATCH_REGIONS) {
@@ -196,6 +204,33 @@ impl IpcPolicies {
             Err(e) => self.stats.errors.push(e.to_string()),
         }
     }
+}
+
+/// `p` as windows of at most `max` m, each with its regions clipped to it.
+fn split(p: &TerrainPatch, max: f64) -> Vec<TerrainPatch> {
+    let n = ((p.to - p.from) / max).ceil().max(1.0) as usize;
+    let w = (p.to - p.from) / n as f64;
+    (0..n)
+        .map(|i| {
+            let a = p.from + i as f64 * w;
+            let b = if i + 1 == n { p.to } else { a + w };
+            TerrainPatch {
+                from: a,
+                to: b,
+                stamp: p.stamp,
+                regions: p
+                    .regions
+                    .iter()
+                    .filter(|r| r.to > a && r.from < b)
+                    .map(|r| stride_core::terrain::Region {
+                        from: r.from.max(a),
+                        to: r.to.min(b),
+                        height: r.height,
+                    })
+                    .collect(),
+            }
+        })
+        .collect()
 }
 
 impl Policies for IpcPolicies {
@@ -253,5 +288,39 @@ impl Policies for IpcPolicies {
 
     fn flat_extent(&self, y: f64) -> Option<(f64, f64)> {
         self.truth.flat_extent(y)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use stride_core::terrain::Region;
+
+    #[test]
+    fn a_long_window_splits_into_pieces_the_planner_takes() {
+        let r = |from, to| Region {
+            from,
+            to,
+            height: 0.1,
+        };
+        let p = TerrainPatch {
+            from: 0.0,
+            to: 120.0,
+            stamp: 3,
+            regions: vec![r(0.0, 60.0), r(70.0, 120.0)],
+        };
+        let parts = split(&p, 50.0);
+        assert_eq!(parts.len(), 3);
+        assert!(parts
+            .iter()
+            .all(|q| q.to - q.from <= 50.0 && q.validate().is_ok()));
+        assert_eq!(parts[0].from, 0.0);
+        assert_eq!(parts[2].to, 120.0);
+        let ground: f64 = parts
+            .iter()
+            .flat_map(|q| &q.regions)
+            .map(|r| r.to - r.from)
+            .sum();
+        assert!((ground - 110.0).abs() < 1e-9);
     }
 }
