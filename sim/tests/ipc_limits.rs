@@ -91,10 +91,15 @@ impl Planner {
     }
 
     /// Sends SIGTERM and waits (up to ten seconds) for the exit.
-    fn terminate(mut self) -> ExitStatus {
+    fn terminate(self) -> ExitStatus {
+        self.signal("-TERM")
+    }
+
+    /// Sends `signal` (`kill`'s spelling) and waits (up to ten seconds) for the exit.
+    fn signal(mut self, signal: &str) -> ExitStatus {
         let pid = self.child.id().to_string();
         assert!(Command::new("kill")
-            .args(["-TERM", &pid])
+            .args([signal, &pid])
             .status()
             .unwrap()
             .success());
@@ -106,7 +111,7 @@ impl Planner {
             std::thread::sleep(Duration::from_millis(20));
         }
         let _ = self.child.kill();
-        panic!("the planner ignored SIGTERM");
+        panic!("the planner ignored {signal}");
     }
 }
 
@@ -177,18 +182,21 @@ fn a_burst_of_350_patches_arrives_whole() {
     assert!(pl.terminate().success());
 }
 
-/// SIGTERM ends an idle planner at once, with status 0, and nothing of its
-/// services is left behind.
+/// SIGTERM and SIGINT end an idle planner at once, with status 0, and nothing of
+/// its services is left behind.
 #[test]
-fn sigterm_ends_an_idle_planner_cleanly() {
-    let p = prefix("sigterm");
-    let pl = Planner::start(&p, &[]);
-    std::thread::sleep(Duration::from_millis(300));
-    let status = pl.terminate();
-    assert!(status.success(), "{status:?}");
-    let o = IpcOptions::with_prefix(p.as_str());
-    assert_eq!(o.dead_nodes().unwrap(), Vec::<String>::new());
-    assert_eq!(o.services().unwrap(), Vec::<String>::new());
+fn sigterm_and_sigint_end_an_idle_planner_cleanly() {
+    for signal in ["-TERM", "-INT"] {
+        let p = prefix(&format!("signal{signal}"));
+        let pl = Planner::start(&p, &[]);
+        std::thread::sleep(Duration::from_millis(300));
+        let o = IpcOptions::with_prefix(p.as_str());
+        assert!(!o.services().unwrap().is_empty());
+        let status = pl.signal(signal);
+        assert!(status.success(), "{signal}: {status:?}");
+        assert_eq!(o.dead_nodes().unwrap(), Vec::<String>::new());
+        assert_eq!(o.services().unwrap(), Vec::<String>::new(), "{signal}");
+    }
 }
 
 /// A reader beyond `--max-readers` is refused with an error naming the limit and

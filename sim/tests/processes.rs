@@ -164,7 +164,17 @@ fn the_demo_runs_a_course_across_two_processes() {
 fn a_controller_started_before_the_planner_waits_then_runs() {
     let p = prefix("early");
     let (course, goal) = course("early", 20);
-    let (c, _rx) = controller(&p, &course, &goal, "0.3,1.5,0.5");
+    let (c, rx) = controller(&p, &course, &goal, "0.3,1.5,0.5");
+    // From the moment it waits (subscribed), so a controller slow to start on a
+    // loaded machine still waits the full 800 ms.
+    let end = Instant::now() + Duration::from_secs(60);
+    while Instant::now() < end {
+        if let Ok(l) = rx.recv_timeout(Duration::from_millis(100)) {
+            if l.contains("waiting for the planner") {
+                break;
+            }
+        }
+    }
     std::thread::sleep(Duration::from_millis(800));
     let pl = planner(&p, &goal);
     let v = summary(c);

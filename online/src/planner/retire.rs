@@ -103,9 +103,9 @@ impl OnlinePlanner {
     }
 
     /// Refuses an apex the robot cannot have reached, before it retires anything:
-    /// beyond [`MAX_COORDINATE`], or further than a stride (plus
-    /// [`APEX_JUMP_SLACK`]) from the last accepted apex (from the known ground
-    /// for the first). A refused jump is held; if the next apex lies within a
+    /// beyond [`MAX_COORDINATE`], or (with retirement on) further than a stride
+    /// (plus [`APEX_JUMP_SLACK`]) from the last accepted apex (from the known
+    /// ground for the first). A refused jump is held; if the next apex lies within a
     /// stride of it, the robot really was moved (a reset, a relocation): it is
     /// accepted and ground behind the retirement line is taken again.
     fn admit_apex(&mut self, z: Apex) -> Result<(), OnlineError> {
@@ -114,6 +114,11 @@ impl OnlinePlanner {
                 y: z.y,
                 max: MAX_COORDINATE,
             });
+        }
+        // Without retirement an apex only tells the cost repair where to stop:
+        // a glitch costs nothing known, and a jump is no sign of one.
+        if !self.config.retire {
+            return Ok(());
         }
         let limit = self.reach.stride + APEX_JUMP_SLACK;
         let pending = self.pending_apex.take();
