@@ -14,6 +14,12 @@
 //! (only the newest matters). Goal changes and shutdown travel on their own
 //! unbounded control channel, so they are never stuck behind terrain.
 //!
+//! # Refusals
+//! A batch's patches go through [`crate::batch::apply_patches`], the rule the
+//! `stride planner` process follows too: a malformed patch, or one outside the
+//! [`crate::limits`], is refused (its reason lands in [`RuntimeStats::errors`])
+//! and the others are merged. A refused apex or goal is recorded the same way.
+//!
 //! # What is recorded
 //! Every update's latency (from the first event of the batch being taken to the
 //! list being published) and the batch sizes, in [`RuntimeStats`].
@@ -296,23 +302,13 @@ impl Runtime {
         }
         if !patches.is_empty() {
             stats.terrain_updates += 1;
-            // One malformed patch must not cost the others: on refusal, retry
-            // without the bad ones.
-            match self.planner.update(&patches) {
-                Ok(_) => {}
-                Err(_) => {
-                    let good: Vec<TerrainPatch> = patches
-                        .into_iter()
-                        .filter(|p| match p.validate() {
-                            Ok(()) => true,
-                            Err(e) => {
-                                stats.errors.push(e.to_string());
-                                false
-                            }
-                        })
-                        .collect();
-                    record(stats, self.planner.update(&good));
-                }
+            // One malformed patch must not cost the others (crate::batch).
+            let out = crate::batch::apply_patches(&mut self.planner, &patches);
+            stats
+                .errors
+                .extend(out.refused.iter().map(|(_, e)| e.to_string()));
+            if let Some(r) = out.update {
+                record(stats, r);
             }
         }
         if let Some(g) = goal {
