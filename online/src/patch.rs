@@ -2,7 +2,7 @@
 //! ground over an interval.
 
 use serde::{Deserialize, Serialize};
-use stride_core::terrain::Region;
+use stride_core::terrain::{Region, TerrainError};
 use thiserror::Error;
 
 /// The ground over `[from, to]` as measured at `stamp`: exactly `regions` (clipped to
@@ -57,6 +57,20 @@ pub enum PatchError {
         /// The previous region's right end.
         previous_to: f64,
     },
+    /// A region beyond the terrain's limits ([`stride_core::terrain::MAX_POSITION`],
+    /// [`stride_core::terrain::MAX_HEIGHT`]): merged, it would make every later
+    /// rebuild of the known terrain fail.
+    #[error("terrain patch region {index}: `{field}` = {value:?} is beyond the terrain's limit of ±{limit} m")]
+    OutOfBounds {
+        /// Index of the region in the patch.
+        index: usize,
+        /// The field (`from`, `to` or `height`).
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// The limit, m.
+        limit: f64,
+    },
 }
 
 impl TerrainPatch {
@@ -76,6 +90,20 @@ impl TerrainPatch {
                     from: r.from,
                     to: r.to,
                     height: r.height,
+                });
+            }
+            if let Err(TerrainError::OutOfBounds {
+                field,
+                value,
+                limit,
+                ..
+            }) = r.check(index)
+            {
+                return Err(PatchError::OutOfBounds {
+                    index,
+                    field,
+                    value,
+                    limit,
                 });
             }
             if r.from < previous_to {
@@ -138,6 +166,34 @@ mod tests {
                 (2.0, 3.0, None)
             ]
         );
+    }
+
+    /// A height a terrain refuses is refused on arrival: merged, it would make
+    /// every later rebuild of the known terrain fail, and the planner stick.
+    #[test]
+    fn a_region_a_terrain_would_refuse_is_refused_on_arrival() {
+        let p = TerrainPatch {
+            from: 0.0,
+            to: 3.0,
+            stamp: 1,
+            regions: vec![
+                r(0.0, 1.0, 0.0),
+                r(1.0, 2.0, 2.0 * stride_core::terrain::MAX_HEIGHT),
+            ],
+        };
+        let e = p.validate().unwrap_err();
+        assert!(
+            matches!(
+                e,
+                PatchError::OutOfBounds {
+                    index: 1,
+                    field: "height",
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("height"), "{e}");
     }
 
     #[test]
