@@ -90,16 +90,18 @@ pub struct BatchOutcome {
 /// Checks `p` against the limits, given the interval `known` the planner already
 /// knows (ground and robot), if any.
 pub fn check_patch(p: &TerrainPatch, known: Option<(f64, f64)>) -> Result<(), PatchRefusal> {
-    p.validate()?;
     let (from, to) = (p.from, p.to);
-    if from.abs() > MAX_COORDINATE || to.abs() > MAX_COORDINATE {
+    // The limits first (each false for NaN, which `validate` then names): they
+    // are tighter than the terrain's own, which `validate` applies to regions.
+    let finite = from.is_finite() && to.is_finite();
+    if finite && (from.abs() > MAX_COORDINATE || to.abs() > MAX_COORDINATE) {
         return Err(PatchRefusal::Coordinate {
             from,
             to,
             max: MAX_COORDINATE,
         });
     }
-    if to - from > MAX_PATCH_LENGTH {
+    if finite && to - from > MAX_PATCH_LENGTH {
         return Err(PatchRefusal::Length {
             from,
             to,
@@ -124,6 +126,7 @@ pub fn check_patch(p: &TerrainPatch, known: Option<(f64, f64)>) -> Result<(), Pa
             max: MAX_PATCH_HEIGHT,
         });
     }
+    p.validate()?;
     if let Some((lo, hi)) = known {
         let distance = (lo - to).max(from - hi).max(0.0);
         if distance > MAX_PATCH_REACH {
