@@ -190,11 +190,13 @@ fn merge_names_the_differing_option_and_refuses_foreign_outcomes() {
 }
 
 /// A grid larger than the limit is refused before it is allocated, naming its
-/// size; a shard without K < N is refused.
+/// size; a shard without K < N is refused. (The issue's platform was 1e6 m high;
+/// a terrain now refuses that, and a platform at the terrain's height limit still
+/// asks for a grid far over the limit.)
 #[test]
 fn oversized_grids_and_bad_shards_are_refused() {
     let terrain = Terrain::from_json_str(
-        r#"{"regions":[{"from":-1,"to":4,"height":0},{"from":4,"to":4.1,"height":1e6},{"from":4.1,"to":10.5,"height":0}]}"#,
+        r#"{"regions":[{"from":-1,"to":4,"height":0},{"from":4,"to":4.1,"height":1e4},{"from":4.1,"to":10.5,"height":0}]}"#,
     )
     .unwrap();
     let plan = Plan::build(PlanConfig::default(), terrain, Apex::new(9.5, 1.3, 0.0)).unwrap();
