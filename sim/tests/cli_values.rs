@@ -138,6 +138,17 @@ fn every_extreme_value_is_refused_naming_the_option() {
             &["--known", "5000"],
         ),
         (&["bench", "online", "--known", "20,nan"], &["--known"]),
+        (&["demo", "--length", "1e12"], &["--length", "[5, 1000000]"]),
+        (&["demo", "--range", "1e308"], &["--range"]),
+        (&["demo", "--difficulty", "2"], &["--difficulty"]),
+        (
+            &["controller", "--deadline-ms", "18446744073709551615"],
+            &["--deadline-ms", "3600000"],
+        ),
+        (&["controller", "--startup-s", "1e9"], &["--startup-s"]),
+        (&["controller", "--max-steps", "0"], &["--max-steps"]),
+        (&["planner", "--heartbeat-ms", "0"], &["--heartbeat-ms"]),
+        (&["planner", "--max-idle-s", "99999999"], &["--max-idle-s"]),
         (&["bench", "online", "--step", "0"], &["--step"]),
         (&["bench", "online", "--samples", "0"], &["--samples"]),
         (

@@ -2,7 +2,8 @@
 //! the stride controller as separate processes over iceoryx2 shared memory.
 
 use super::args::{apex, PlanArgs};
-use super::online_args::{online_plan_config, OnlineArgs};
+use super::bounds::{steps, unit, within};
+use super::online_args::{online_plan_config, sensor_range, OnlineArgs};
 use anyhow::Context;
 use clap::Args;
 use serde::Serialize;
@@ -27,6 +28,18 @@ fn stderr_line(msg: std::fmt::Arguments) {
 }
 
 /// Arguments of `stride planner`.
+/// The longest wait any process option asks for, ms: a heartbeat or an apex's
+/// deadline of an hour is already no controller; larger values overflowed a
+/// deadline's `Instant`.
+const MAX_WAIT_MS: u64 = 3_600_000;
+/// The longest start-up or idle wait, s: a day.
+const MAX_WAIT_S: u64 = 86_400;
+
+/// `demo --length`: the generators' range.
+fn course_length(s: &str) -> Result<f64, String> {
+    within(s, 5.0, stride_core::terrain::generate::MAX_LENGTH)
+}
+
 #[derive(Debug, Args)]
 pub struct PlannerCmd {
     #[command(flatten)]
@@ -38,12 +51,12 @@ pub struct PlannerCmd {
     prefix: String,
     /// Heartbeat period, ms: the controller flags the list stale when it hears
     /// nothing for its deadline.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=MAX_WAIT_MS))]
     heartbeat_ms: u64,
     /// Exit (cleanly, releasing the shared memory) after this long without a
     /// message from the robot side, s (0: never). SIGTERM and SIGINT also end it
     /// cleanly, idle or not.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u64).range(0..=MAX_WAIT_S))]
     max_idle_s: u64,
     /// Readers (controllers, monitors) the policies service admits, 1 to 64; one
     /// more is refused with an error naming this option.
@@ -178,14 +191,14 @@ pub struct ControllerCmd {
     #[arg(long, value_parser = apex, allow_hyphen_values = true, default_value = "0.3,1.5,0.5")]
     start: Apex,
     /// Most strides.
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 2000, value_parser = steps)]
     max_steps: usize,
     /// How long to wait at each apex for the planner's answer before going on with
-    /// the last list (flagged stale), ms.
-    #[arg(long, default_value_t = 2000)]
+    /// the last list (flagged stale), ms (1 to an hour).
+    #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(1..=MAX_WAIT_MS))]
     deadline_ms: u64,
-    /// How long to wait for a first list at start, s.
-    #[arg(long, default_value_t = 60)]
+    /// How long to wait for a first list at start, s (up to a day).
+    #[arg(long, default_value_t = 60, value_parser = clap::value_parser!(u64).range(0..=MAX_WAIT_S))]
     startup_s: u64,
     /// Print every apex on stderr (`controller: apex y,z,ydot`).
     #[arg(long)]
@@ -322,17 +335,17 @@ fn stop_gently(child: &mut std::process::Child) {
 /// Arguments of `stride demo`.
 #[derive(Debug, Args)]
 pub struct DemoCmd {
-    /// Length of the generated course, m.
-    #[arg(long, default_value_t = 30.0)]
+    /// Length of the generated course, m (as `stride course --length`).
+    #[arg(long, default_value = "30", allow_hyphen_values = true, value_parser = course_length)]
     length: f64,
     /// Seed of the course.
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Difficulty of the course in [0, 1].
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value = "0.5", allow_hyphen_values = true, value_parser = unit)]
     difficulty: f64,
-    /// Sensor range, m.
-    #[arg(long, default_value_t = 3.0)]
+    /// Sensor range, m (as `stride run --range`).
+    #[arg(long, default_value = "3", allow_hyphen_values = true, value_parser = sensor_range)]
     range: f64,
     /// Service-name prefix (default: one of this process's own).
     #[arg(long)]
