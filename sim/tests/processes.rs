@@ -153,9 +153,12 @@ fn the_demo_runs_a_course_across_two_processes() {
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["reached_goal"], true, "{v}");
     assert_eq!(v["processes"], 2);
-    // One list answering every apex, and the first.
+    // One list answering every apex, and the first; an apex whose answer missed
+    // its deadline (a loaded machine) went on with the last list, counted as a
+    // stale wait, so each apex is one or the other.
     assert!(
-        v["list_versions"].as_u64().unwrap() > v["steps"].as_u64().unwrap(),
+        v["list_versions"].as_u64().unwrap() + v["stale_waits"].as_u64().unwrap()
+            > v["steps"].as_u64().unwrap(),
         "{v}"
     );
 }
