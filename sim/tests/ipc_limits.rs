@@ -4,7 +4,8 @@
 //! a reader beyond `--max-readers` is told the limit. Every test uses its own
 //! service prefix.
 
-use std::io::{BufRead, BufReader};
+mod support;
+
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
@@ -38,13 +39,7 @@ impl Planner {
             .stderr(Stdio::piped())
             .spawn()
             .unwrap();
-        let (tx, lines) = mpsc::channel();
-        let err = child.stderr.take().unwrap();
-        std::thread::spawn(move || {
-            for l in BufReader::new(err).lines().map_while(Result::ok) {
-                let _ = tx.send(l);
-            }
-        });
+        let lines = support::stderr_lines(&mut child);
         let mut p = Planner {
             child,
             lines,

@@ -4,8 +4,9 @@
 //! planner is accepted; a controller killed and restarted gets the current list at
 //! once and the run continues. Every test uses its own service prefix.
 
+mod support;
+
 use serde_json::Value;
-use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
@@ -81,13 +82,7 @@ fn controller(
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    let (tx, rx) = mpsc::channel();
-    let err = c.stderr.take().unwrap();
-    std::thread::spawn(move || {
-        for l in BufReader::new(err).lines().map_while(Result::ok) {
-            let _ = tx.send(l);
-        }
-    });
+    let rx = support::stderr_lines(&mut c);
     (c, rx)
 }
 
