@@ -291,10 +291,14 @@ impl<'a> CoverageMap<'a> {
         delta: &Disturbance,
     ) -> bool {
         let arc = si.liftoff_foot_arc(&self.params, goal);
+        self.flight_clears(&arc, flight_span(&arc, landing), delta)
+    }
+
+    /// [`CoverageMap::stride_is_robust`] for the foot's flight `arc` over `[lo, hi]`.
+    fn flight_clears(&self, arc: &BallisticArc, (lo, hi): (f64, f64), delta: &Disturbance) -> bool {
         if arc.vy == 0.0 {
             return true;
         }
-        let (lo, hi) = self.flight_span(si, landing, goal);
         let z_at = |y: f64| {
             let t = (y - arc.y0) / arc.vy;
             arc.z0 + arc.vz * t - 0.5 * arc.g * t * t
@@ -310,17 +314,6 @@ impl<'a> CoverageMap<'a> {
             .all(|e| clears(e.y, e.height))
     }
 
-    /// The span `[lo, hi]` (m) of the foot's nominal flight from liftoff on `si` to
-    /// touchdown at height `landing`: the ground [`CoverageMap::stride_is_robust`]
-    /// reads.
-    fn flight_span(&self, si: &SituatedPolicy, landing: f64, goal: Apex) -> (f64, f64) {
-        let arc = si.liftoff_foot_arc(&self.params, goal);
-        let t_td = arc.descending_time_at(landing).unwrap_or(0.0);
-        let (ya, _) = arc.at(0.0);
-        let (yb, _) = arc.at(t_td);
-        (ya.min(yb), ya.max(yb))
-    }
-
     /// What a robust order reads of instance `a`: the cells of the δ-box around its
     /// goal, with one more missing part when its stride does not clear the edges
     /// under `δ` ([`CoverageMap::stride_is_robust`]).
@@ -332,10 +325,10 @@ impl<'a> CoverageMap<'a> {
     ) -> Cells {
         let mut cells = self.cells_of(&delta.box_around(a.goal));
         let clear = a.target.is_none_or(|t| {
-            let landing = situated[t].segment.height;
-            let (lo, hi) = self.flight_span(&situated[a.situated], landing, a.goal);
-            cells.read(lo, hi);
-            self.stride_is_robust(&situated[a.situated], landing, a.goal, delta)
+            let arc = situated[a.situated].liftoff_foot_arc(&self.params, a.goal);
+            let span = flight_span(&arc, situated[t].segment.height);
+            cells.read(span.0, span.1);
+            self.flight_clears(&arc, span, delta)
         });
         cells.missing += u32::from(!clear);
         cells
@@ -507,6 +500,15 @@ impl<'a> CoverageMap<'a> {
         }
         ts
     }
+}
+
+/// The span `[lo, hi]` (m) of the foot's flight `arc` from liftoff to touchdown at
+/// height `landing`: the ground [`CoverageMap::stride_is_robust`] reads.
+fn flight_span(arc: &BallisticArc, landing: f64) -> (f64, f64) {
+    let t_td = arc.descending_time_at(landing).unwrap_or(0.0);
+    let (ya, _) = arc.at(0.0);
+    let (yb, _) = arc.at(t_td);
+    (ya.min(yb), ya.max(yb))
 }
 
 /// Whether the closed rectangles `rects` cover the closed rectangle `ex × vx`:

@@ -152,10 +152,7 @@ impl OnlinePlanner {
     /// solve runs over vectors and one compressed cell → instances table; the only
     /// hash lookups are the cells' local numbers, in a table sized by the window.
     fn solve_robust(&mut self, members: &[SituatedId]) {
-        let local: FastMap<SituatedId, u32> = (0u32..)
-            .zip(members.iter().map(|&s| (s, ())))
-            .map(|(i, (s, ()))| (s, i))
-            .collect();
+        let local: FastMap<SituatedId, u32> = members.iter().copied().zip(0u32..).collect();
         let n = members.len();
         let CellRows {
             mut insts,
