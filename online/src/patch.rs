@@ -84,27 +84,31 @@ impl TerrainPatch {
         }
         let mut previous_to = f64::NEG_INFINITY;
         for (index, r) in self.regions.iter().enumerate() {
-            if !(r.from.is_finite() && r.to.is_finite() && r.height.is_finite() && r.from < r.to) {
-                return Err(PatchError::Region {
-                    index,
-                    from: r.from,
-                    to: r.to,
-                    height: r.height,
-                });
-            }
-            if let Err(TerrainError::OutOfBounds {
-                field,
-                value,
-                limit,
-                ..
-            }) = r.check(index)
-            {
-                return Err(PatchError::OutOfBounds {
-                    index,
+            // The terrain's own rule for one region (`Region::check`), named here as
+            // this patch's region.
+            match r.check(index) {
+                Ok(()) => {}
+                Err(TerrainError::OutOfBounds {
                     field,
                     value,
                     limit,
-                });
+                    ..
+                }) if r.from < r.to => {
+                    return Err(PatchError::OutOfBounds {
+                        index,
+                        field,
+                        value,
+                        limit,
+                    })
+                }
+                Err(_) => {
+                    return Err(PatchError::Region {
+                        index,
+                        from: r.from,
+                        to: r.to,
+                        height: r.height,
+                    })
+                }
             }
             if r.from < previous_to {
                 return Err(PatchError::Overlap {
