@@ -1,0 +1,74 @@
+//! [`WireError`]: why a list cannot be built or is refused.
+
+use thiserror::Error;
+
+/// Why a list cannot be built or is refused.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum WireError {
+    /// The header does not start with [`MAGIC`](super::MAGIC).
+    #[error("not a stride policy list: magic {found:#018x}, expected {expected:#018x}")]
+    BadMagic {
+        /// The magic found.
+        found: u64,
+        /// [`MAGIC`](super::MAGIC).
+        expected: u64,
+    },
+    /// The list was written in another layout version.
+    #[error("policy list format version {found}, this reader understands {expected}")]
+    FormatVersion {
+        /// The version found.
+        found: u32,
+        /// [`FORMAT_VERSION`](super::FORMAT_VERSION).
+        expected: u32,
+    },
+    /// The entry size differs from this build's.
+    #[error("policy entries of {found} bytes, this reader expects {expected}")]
+    EntrySize {
+        /// The size found.
+        found: u32,
+        /// `size_of::<PolicyEntry>()`.
+        expected: u32,
+    },
+    /// The list was planned with another configuration (parameters or templates).
+    #[error(
+        "policy list planned with configuration fingerprint {found:#018x}, this controller holds \
+         {expected:#018x}: other parameters or templates"
+    )]
+    Fingerprint {
+        /// The fingerprint found.
+        found: u64,
+        /// The controller's.
+        expected: u64,
+    },
+    /// The header's count disagrees with the slice.
+    #[error("header says {header} entries, the sample holds {slice}")]
+    CountMismatch {
+        /// `entry_count`.
+        header: u32,
+        /// The slice length.
+        slice: usize,
+    },
+    /// The segment table is inconsistent.
+    #[error("bad segment table: {0}")]
+    SegmentTable(&'static str),
+    /// A list spans more grid slots than the header's table holds.
+    #[error("the list spans {slots} segment slots, the header holds at most {max}")]
+    TooManySegments {
+        /// Slots needed.
+        slots: i64,
+        /// [`SEGMENT_SLOTS`](super::SEGMENT_SLOTS).
+        max: usize,
+    },
+    /// More entries than a `u32` counts.
+    #[error("{0} entries do not fit a u32 count")]
+    TooManyEntries(usize),
+    /// A source entry names a template the source has no regions for.
+    #[error("entry names template {template}, the source has {count}")]
+    UnknownTemplate {
+        /// The template index.
+        template: usize,
+        /// Number of templates.
+        count: usize,
+    },
+}
