@@ -58,6 +58,7 @@ pub mod flight;
 pub mod goal_set;
 pub mod index;
 pub mod instantiate;
+pub mod list_source;
 pub mod model;
 pub mod plan;
 mod plan_limits;

@@ -12,6 +12,7 @@ pub mod batch;
 pub mod cost;
 pub mod known;
 pub mod limits;
+pub mod list_source;
 pub mod patch;
 pub mod planner;
 pub mod runtime;

@@ -1,5 +1,5 @@
 //! Building a list from a planner: [`ListSource`] (a `Plan` or an
-//! `OnlinePlanner`), [`prepare_list`] (the layout, entries made on demand),
+//! `OnlinePlanner`; the trait is core's, re-exported here), [`prepare_list`] (the layout, entries made on demand),
 //! [`build_list`] (collected), [`index_entries`] (the same layout for entries
 //! made by hand), and the segment table they share.
 //!
@@ -12,94 +12,7 @@ use super::{
     config_fingerprint, PolicyEntry, PolicyList, PolicyListHeader, WireError, FLAG_GOAL_POLICY,
     FLAG_SELECTABLE, SEGMENT_SLOTS,
 };
-use stride_core::model::Apex;
-use stride_core::plan::{Plan, PlanConfig};
-use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
-use stride_core::region::TemplateRegions;
-
-/// One entry of a [`ListSource`].
-#[derive(Debug, Clone, Copy)]
-pub struct SourceEntry<'a> {
-    /// Stable id of the instantiated policy.
-    pub policy: PolicyId,
-    /// Stable id of its situated policy.
-    pub situated_id: SituatedId,
-    /// Position in the deployment.
-    pub rank: u32,
-    /// Cost to the goal.
-    pub cost: f64,
-    /// The situated policy.
-    pub situated: &'a SituatedPolicy,
-    /// The instantiated policy.
-    pub instantiated: &'a InstantiatedPolicy,
-}
-
-/// What a policy list is built from: a static [`Plan`] now, the online planner
-/// later.
-pub trait ListSource {
-    /// The configuration planned with (for [`config_fingerprint`]).
-    fn config(&self) -> &PlanConfig;
-    /// Regions of each template, indexed by `SituatedPolicy::template`.
-    fn regions(&self) -> &[TemplateRegions];
-    /// The global goal.
-    fn goal(&self) -> Apex;
-    /// The deployed policies, in any order.
-    fn entries(&self) -> Box<dyn Iterator<Item = SourceEntry<'_>> + '_>;
-}
-
-impl ListSource for Plan {
-    fn config(&self) -> &PlanConfig {
-        &self.config
-    }
-    fn regions(&self) -> &[TemplateRegions] {
-        &self.regions
-    }
-    fn goal(&self) -> Apex {
-        self.goal
-    }
-    /// The deployment's order; the cost is the rank (a static plan has no
-    /// cost-to-goal).
-    fn entries(&self) -> Box<dyn Iterator<Item = SourceEntry<'_>> + '_> {
-        Box::new(self.deployment.order.iter().map(move |&id| {
-            let a = &self.instantiated[id];
-            let rank = self.deployment.rank[id];
-            SourceEntry {
-                policy: id,
-                situated_id: a.situated,
-                rank,
-                cost: f64::from(rank),
-                situated: &self.situated[a.situated],
-                instantiated: a,
-            }
-        }))
-    }
-}
-
-/// The online planner's deployment: its order and costs-to-goal.
-impl ListSource for stride_online::OnlinePlanner {
-    fn config(&self) -> &PlanConfig {
-        &self.config().plan
-    }
-    fn regions(&self) -> &[TemplateRegions] {
-        self.regions()
-    }
-    fn goal(&self) -> Apex {
-        self.goal()
-    }
-    fn entries(&self) -> Box<dyn Iterator<Item = SourceEntry<'_>> + '_> {
-        Box::new(self.deployed().enumerate().map(move |(rank, (key, id))| {
-            let a = &self.instantiated()[id];
-            SourceEntry {
-                policy: id,
-                situated_id: a.situated,
-                rank: rank as u32,
-                cost: key.cost(),
-                situated: &self.situated()[a.situated],
-                instantiated: a,
-            }
-        }))
-    }
-}
+pub use stride_core::list_source::{ListSource, SourceEntry};
 
 fn make_entry(e: &SourceEntry<'_>, t: &stride_core::template::PolicyTemplate) -> PolicyEntry {
     let s = e.situated;
