@@ -25,7 +25,34 @@ struct PublisherArgs {
     exit_when_done: bool,
 }
 
-fn parse_publisher(args: &[String]) -> Result<PublisherArgs, String> {
+/// A stand-in's command line it cannot read.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ArgError {
+    /// A flag given without its value.
+    #[error("{flag} needs a value")]
+    MissingValue {
+        /// The flag.
+        flag: String,
+    },
+    /// A value that is not a whole number.
+    #[error("{flag}: {source}")]
+    Number {
+        /// The flag.
+        flag: String,
+        /// Why it does not parse.
+        #[source]
+        source: std::num::ParseIntError,
+    },
+    /// A flag the stand-in does not know.
+    #[error("unknown argument {flag}")]
+    Unknown {
+        /// The flag.
+        flag: String,
+    },
+}
+
+fn parse_publisher(args: &[String]) -> Result<PublisherArgs, ArgError> {
     let mut a = PublisherArgs {
         prefix: "stride".into(),
         entries: 1000,
@@ -36,8 +63,16 @@ fn parse_publisher(args: &[String]) -> Result<PublisherArgs, String> {
     };
     let mut it = args.iter().cloned();
     while let Some(flag) = it.next() {
-        let mut val = || it.next().ok_or(format!("{flag} needs a value"));
-        let num = |s: String| s.parse::<u64>().map_err(|e| format!("{flag}: {e}"));
+        let mut val = || {
+            it.next()
+                .ok_or_else(|| ArgError::MissingValue { flag: flag.clone() })
+        };
+        let num = |s: String| {
+            s.parse::<u64>().map_err(|source| ArgError::Number {
+                flag: flag.clone(),
+                source,
+            })
+        };
         match flag.as_str() {
             "--prefix" => a.prefix = val()?,
             "--entries" => a.entries = num(val()?)? as usize,
@@ -45,7 +80,7 @@ fn parse_publisher(args: &[String]) -> Result<PublisherArgs, String> {
             "--period-ms" => a.period = Duration::from_millis(num(val()?)?),
             "--format-version" => a.format_version = Some(num(val()?)? as u32),
             "--exit-when-done" => a.exit_when_done = true,
-            _ => return Err(format!("unknown argument {flag}")),
+            _ => return Err(ArgError::Unknown { flag }),
         }
     }
     Ok(a)
@@ -110,7 +145,7 @@ struct ControllerArgs {
     select: bool,
 }
 
-fn parse_controller(args: &[String]) -> Result<ControllerArgs, String> {
+fn parse_controller(args: &[String]) -> Result<ControllerArgs, ArgError> {
     let mut a = ControllerArgs {
         prefix: "stride".into(),
         stale: Duration::from_millis(200),
@@ -119,18 +154,24 @@ fn parse_controller(args: &[String]) -> Result<ControllerArgs, String> {
     };
     let mut it = args.iter().cloned();
     while let Some(flag) = it.next() {
-        let mut val = || it.next().ok_or(format!("{flag} needs a value"));
+        let mut val = || {
+            it.next()
+                .ok_or_else(|| ArgError::MissingValue { flag: flag.clone() })
+        };
         let ms = |s: String| {
             s.parse::<u64>()
                 .map(Duration::from_millis)
-                .map_err(|e| format!("{flag}: {e}"))
+                .map_err(|source| ArgError::Number {
+                    flag: flag.clone(),
+                    source,
+                })
         };
         match flag.as_str() {
             "--prefix" => a.prefix = val()?,
             "--stale-ms" => a.stale = ms(val()?)?,
             "--run-ms" => a.run = Some(ms(val()?)?),
             "--select" => a.select = true,
-            _ => return Err(format!("unknown argument {flag}")),
+            _ => return Err(ArgError::Unknown { flag }),
         }
     }
     Ok(a)

@@ -214,3 +214,21 @@ fn a_burst_longer_than_the_terrain_buffer_loses_nothing() {
     let want: Vec<f64> = (0..n).map(|i| i as f64).collect();
     assert_eq!(got, want);
 }
+
+#[test]
+fn a_name_iceoryx2_refuses_keeps_iceoryx2s_error_as_its_source() {
+    // iceoryx2 reserves service names starting with "iox2://"; node names may.
+    let o = IpcOptions::with_prefix(format!("iox2://{}", std::process::id()));
+    let err = PolicyPublisher::new(&o).expect_err("a reserved service name");
+    let IpcError::Name { name, .. } = &err else {
+        panic!("expected IpcError::Name, got {err:?}");
+    };
+    assert!(name.ends_with("/policies"), "{name}");
+    let source = std::error::Error::source(&err).expect("iceoryx2's error as the source");
+    assert!(
+        source
+            .downcast_ref::<iceoryx2::service::service_name::ServiceNameError>()
+            .is_some(),
+        "source is not iceoryx2's ServiceNameError: {source:?}"
+    );
+}

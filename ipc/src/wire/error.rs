@@ -51,7 +51,7 @@ pub enum WireError {
     },
     /// The segment table is inconsistent.
     #[error("bad segment table: {0}")]
-    SegmentTable(&'static str),
+    SegmentTable(TableFault),
     /// A list spans more grid slots than the header's table holds.
     #[error("the list spans {slots} segment slots, the header holds at most {max}")]
     TooManySegments {
@@ -71,4 +71,31 @@ pub enum WireError {
         /// Number of templates.
         count: usize,
     },
+}
+
+/// What is wrong with a header's segment table ([`WireError::SegmentTable`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Error)]
+#[non_exhaustive]
+pub enum TableFault {
+    /// `segment_slots` above [`SEGMENT_SLOTS`](super::SEGMENT_SLOTS).
+    #[error("more slots than the table holds")]
+    TooManySlots,
+    /// Entries, but `segment_slots` is 0.
+    #[error("entries but no slots")]
+    NoSlots,
+    /// `half_length` is not positive and finite (with entries).
+    #[error("half length not positive and finite")]
+    HalfLength,
+    /// `reach_lo` or `reach_hi` is not finite.
+    #[error("reach not finite")]
+    Reach,
+    /// `slot_start[0] ≠ 0` or `slot_start[segment_slots] ≠ entry_count`.
+    #[error("slot table must start at 0 and end at the count")]
+    Ends,
+    /// Some `slot_start[j] > slot_start[j + 1]`.
+    #[error("slot starts decrease")]
+    Decreasing,
+    /// Some `slot_selectable_end[j]` outside `[slot_start[j], slot_start[j + 1]]`.
+    #[error("a selectable end lies outside its slot")]
+    SelectableEnd,
 }

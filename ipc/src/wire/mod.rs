@@ -30,7 +30,7 @@ pub mod view;
 
 pub use build::{build_list, index_entries, prepare_list, ListSource, PreparedList, SourceEntry};
 pub use controller::ListController;
-pub use error::WireError;
+pub use error::{TableFault, WireError};
 pub use fingerprint::config_fingerprint;
 pub use layout::{
     PolicyEntry, PolicyList, PolicyListHeader, FLAG_GOAL_POLICY, FLAG_SELECTABLE, FORMAT_VERSION,

@@ -1,7 +1,9 @@
 //! [`ListView`]: a received list, checked ([`check_header`]), with the lookups by
 //! segment the controller reads.
 
-use super::{PolicyEntry, PolicyListHeader, WireError, FORMAT_VERSION, MAGIC, SEGMENT_SLOTS};
+use super::{
+    PolicyEntry, PolicyListHeader, TableFault, WireError, FORMAT_VERSION, MAGIC, SEGMENT_SLOTS,
+};
 
 /// A header and its entries, checked: what the controller selects on. Borrowed
 /// from shared memory; nothing is copied.
@@ -54,27 +56,23 @@ pub fn check_header(
     }
     let slots = header.segment_slots as usize;
     if slots > SEGMENT_SLOTS {
-        return Err(WireError::SegmentTable("more slots than the table holds"));
+        return Err(WireError::SegmentTable(TableFault::TooManySlots));
     }
     if entries_len > 0 && slots == 0 {
-        return Err(WireError::SegmentTable("entries but no slots"));
+        return Err(WireError::SegmentTable(TableFault::NoSlots));
     }
     if entries_len > 0 && !(header.half_length > 0.0 && header.half_length.is_finite()) {
-        return Err(WireError::SegmentTable(
-            "half length not positive and finite",
-        ));
+        return Err(WireError::SegmentTable(TableFault::HalfLength));
     }
     if !(header.reach_lo.is_finite() && header.reach_hi.is_finite()) {
-        return Err(WireError::SegmentTable("reach not finite"));
+        return Err(WireError::SegmentTable(TableFault::Reach));
     }
     let table = &header.slot_start[..=slots];
     if table[0] != 0 || table[slots] != header.entry_count {
-        return Err(WireError::SegmentTable(
-            "slot table must start at 0 and end at the count",
-        ));
+        return Err(WireError::SegmentTable(TableFault::Ends));
     }
     if table.windows(2).any(|w| w[0] > w[1]) {
-        return Err(WireError::SegmentTable("slot starts decrease"));
+        return Err(WireError::SegmentTable(TableFault::Decreasing));
     }
     let sel = &header.slot_selectable_end[..slots];
     if sel
@@ -82,9 +80,7 @@ pub fn check_header(
         .zip(table.windows(2))
         .any(|(&e, w)| e < w[0] || e > w[1])
     {
-        return Err(WireError::SegmentTable(
-            "a selectable end lies outside its slot",
-        ));
+        return Err(WireError::SegmentTable(TableFault::SelectableEnd));
     }
     Ok(())
 }

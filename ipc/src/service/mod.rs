@@ -52,7 +52,10 @@ use iceoryx2::sample::Sample;
 use iceoryx2::service::ipc;
 use stride_core::model::Apex;
 use stride_core::terrain::Region;
-use thiserror::Error;
+
+mod error;
+use error::ice;
+pub use error::{IceoryxOp, IceoryxSource, IpcError};
 
 use crate::wire::{check_header, ListView, PolicyEntry, PolicyList, PolicyListHeader, WireError};
 
@@ -97,86 +100,6 @@ pub const TERRAIN_BUFFER: usize = 256;
 /// `limits::MAX_PATCH_LENGTH`, takes about 3 s), short enough that a planner that
 /// died without cleaning up does not stop the robot side for long.
 pub const TERRAIN_SEND_PATIENCE: Duration = Duration::from_secs(5);
-
-/// Why an IPC operation failed.
-#[derive(Debug, Error)]
-#[non_exhaustive]
-pub enum IpcError {
-    /// A service or node name iceoryx2 refuses.
-    #[error("invalid iceoryx2 name {name:?}: {detail}")]
-    Name {
-        /// The name.
-        name: String,
-        /// iceoryx2's reason.
-        detail: String,
-    },
-    /// An iceoryx2 call failed.
-    #[error("iceoryx2: {op} failed: {detail}")]
-    Iceoryx {
-        /// What was attempted.
-        op: &'static str,
-        /// iceoryx2's error.
-        detail: String,
-    },
-    /// A received list was refused; the previously held list (if any) is kept.
-    #[error("policy list refused: {0}")]
-    Refused(#[from] WireError),
-    /// A terrain patch with more regions than [`PATCH_REGIONS`].
-    #[error("a terrain patch holds at most {max} regions, got {got}")]
-    PatchTooLarge {
-        /// Regions given.
-        got: usize,
-        /// [`PATCH_REGIONS`].
-        max: usize,
-    },
-    /// The policies service has all the readers it admits.
-    #[error("the policies service '{service}' admits at most {max} readers and has them all; start `stride planner` with a larger --max-readers (at most {limit})", limit = MAX_READERS)]
-    TooManyReaders {
-        /// The service.
-        service: String,
-        /// Readers it admits.
-        max: usize,
-    },
-    /// The policies service has all the nodes it admits (readers, planners).
-    #[error("the policies service '{service}' has all the processes it admits (twice its readers, plus 4); start `stride planner` with a larger --max-readers (at most {limit})", limit = MAX_READERS)]
-    TooManyNodes {
-        /// The service.
-        service: String,
-    },
-    /// The policies service exists (opened first by a reader) with room for
-    /// fewer readers than asked for.
-    #[error("the policies service '{service}' already exists with room for fewer than {asked} readers (a controller started before the planner creates it for {default}); start the planner first, or with --max-readers {default}", default = DEFAULT_MAX_READERS)]
-    ReadersUnavailable {
-        /// The service.
-        service: String,
-        /// Readers asked for.
-        asked: usize,
-    },
-    /// `IpcOptions::max_readers` out of range.
-    #[error("max readers must be in 1..={max}, got {got}")]
-    ReadersOutOfRange {
-        /// Asked for.
-        got: usize,
-        /// [`MAX_READERS`].
-        max: usize,
-    },
-    /// The planner did not take a terrain patch for [`TERRAIN_SEND_PATIENCE`]
-    /// (its buffer of [`TERRAIN_BUFFER`] stayed full): the patch is not delivered.
-    #[error("a terrain patch was not delivered: the planner's buffer of {buffer} patches stayed full for {patience:?} (planner busy or gone)")]
-    TerrainUndelivered {
-        /// [`TERRAIN_BUFFER`].
-        buffer: usize,
-        /// [`TERRAIN_SEND_PATIENCE`].
-        patience: Duration,
-    },
-}
-
-fn ice<E: Debug>(op: &'static str) -> impl FnOnce(E) -> IpcError {
-    move |e| IpcError::Iceoryx {
-        op,
-        detail: format!("{e:?}"),
-    }
-}
 
 /// Where the services live and how nodes are made.
 #[derive(Debug, Clone)]
@@ -226,7 +149,7 @@ impl IpcOptions {
         let s = format!("{}/{suffix}", self.prefix);
         ServiceName::new(&s).map_err(|e| IpcError::Name {
             name: s.clone(),
-            detail: format!("{e:?}"),
+            source: Box::new(e),
         })
     }
 
@@ -243,13 +166,13 @@ impl IpcOptions {
         let name = format!("{}/{role}", self.prefix);
         let node_name = NodeName::new(&name).map_err(|e| IpcError::Name {
             name: name.clone(),
-            detail: format!("{e:?}"),
+            source: Box::new(e),
         })?;
         let node = NodeBuilder::new()
             .name(&node_name)
             .config(&self.config)
             .create::<Ipc>()
-            .map_err(ice("creating a node"))?;
+            .map_err(ice(IceoryxOp::CreateNode))?;
         Ok((node, removed))
     }
 
@@ -275,7 +198,7 @@ impl IpcOptions {
             }
             CallbackProgression::Continue
         })
-        .map_err(ice("listing nodes"))?;
+        .map_err(ice(IceoryxOp::ListNodes))?;
         Ok(out)
     }
 
@@ -292,7 +215,7 @@ impl IpcOptions {
             }
             CallbackProgression::Continue
         })
-        .map_err(ice("listing services"))?;
+        .map_err(ice(IceoryxOp::ListServices))?;
         Ok(out)
     }
 
@@ -308,7 +231,7 @@ impl IpcOptions {
             }
             CallbackProgression::Continue
         })
-        .map_err(ice("listing nodes"))?;
+        .map_err(ice(IceoryxOp::ListNodes))?;
         let mut c = Cleanup::default();
         for view in dead {
             match view.try_remove_stale_resources() {
@@ -387,7 +310,7 @@ fn policies_service(
                     service: o.policies(),
                 })
             }
-            Err(e) => return Err(ice("opening the policies service")(e)),
+            Err(e) => return Err(ice(IceoryxOp::OpenPolicies)(e)),
         }
     }
     base()
@@ -405,7 +328,7 @@ fn policies_service(
                 service: o.policies(),
                 asked: o.max_readers,
             },
-            e => ice("opening the policies service")(e),
+            e => ice(IceoryxOp::OpenPolicies)(e),
         })
 }
 
@@ -413,13 +336,13 @@ fn event_service(node: &Node<Ipc>, o: &IpcOptions, suffix: &str) -> Result<Event
     node.service_builder(&o.name(suffix)?)
         .event()
         .open_or_create()
-        .map_err(ice("opening an event service"))
+        .map_err(ice(IceoryxOp::OpenEvent))
 }
 
 fn notify(n: &Notifier<Ipc>, id: usize) -> Result<(), IpcError> {
     n.notify_with_custom_event_id(EventId::new(id))
         .map(|_| ())
-        .map_err(ice("notifying"))
+        .map_err(ice(IceoryxOp::Notify))
 }
 
 /// The planner's end of `{prefix}/policies`.
@@ -452,11 +375,11 @@ impl PolicyPublisher {
             .initial_max_slice_len(1024)
             .allocation_strategy(AllocationStrategy::PowerOfTwo)
             .create()
-            .map_err(ice("creating the policies publisher"))?;
+            .map_err(ice(IceoryxOp::CreatePoliciesPublisher))?;
         let ready = ready_service
             .notifier_builder()
             .create()
-            .map_err(ice("creating the list notifier"))?;
+            .map_err(ice(IceoryxOp::CreateListNotifier))?;
         Ok(PolicyPublisher {
             publisher,
             ready,
@@ -489,10 +412,10 @@ impl PolicyPublisher {
         let sample = self
             .publisher
             .loan_slice_uninit(list.entries.len())
-            .map_err(ice("loaning a list sample"))?;
+            .map_err(ice(IceoryxOp::LoanList))?;
         let mut sample = sample.write_from_slice(&list.entries);
         *sample.user_header_mut() = header;
-        sample.send().map_err(ice("sending a list"))?;
+        sample.send().map_err(ice(IceoryxOp::SendList))?;
         self.last_version = version;
         notify(&self.ready, EVENT_LIST)?;
         Ok(version)
@@ -514,7 +437,7 @@ impl PolicyPublisher {
         let sample = self
             .publisher
             .loan_slice_uninit(n)
-            .map_err(ice("loaning a list sample"))?;
+            .map_err(ice(IceoryxOp::LoanList))?;
         let mut sample = sample.write_from_fn(entry);
         let version = self.last_version.saturating_add(1).max(now_ns());
         let h = sample.user_header_mut();
@@ -522,7 +445,7 @@ impl PolicyPublisher {
         h.list_version = version;
         h.entry_count = count;
         h.stamp_ns = now_ns();
-        sample.send().map_err(ice("sending a list"))?;
+        sample.send().map_err(ice(IceoryxOp::SendList))?;
         self.last_version = version;
         notify(&self.ready, EVENT_LIST)?;
         Ok(version)
@@ -542,7 +465,7 @@ impl PolicyPublisher {
     pub fn update_connections(&self) -> Result<(), IpcError> {
         self.publisher
             .update_connections()
-            .map_err(ice("updating connections"))?;
+            .map_err(ice(IceoryxOp::UpdateConnections))?;
         notify(&self.ready, EVENT_LIST)
     }
 
@@ -612,17 +535,17 @@ impl PolicySubscriber {
                     max: policies.static_config().max_subscribers(),
                 }
             }
-            e => ice("creating the policies subscriber")(e),
+            e => ice(IceoryxOp::CreatePoliciesSubscriber)(e),
         }
             })?;
         let listener = ready_service
             .listener_builder()
             .create()
-            .map_err(ice("creating the list listener"))?;
+            .map_err(ice(IceoryxOp::CreateListListener))?;
         let hello = wake_service
             .notifier_builder()
             .create()
-            .map_err(ice("creating the hello notifier"))?;
+            .map_err(ice(IceoryxOp::CreateHelloNotifier))?;
         notify(&hello, EVENT_HELLO)?;
         Ok(PolicySubscriber {
             current: None,
@@ -650,7 +573,7 @@ impl PolicySubscriber {
         let mut heard = false;
         self.listener
             .try_wait(|_| heard = true)
-            .map_err(ice("reading list events"))?;
+            .map_err(ice(IceoryxOp::ReadListEvents))?;
         if heard {
             self.last_heard = Some(Instant::now());
         }
@@ -665,7 +588,7 @@ impl PolicySubscriber {
         let mut heard = false;
         self.listener
             .timed_wait(|_| heard = true, timeout)
-            .map_err(ice("waiting for list events"))?;
+            .map_err(ice(IceoryxOp::WaitListEvents))?;
         if heard {
             self.last_heard = Some(Instant::now());
         }
@@ -675,7 +598,11 @@ impl PolicySubscriber {
     fn take_samples(&mut self) -> Result<Option<u64>, IpcError> {
         let mut accepted = None;
         let mut refused = None;
-        while let Some(sample) = self.subscriber.receive().map_err(ice("receiving a list"))? {
+        while let Some(sample) = self
+            .subscriber
+            .receive()
+            .map_err(ice(IceoryxOp::ReceiveList))?
+        {
             let h = sample.user_header();
             if let Err(e) = check_header(h, sample.payload().len(), self.fingerprint) {
                 self.refused += 1;
@@ -886,7 +813,7 @@ fn apex_service(node: &Node<Ipc>, o: &IpcOptions) -> Result<ApexFactory, IpcErro
         .max_subscribers(4)
         .max_nodes(8)
         .open_or_create()
-        .map_err(ice("opening the apex service"))
+        .map_err(ice(IceoryxOp::OpenApex))
 }
 
 fn terrain_service(node: &Node<Ipc>, o: &IpcOptions) -> Result<TerrainFactory, IpcError> {
@@ -899,7 +826,7 @@ fn terrain_service(node: &Node<Ipc>, o: &IpcOptions) -> Result<TerrainFactory, I
         .max_subscribers(4)
         .max_nodes(8)
         .open_or_create()
-        .map_err(ice("opening the terrain service"))
+        .map_err(ice(IceoryxOp::OpenTerrain))
 }
 
 /// The controller's (or sensor's) way back to the planner: apex states and
@@ -929,7 +856,7 @@ impl PlannerLink {
             apex: apex_s
                 .publisher_builder()
                 .create()
-                .map_err(ice("creating the apex publisher"))?,
+                .map_err(ice(IceoryxOp::CreateApexPublisher))?,
             terrain: terrain_s
                 .publisher_builder()
                 .set_backpressure_handler(|info: &BackpressureInfo| {
@@ -940,11 +867,11 @@ impl PlannerLink {
                     }
                 })
                 .create()
-                .map_err(ice("creating the terrain publisher"))?,
+                .map_err(ice(IceoryxOp::CreateTerrainPublisher))?,
             wake: wake_s
                 .notifier_builder()
                 .create()
-                .map_err(ice("creating the wake notifier"))?,
+                .map_err(ice(IceoryxOp::CreateWakeNotifier))?,
             _services: (apex_s, terrain_s, wake_s),
             _node: node,
         })
@@ -952,7 +879,7 @@ impl PlannerLink {
 
     /// Sends an apex state and wakes the planner.
     pub fn send_apex(&self, m: &ApexMsg) -> Result<(), IpcError> {
-        self.apex.send_copy(*m).map_err(ice("sending an apex"))?;
+        self.apex.send_copy(*m).map_err(ice(IceoryxOp::SendApex))?;
         notify(&self.wake, EVENT_APEX)
     }
 
@@ -969,7 +896,7 @@ impl PlannerLink {
         loop {
             let delivered = self.terrain.send_copy(*m).map_err(|e| match e {
                 SendError::UnableToDeliver => undelivered(),
-                e => ice("sending a terrain patch")(e),
+                e => ice(IceoryxOp::SendTerrain)(e),
             })?;
             // iceoryx2 holds the sender back only on a connection both ends have
             // established; a subscriber that has not taken a sample since this
@@ -1032,15 +959,15 @@ impl PlannerInbox {
             apex: apex_s
                 .subscriber_builder()
                 .create()
-                .map_err(ice("creating the apex subscriber"))?,
+                .map_err(ice(IceoryxOp::CreateApexSubscriber))?,
             terrain: terrain_s
                 .subscriber_builder()
                 .create()
-                .map_err(ice("creating the terrain subscriber"))?,
+                .map_err(ice(IceoryxOp::CreateTerrainSubscriber))?,
             wake: wake_s
                 .listener_builder()
                 .create()
-                .map_err(ice("creating the wake listener"))?,
+                .map_err(ice(IceoryxOp::CreateWakeListener))?,
             _services: (apex_s, terrain_s, wake_s),
             _node: node,
         })
@@ -1056,7 +983,7 @@ impl PlannerInbox {
         let mut inb = Inbound::default();
         self.wake
             .try_wait(|a| inb.hello |= a.id.as_value() == EVENT_HELLO)
-            .map_err(ice("reading wake events"))?;
+            .map_err(ice(IceoryxOp::ReadWakeEvents))?;
         self.drain(inb)
     }
 
@@ -1065,18 +992,18 @@ impl PlannerInbox {
         let mut inb = Inbound::default();
         self.wake
             .timed_wait(|a| inb.hello |= a.id.as_value() == EVENT_HELLO, timeout)
-            .map_err(ice("waiting for wake events"))?;
+            .map_err(ice(IceoryxOp::WaitWakeEvents))?;
         self.drain(inb)
     }
 
     fn drain(&self, mut inb: Inbound) -> Result<Inbound, IpcError> {
-        while let Some(s) = self.apex.receive().map_err(ice("receiving an apex"))? {
+        while let Some(s) = self.apex.receive().map_err(ice(IceoryxOp::ReceiveApex))? {
             inb.apexes.push(*s.payload());
         }
         while let Some(s) = self
             .terrain
             .receive()
-            .map_err(ice("receiving a terrain patch"))?
+            .map_err(ice(IceoryxOp::ReceiveTerrain))?
         {
             inb.patches.push(*s.payload());
         }
