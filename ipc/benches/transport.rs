@@ -37,7 +37,7 @@ use stride_core::terrain::Terrain;
 use stride_ipc::service::{now_ns, IpcOptions, PolicyPublisher, PolicySubscriber};
 use stride_ipc::wire::{
     build_list, check_header, synthetic_list, ListController, PolicyEntry, PolicyList,
-    PolicyListHeader, SEGMENT_SLOTS,
+    PolicyListHeader, TemplateRanges, SEGMENT_SLOTS,
 };
 
 const SIZES: [usize; 3] = [1_000, 10_000, 40_000];
@@ -184,6 +184,21 @@ fn put_f64(b: &mut Vec<u8>, v: f64) {
 }
 
 /// Manual serialisation, field by field, little-endian.
+fn template_numbers(t: &TemplateRanges) -> [f64; 10] {
+    [
+        t.energy_lo,
+        t.energy_hi,
+        t.velocity_lo,
+        t.velocity_hi,
+        t.dy_lo,
+        t.dy_hi,
+        t.theta_lo,
+        t.theta_hi,
+        t.k_lo,
+        t.k_hi,
+    ]
+}
+
 fn serialise(h: &PolicyListHeader, entries: &[PolicyEntry], b: &mut Vec<u8>) {
     b.clear();
     put_u64(b, 0); // length, patched below
@@ -208,6 +223,18 @@ fn serialise(h: &PolicyListHeader, entries: &[PolicyEntry], b: &mut Vec<u8>) {
     put_u32(b, h.segment_slots);
     for &s in h.slot_start.iter().chain(&h.slot_selectable_end) {
         put_u32(b, s);
+    }
+    // The model block: the templates in use only.
+    for v in [h.template_count, h.slip_enabled, h.collision_enabled] {
+        put_u32(b, v);
+    }
+    for &v in [h.mass, h.rho0, h.g, h.body_radius].iter().chain(&h.slip) {
+        put_f64(b, v);
+    }
+    for t in &h.templates[..h.template_count as usize] {
+        for v in template_numbers(t) {
+            put_f64(b, v);
+        }
     }
     for e in entries {
         put_u64(b, e.policy_id);
@@ -286,6 +313,32 @@ fn deserialise(b: &[u8]) -> (PolicyListHeader, Vec<PolicyEntry>) {
     }
     for s in h.slot_selectable_end.iter_mut() {
         *s = c.u32();
+    }
+    h.template_count = c.u32();
+    h.slip_enabled = c.u32();
+    h.collision_enabled = c.u32();
+    (h.mass, h.rho0, h.g, h.body_radius) = (c.f64(), c.f64(), c.f64(), c.f64());
+    for v in h.slip.iter_mut() {
+        *v = c.f64();
+    }
+    let n = (h.template_count as usize).min(h.templates.len());
+    for t in h.templates.iter_mut().take(n) {
+        let mut v = [0.0; 10];
+        for x in v.iter_mut() {
+            *x = c.f64();
+        }
+        *t = TemplateRanges {
+            energy_lo: v[0],
+            energy_hi: v[1],
+            velocity_lo: v[2],
+            velocity_hi: v[3],
+            dy_lo: v[4],
+            dy_hi: v[5],
+            theta_lo: v[6],
+            theta_hi: v[7],
+            k_lo: v[8],
+            k_hi: v[9],
+        };
     }
     let entries = (0..h.entry_count)
         .map(|_| PolicyEntry {

@@ -4,7 +4,9 @@
 use std::mem::{offset_of, size_of, size_of_val};
 
 use stride_ipc::service::{ApexMsg, PatchRegion, TerrainPatchMsg};
-use stride_ipc::wire::{PolicyEntry, PolicyListHeader};
+use stride_ipc::wire::{
+    PolicyEntry, PolicyListHeader, TemplateRanges, FORMAT_VERSION, MAX_TEMPLATES,
+};
 
 const DOC: &str = include_str!("../../docs/IPC.md");
 
@@ -81,7 +83,31 @@ fn the_documented_layout_is_the_real_one() {
             segment_slots: "u32",
             slot_start: "[u32; 1025]",
             slot_selectable_end: "[u32; 1024]",
-            reserved: "u32",
+            template_count: "u32",
+            mass: "f64",
+            rho0: "f64",
+            g: "f64",
+            slip_enabled: "u32",
+            collision_enabled: "u32",
+            slip: "[f64; 7]",
+            body_radius: "f64",
+            templates: "[TemplateRanges; 64]",
+        }),
+    );
+    check(
+        "TemplateRanges",
+        size_of::<TemplateRanges>(),
+        layout!(TemplateRanges {
+            energy_lo: "f64",
+            energy_hi: "f64",
+            velocity_lo: "f64",
+            velocity_hi: "f64",
+            dy_lo: "f64",
+            dy_hi: "f64",
+            theta_lo: "f64",
+            theta_hi: "f64",
+            k_lo: "f64",
+            k_hi: "f64",
         }),
     );
     check("PolicyEntry", size_of::<PolicyEntry>(), entry_layout());
@@ -157,4 +183,87 @@ fn entry_layout() -> Vec<(&'static str, usize, usize, &'static str)> {
         flags: "u32",
         reserved: "u32",
     )
+}
+
+/// Size and alignment of every wire type by its name.
+fn real_size(name: &str) -> Option<(usize, usize)> {
+    use std::mem::align_of;
+    Some(match name {
+        "PolicyListHeader" => (
+            size_of::<PolicyListHeader>(),
+            align_of::<PolicyListHeader>(),
+        ),
+        "PolicyEntry" => (size_of::<PolicyEntry>(), align_of::<PolicyEntry>()),
+        "TemplateRanges" => (size_of::<TemplateRanges>(), align_of::<TemplateRanges>()),
+        "ApexMsg" => (size_of::<ApexMsg>(), align_of::<ApexMsg>()),
+        "TerrainPatchMsg" => (size_of::<TerrainPatchMsg>(), align_of::<TerrainPatchMsg>()),
+        "PatchRegion" => (size_of::<PatchRegion>(), align_of::<PatchRegion>()),
+        _ => return None,
+    })
+}
+
+/// The number written after `at` in `s` (digits, thin spaces allowed), if any.
+fn number_after(s: &str, at: usize) -> Option<usize> {
+    let digits: String = s[at..]
+        .chars()
+        .take_while(|c| c.is_ascii_digit() || *c == ' ' || *c == '\u{202f}')
+        .filter(char::is_ascii_digit)
+        .collect();
+    digits.parse().ok()
+}
+
+/// Every size the document states for a wire type, in the two forms it uses
+/// (`` `T`: N bytes, alignment A `` and `` `stride::T` (size N, alignment A) ``),
+/// is the real one; so are the entry size, the format version and the
+/// template capacity it quotes.
+#[test]
+fn every_size_the_document_states_is_the_real_one() {
+    let mut seen = 0;
+    for (i, _) in DOC.match_indices("` (size ") {
+        let name_start = DOC[..i].rfind('`').expect("an opening backtick") + 1;
+        let name = DOC[name_start..i].trim_start_matches("stride::");
+        let (size, align) = real_size(name).unwrap_or_else(|| panic!("unknown type `{name}`"));
+        let rest = &DOC[i + "` (size ".len()..];
+        assert_eq!(
+            number_after(rest, 0),
+            Some(size),
+            "size of {name} in \"{}\"",
+            &DOC[name_start - 1..i + 30]
+        );
+        let a = rest.find("alignment ").expect("alignment stated") + "alignment ".len();
+        assert_eq!(number_after(rest, a), Some(align), "alignment of {name}");
+        seen += 1;
+    }
+    for (i, _) in DOC.match_indices("`: ") {
+        let name_start = DOC[..i].rfind('`').expect("an opening backtick") + 1;
+        let name = &DOC[name_start..i];
+        let Some((size, align)) = real_size(name) else {
+            continue;
+        };
+        let rest = &DOC[i + 3..];
+        if !rest
+            .split_whitespace()
+            .nth(1)
+            .is_some_and(|w| w.starts_with("bytes"))
+        {
+            continue;
+        }
+        assert_eq!(number_after(rest, 0), Some(size), "size of {name}");
+        let a = rest.find("alignment ").expect("alignment stated") + "alignment ".len();
+        assert_eq!(number_after(rest, a), Some(align), "alignment of {name}");
+        seen += 1;
+    }
+    assert!(
+        seen >= 8,
+        "found only {seen} size statements in docs/IPC.md"
+    );
+    for (i, _) in DOC.match_indices("bytes of one `PolicyEntry` (") {
+        let n = number_after(DOC, i + "bytes of one `PolicyEntry` (".len());
+        assert_eq!(n, Some(size_of::<PolicyEntry>()), "entry_size row");
+    }
+    for (i, _) in DOC.match_indices("`FORMAT_VERSION` = ") {
+        let n = number_after(DOC, i + "`FORMAT_VERSION` = ".len());
+        assert_eq!(n, Some(FORMAT_VERSION as usize), "FORMAT_VERSION");
+    }
+    assert!(DOC.contains(&format!("at most {MAX_TEMPLATES} templates")));
 }

@@ -273,7 +273,8 @@ fn an_incompatible_format_version_is_refused_with_a_clear_error() {
     pb.expect(starts("published "));
     let r = c.expect(starts("refused "));
     assert!(
-        r.contains("format version 99") && r.contains("understands 1"),
+        r.contains("format version 99")
+            && r.contains(&format!("understands {}", stride_ipc::wire::FORMAT_VERSION)),
         "{r}"
     );
     assert!(!c.seen.iter().any(|l| l.starts_with("list ")));

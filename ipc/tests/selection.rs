@@ -233,13 +233,16 @@ fn a_prepared_list_matches_an_independent_indexing() {
                 e
             })
             .collect();
+        // The model block as the prepared list has it; the table rebuilt.
         let mut header = PolicyListHeader {
-            config_fingerprint: prepared.header.config_fingerprint,
-            goal_y: prepared.header.goal_y,
-            goal_z: prepared.header.goal_z,
-            goal_ydot: prepared.header.goal_ydot,
-            half_length: prepared.header.half_length,
-            ..PolicyListHeader::default()
+            entry_count: 0,
+            segment_slots: 0,
+            k0: 0,
+            reach_lo: 0.0,
+            reach_hi: 0.0,
+            slot_start: [0; stride_ipc::wire::SEGMENT_SLOTS + 1],
+            slot_selectable_end: [0; stride_ipc::wire::SEGMENT_SLOTS],
+            ..prepared.header
         };
         index_entries(&mut header, &mut shuffled).expect("index");
         assert_eq!(prepared.header, header);

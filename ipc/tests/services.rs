@@ -88,15 +88,22 @@ fn apexes_and_terrain_patches_reach_the_planner_with_a_hello_first() {
     let inbox = PlannerInbox::new(&o).expect("inbox");
     let _sub = PolicySubscriber::new(&o, None, WAIT).expect("subscriber");
     let link = PlannerLink::new(&o).expect("link");
+    // A request, then the report of what was selected there.
     let a = ApexMsg {
         stamp_ns: now_ns(),
-        list_version: 7,
-        policy_id: 42,
+        list_version: 0,
+        policy_id: 0,
         y: 1.0,
         z: 1.5,
         ydot: 0.5,
     };
+    let report = ApexMsg {
+        list_version: 7,
+        policy_id: 42,
+        ..a
+    };
     link.send_apex(&a).expect("apex");
+    link.send_apex(&report).expect("selection report");
     let regions = [
         Region {
             from: 0.0,
@@ -113,16 +120,22 @@ fn apexes_and_terrain_patches_reach_the_planner_with_a_hello_first() {
     link.send_terrain(&patch).expect("terrain");
     let mut got = inbox.wait(WAIT).expect("wait");
     for _ in 0..100 {
-        if got.hello && !got.apexes.is_empty() && !got.patches.is_empty() {
+        if got.hello
+            && !got.apexes.is_empty()
+            && !got.selections.is_empty()
+            && !got.patches.is_empty()
+        {
             break;
         }
         let more = inbox.wait(WAIT / 100).expect("wait");
         got.hello |= more.hello;
         got.apexes.extend(more.apexes);
+        got.selections.extend(more.selections);
         got.patches.extend(more.patches);
     }
     assert!(got.hello);
-    assert_eq!(got.apexes, [a]);
+    assert_eq!(got.apexes, [a], "the request alone is planned on");
+    assert_eq!(got.selections, [report], "the report kept apart");
     assert_eq!(got.apexes[0].apex(), Apex::new(1.0, 1.5, 0.5));
     assert_eq!(got.patches.len(), 1);
     assert_eq!(got.patches[0].regions(), regions);

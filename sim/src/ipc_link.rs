@@ -56,6 +56,8 @@ pub struct IpcPolicies {
     deadline: Duration,
     versions: BTreeSet<u64>,
     decisions: RefCell<Vec<f64>>,
+    /// Errors sending selection reports (from `select`, which has `&self`).
+    report_errors: RefCell<Vec<String>>,
     /// Print each apex on stderr (`controller: apex y,z,ydot`), for supervisors.
     pub progress: bool,
     /// Counters.
@@ -83,6 +85,7 @@ impl IpcPolicies {
             deadline,
             versions: BTreeSet::new(),
             decisions: RefCell::new(Vec::new()),
+            report_errors: RefCell::new(Vec::new()),
             progress: false,
             stats: LinkStats::default(),
         }
@@ -116,8 +119,11 @@ impl IpcPolicies {
 
     /// The counters, with the decision times.
     pub fn finish(&self) -> LinkStats {
+        let mut errors = self.stats.errors.clone();
+        errors.extend(self.report_errors.borrow().iter().cloned());
         LinkStats {
             decision_us: self.decisions.borrow().clone(),
+            errors,
             ..self.stats.clone()
         }
     }
@@ -141,16 +147,17 @@ impl IpcPolicies {
         self.sub.is_stale()
     }
 
-    /// Sends the sensor's whole window and the apex to the planner. The whole
-    /// window every time: a planner restarted since the last apex has lost what
-    /// it was sent; one that has it merges nothing new.
-    fn report(&mut self, truth: Apex, measured: Apex, version: Option<u64>) {
+    /// Sends the sensor's whole window and the apex (a request: no selection
+    /// yet) to the planner. The whole window every time: a planner restarted
+    /// since the last apex has lost what it was sent; one that has it merges
+    /// nothing new.
+    fn report(&mut self, truth: Apex, measured: Apex) {
         if let Some(p) = self.sensor.window(truth.y) {
             self.send_patch(&p);
         }
         let m = ApexMsg {
             stamp_ns: now_ns(),
-            list_version: version.unwrap_or(0),
+            list_version: 0,
             policy_id: 0,
             y: measured.y,
             z: measured.z,
@@ -158,6 +165,22 @@ impl IpcPolicies {
         };
         if let Err(e) = self.link.send_apex(&m) {
             self.stats.errors.push(e.to_string());
+        }
+    }
+
+    /// Tells the planner which policy was selected at apex `z`, from which list
+    /// (`ApexMsg` as a selection report).
+    fn report_selection(&self, z: Apex, s: &Selection, version: u64) {
+        let m = ApexMsg {
+            stamp_ns: now_ns(),
+            list_version: version,
+            policy_id: s.policy.to_bits(),
+            y: z.y,
+            z: z.z,
+            ydot: z.ydot,
+        };
+        if let Err(e) = self.link.send_apex(&m) {
+            self.report_errors.borrow_mut().push(e.to_string());
         }
     }
 
@@ -243,7 +266,7 @@ impl Policies for IpcPolicies {
             eprintln!("controller: apex {},{},{}", truth.y, truth.z, truth.ydot);
         }
         let mut before = self.sub.version();
-        self.report(truth, measured, before);
+        self.report(truth, measured);
         // Wait for a list that answers this apex: a newer version that has a
         // policy for it (a restarted planner's first list is empty). Past the
         // deadline the held list is used if it covers the apex (flagged stale);
@@ -271,7 +294,7 @@ impl Policies for IpcPolicies {
                 }
                 before = self.sub.version();
             } else {
-                self.report(truth, measured, before);
+                self.report(truth, measured);
             }
         }
         self.stats.wait_ms.push(t.elapsed().as_secs_f64() * 1e3);
@@ -283,6 +306,9 @@ impl Policies for IpcPolicies {
         self.decisions
             .borrow_mut()
             .push(t.elapsed().as_secs_f64() * 1e6);
+        if let (Some(s), Some(version)) = (&sel, self.sub.version()) {
+            self.report_selection(z, s, version);
+        }
         sel
     }
 

@@ -674,16 +674,28 @@ impl PolicySubscriber {
     }
 }
 
-/// An apex state the controller reports to the planner.
+/// An apex state the controller reports to the planner, in one of two kinds:
+///
+/// - a **request** (`policy_id` 0, `list_version` 0), sent on reaching the apex
+///   and again after every silent wait, before the controller selects: the
+///   planner plans for it and answers with a list;
+/// - a **selection report** (`policy_id` ≠ 0), sent once the controller has
+///   selected at that apex: the policy selected and the version of the list it
+///   was selected from. The planner does not plan on it
+///   ([`Inbound::selections`]). An apex where nothing was selected has no report.
+///
+/// `PolicyId::to_bits` is never 0 (slotmap versions of live keys are odd), so
+/// 0 means none.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
 #[type_name("stride::ApexMsg")]
 pub struct ApexMsg {
     /// When the apex was reached, ns since the UNIX epoch.
     pub stamp_ns: u64,
-    /// Version of the list the controller selected from (0: none).
+    /// Version of the list the policy was selected from (0 in a request).
     pub list_version: u64,
-    /// `PolicyId::to_bits` of the selected policy (0: none).
+    /// `PolicyId::to_bits` of the policy selected at this apex (0: a request,
+    /// nothing selected yet).
     pub policy_id: u64,
     /// Apex `y`, m.
     pub y: f64,
@@ -694,6 +706,11 @@ pub struct ApexMsg {
 }
 
 impl ApexMsg {
+    /// Whether this is a selection report rather than a request.
+    pub fn is_selection(&self) -> bool {
+        self.policy_id != 0
+    }
+
     /// The apex.
     pub fn apex(&self) -> Apex {
         Apex::new(self.y, self.z, self.ydot)
@@ -920,8 +937,12 @@ impl PlannerLink {
 pub struct Inbound {
     /// A controller joined: call [`PolicyPublisher::update_connections`].
     pub hello: bool,
-    /// Apex states, oldest first.
+    /// Apex requests ([`ApexMsg`] with `policy_id` 0), oldest first: what the
+    /// planner plans for.
     pub apexes: Vec<ApexMsg>,
+    /// Selection reports (`policy_id` ≠ 0), oldest first: what the controller
+    /// selected, from which list; for monitoring, not planned on.
+    pub selections: Vec<ApexMsg>,
     /// Terrain patches, oldest first.
     pub patches: Vec<TerrainPatchMsg>,
 }
@@ -929,7 +950,10 @@ pub struct Inbound {
 impl Inbound {
     /// Whether nothing arrived.
     pub fn is_empty(&self) -> bool {
-        !self.hello && self.apexes.is_empty() && self.patches.is_empty()
+        !self.hello
+            && self.apexes.is_empty()
+            && self.selections.is_empty()
+            && self.patches.is_empty()
     }
 }
 
@@ -998,7 +1022,12 @@ impl PlannerInbox {
 
     fn drain(&self, mut inb: Inbound) -> Result<Inbound, IpcError> {
         while let Some(s) = self.apex.receive().map_err(ice(IceoryxOp::ReceiveApex))? {
-            inb.apexes.push(*s.payload());
+            let m = *s.payload();
+            if m.is_selection() {
+                inb.selections.push(m);
+            } else {
+                inb.apexes.push(m);
+            }
         }
         while let Some(s) = self
             .terrain

@@ -9,7 +9,7 @@
 //! Fig. 8 can only ever pick that one), then the others, each part by rank.
 
 use super::{
-    config_fingerprint, PolicyEntry, PolicyList, PolicyListHeader, WireError, FLAG_GOAL_POLICY,
+    write_model, PolicyEntry, PolicyList, PolicyListHeader, WireError, FLAG_GOAL_POLICY,
     FLAG_SELECTABLE, SEGMENT_SLOTS,
 };
 pub use stride_core::list_source::{ListSource, SourceEntry};
@@ -125,13 +125,12 @@ pub fn prepare_list<'a>(src: &'a dyn ListSource) -> Result<PreparedList<'a>, Wir
     let goal = src.goal();
     let config = src.config();
     let mut header = PolicyListHeader {
-        config_fingerprint: config_fingerprint(config),
         goal_y: goal.y,
         goal_z: goal.z,
         goal_ydot: goal.ydot,
-        half_length: config.half_length,
         ..PolicyListHeader::default()
     };
+    write_model(&mut header, config)?;
     fill_table(&mut header, order.len(), |i| {
         let (k, sel) = order[i];
         let s = items[k as usize].situated;

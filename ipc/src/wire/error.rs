@@ -41,6 +41,25 @@ pub enum WireError {
         /// The controller's.
         expected: u64,
     },
+    /// The header's model block does not hash to its fingerprint: the block
+    /// cannot be trusted.
+    #[error(
+        "the header's model block hashes to {computed:#018x}, its fingerprint says {header:#018x}"
+    )]
+    ModelMismatch {
+        /// `config_fingerprint`.
+        header: u64,
+        /// [`header_fingerprint`](super::header_fingerprint) of the block.
+        computed: u64,
+    },
+    /// More templates than the header's model block holds.
+    #[error("{count} templates, the header holds at most {max}")]
+    TooManyTemplates {
+        /// Templates given.
+        count: usize,
+        /// [`MAX_TEMPLATES`](super::MAX_TEMPLATES).
+        max: usize,
+    },
     /// The header's count disagrees with the slice.
     #[error("header says {header} entries, the sample holds {slice}")]
     CountMismatch {

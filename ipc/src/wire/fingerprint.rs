@@ -1,6 +1,7 @@
 //! [`config_fingerprint`]: a hash of everything the controller's domain test
 //! depends on, so that a list planned with other parameters is refused.
 
+use super::PolicyListHeader;
 use stride_core::model::Params;
 use stride_core::plan::PlanConfig;
 use stride_core::template::Interval;
@@ -80,4 +81,45 @@ fn params_into(h: &mut Fnv, p: &Params) {
     h.f(p.mass);
     h.f(p.rho0);
     h.f(p.g);
+}
+
+/// [`config_fingerprint`] recomputed from the header's model block alone (the
+/// same bytes in the same order), what a reader checks the block against: a
+/// header whose block does not hash to its `config_fingerprint` is refused.
+/// A `template_count` above the block's capacity hashes the whole block.
+pub fn header_fingerprint(h: &PolicyListHeader) -> u64 {
+    let mut f = Fnv::new();
+    f.bytes(b"stride-config-v1");
+    for v in [h.mass, h.rho0, h.g, h.half_length] {
+        f.f(v);
+    }
+    let n = (h.template_count as usize).min(h.templates.len());
+    f.u(u64::from(h.template_count));
+    for t in &h.templates[..n] {
+        for v in [
+            t.energy_lo,
+            t.energy_hi,
+            t.velocity_lo,
+            t.velocity_hi,
+            t.dy_lo,
+            t.dy_hi,
+            t.theta_lo,
+            t.theta_hi,
+            t.k_lo,
+            t.k_hi,
+        ] {
+            f.f(v);
+        }
+    }
+    f.u(u64::from(h.slip_enabled != 0));
+    if h.slip_enabled != 0 {
+        for v in h.slip {
+            f.f(v);
+        }
+    }
+    f.u(u64::from(h.collision_enabled != 0));
+    if h.collision_enabled != 0 {
+        f.f(h.body_radius);
+    }
+    f.0
 }

@@ -23,7 +23,12 @@ pub const MAGIC: u64 = u64::from_le_bytes(*b"STRIDEPL");
 
 /// Version of the layout of [`PolicyListHeader`] and [`PolicyEntry`]. A reader
 /// refuses any other.
-pub const FORMAT_VERSION: u32 = 1;
+/// Version 2 added the model block (the parameters, SLIP adjustments, collision
+/// radius and template ranges the fingerprint covers) to the header.
+pub const FORMAT_VERSION: u32 = 2;
+
+/// Templates the header's model block holds at most (the paper uses 20).
+pub const MAX_TEMPLATES: usize = 64;
 
 /// Grid slots in the header's segment table: lists may span at most this many
 /// consecutive segments (1024 × 0.15 m ≈ 154 m of course).
@@ -79,12 +84,59 @@ pub struct PolicyListHeader {
     /// The selectable entries of segment `k0 + j` are
     /// `entries[slot_start[j]..slot_selectable_end[j]]`.
     pub slot_selectable_end: [u32; SEGMENT_SLOTS],
-    /// Zero; pads the header to a multiple of 8 bytes.
-    pub reserved: u32,
+    /// Templates in use in [`Self::templates`] (`≤ MAX_TEMPLATES`).
+    pub template_count: u32,
+    /// Body mass `m`, kg (the energy of (41)).
+    pub mass: f64,
+    /// Rest leg length `ρ0`, m: the BHop virtual ground is `ρ0` above a segment.
+    pub rho0: f64,
+    /// Gravitational acceleration `g`, m/s².
+    pub g: f64,
+    /// 1 if the planner used the SLIP adjustments of Section VII-A ([`Self::slip`]), else 0.
+    pub slip_enabled: u32,
+    /// 1 if the planner pruned by collision ([`Self::body_radius`]), else 0.
+    pub collision_enabled: u32,
+    /// SLIP adjustments, zero when off: shift limits (35) `M`, `C_a`, `C_b`,
+    /// `w0`, then `θ_avg` (rad), `|ẏ_max|` (m/s), `ρ0` (m).
+    pub slip: [f64; 7],
+    /// Body radius of the collision test, m (0 when off).
+    pub body_radius: f64,
+    /// The templates (4), indexed by [`PolicyEntry::template`]; the first
+    /// `template_count` are meaningful, the rest zero.
+    pub templates: [TemplateRanges; MAX_TEMPLATES],
+}
+
+/// One template's ranges and control limits, as the header carries them.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
+#[type_name("stride::TemplateRanges")]
+pub struct TemplateRanges {
+    /// Energy range `R_E` lower end, J.
+    pub energy_lo: f64,
+    /// `R_E` upper end, J.
+    pub energy_hi: f64,
+    /// Speed range `R_V` lower end, m/s.
+    pub velocity_lo: f64,
+    /// `R_V` upper end, m/s.
+    pub velocity_hi: f64,
+    /// Leg-sweep control `Δy` lower limit, m.
+    pub dy_lo: f64,
+    /// `Δy` upper limit, m.
+    pub dy_hi: f64,
+    /// Touchdown angle `θ` lower limit, rad.
+    pub theta_lo: f64,
+    /// `θ` upper limit, rad.
+    pub theta_hi: f64,
+    /// Spring constant `k` lower limit.
+    pub k_lo: f64,
+    /// `k` upper limit.
+    pub k_hi: f64,
 }
 
 impl Default for PolicyListHeader {
-    /// A valid header of an empty list with no fingerprint.
+    /// The header of an empty list with no model and fingerprint 0 (not
+    /// one [`check_header`](super::check_header) accepts: write a model with
+    /// [`write_model`](super::write_model)).
     fn default() -> Self {
         PolicyListHeader {
             magic: MAGIC,
@@ -104,7 +156,15 @@ impl Default for PolicyListHeader {
             segment_slots: 0,
             slot_start: [0; SEGMENT_SLOTS + 1],
             slot_selectable_end: [0; SEGMENT_SLOTS],
-            reserved: 0,
+            template_count: 0,
+            mass: 0.0,
+            rho0: 0.0,
+            g: 0.0,
+            slip_enabled: 0,
+            collision_enabled: 0,
+            slip: [0.0; 7],
+            body_radius: 0.0,
+            templates: [TemplateRanges::default(); MAX_TEMPLATES],
         }
     }
 }

@@ -12,7 +12,9 @@
 //! scanning the list.
 //!
 //! - [`layout`] — the `#[repr(C)]` types, constants and flags;
-//! - [`fingerprint`] — [`config_fingerprint`];
+//! - [`model`] — [`write_model`]: the header's model block (parameters,
+//!   template ranges) a reader in another language needs;
+//! - [`fingerprint`] — [`config_fingerprint`], [`header_fingerprint`];
 //! - [`build`] — lists from a planner ([`ListSource`], [`prepare_list`],
 //!   [`build_list`], [`index_entries`]);
 //! - [`synthetic`] — [`synthetic_list`], the transport's test fixture;
@@ -25,16 +27,18 @@ pub mod controller;
 pub mod error;
 pub mod fingerprint;
 pub mod layout;
+pub mod model;
 pub mod synthetic;
 pub mod view;
 
 pub use build::{build_list, index_entries, prepare_list, ListSource, PreparedList, SourceEntry};
 pub use controller::ListController;
 pub use error::{TableFault, WireError};
-pub use fingerprint::config_fingerprint;
+pub use fingerprint::{config_fingerprint, header_fingerprint};
 pub use layout::{
-    PolicyEntry, PolicyList, PolicyListHeader, FLAG_GOAL_POLICY, FLAG_SELECTABLE, FORMAT_VERSION,
-    MAGIC, SEGMENT_SLOTS,
+    PolicyEntry, PolicyList, PolicyListHeader, TemplateRanges, FLAG_GOAL_POLICY, FLAG_SELECTABLE,
+    FORMAT_VERSION, MAGIC, MAX_TEMPLATES, SEGMENT_SLOTS,
 };
+pub use model::write_model;
 pub use synthetic::synthetic_list;
 pub use view::{check_header, ListView};

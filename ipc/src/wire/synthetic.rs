@@ -2,14 +2,13 @@
 //! benchmarks.
 
 use super::{
-    config_fingerprint, index_entries, PolicyEntry, PolicyList, PolicyListHeader, WireError,
-    SEGMENT_SLOTS,
+    index_entries, write_model, PolicyEntry, PolicyList, PolicyListHeader, WireError, SEGMENT_SLOTS,
 };
 use stride_core::plan::PlanConfig;
 
 /// A list of `n` made-up entries for tests and benchmarks of the transport: 50
 /// entries a segment (at most [`SEGMENT_SLOTS`] segments), templates cycling
-/// through `config`'s, stamped with `config`'s fingerprint. Their domain boxes
+/// through `config`'s, stamped with `config`'s model and fingerprint. Their domain boxes
 /// are not those of real policies.
 pub fn synthetic_list(n: usize, config: &PlanConfig) -> Result<PolicyList, WireError> {
     let per = n.div_ceil(SEGMENT_SLOTS).max(50);
@@ -56,12 +55,11 @@ pub fn synthetic_list(n: usize, config: &PlanConfig) -> Result<PolicyList, WireE
         })
         .collect();
     let mut header = PolicyListHeader {
-        config_fingerprint: config_fingerprint(config),
         goal_y: 9.5,
         goal_z: 1.3,
-        half_length: l,
         ..PolicyListHeader::default()
     };
+    write_model(&mut header, config)?;
     index_entries(&mut header, &mut entries)?;
     Ok(PolicyList { header, entries })
 }

@@ -2,7 +2,8 @@
 //! segment the controller reads.
 
 use super::{
-    PolicyEntry, PolicyListHeader, TableFault, WireError, FORMAT_VERSION, MAGIC, SEGMENT_SLOTS,
+    header_fingerprint, PolicyEntry, PolicyListHeader, TableFault, WireError, FORMAT_VERSION,
+    MAGIC, MAX_TEMPLATES, SEGMENT_SLOTS,
 };
 
 /// A header and its entries, checked: what the controller selects on. Borrowed
@@ -15,6 +16,7 @@ pub struct ListView<'a> {
 
 /// Checks what a reader must check before trusting a list: magic, format version,
 /// entry size, the fingerprint against `expected_fingerprint` (`None` skips it),
+/// that the model block hashes to the fingerprint ([`header_fingerprint`]),
 /// the count, and the segment table (so that lookups cannot index out of range).
 pub fn check_header(
     header: &PolicyListHeader,
@@ -47,6 +49,19 @@ pub fn check_header(
                 expected: f,
             });
         }
+    }
+    let computed = header_fingerprint(header);
+    if computed != header.config_fingerprint {
+        return Err(WireError::ModelMismatch {
+            header: header.config_fingerprint,
+            computed,
+        });
+    }
+    if header.template_count as usize > MAX_TEMPLATES {
+        return Err(WireError::TooManyTemplates {
+            count: header.template_count as usize,
+            max: MAX_TEMPLATES,
+        });
     }
     if header.entry_count as usize != entries_len {
         return Err(WireError::CountMismatch {
