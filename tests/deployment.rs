@@ -24,7 +24,7 @@ fn every_deployed_goal_lies_in_the_domain_of_an_earlier_policy() {
         let ok = d.first_instance.iter().any(|(s, &first)| {
             let sp = &plan.situated[s];
             (d.rank[first] as usize) < rank
-                && sp.domain_contains_on(&plan.regions[sp.template], &plan.terrain, a.goal)
+                && sp.domain_contains_on(&plan.regions[sp.template()], &plan.terrain, a.goal)
         });
         assert!(
             ok,
@@ -32,7 +32,7 @@ fn every_deployed_goal_lies_in_the_domain_of_an_earlier_policy() {
         );
         // Its goal is reachable: inside its own feasible goal region (6).
         let sp = &plan.situated[a.situated];
-        assert!(sp.goal_contains(&plan.regions[sp.template], a.goal));
+        assert!(sp.goal_contains(&plan.regions[sp.template()], a.goal));
     }
 }
 

@@ -26,7 +26,7 @@ struct Picture {
 }
 
 fn skey(s: &stride_core::policy::SituatedPolicy) -> SKey {
-    (s.segment.index, s.template)
+    (s.segment().index(), s.template())
 }
 
 fn picture<'a>(
@@ -45,7 +45,7 @@ fn picture<'a>(
     let mut p = Picture {
         situated: situated
             .values()
-            .map(|s| (skey(s), s.segment.edge_distance.to_bits()))
+            .map(|s| (skey(s), s.segment().edge_distance().to_bits()))
             .collect(),
         instances: BTreeMap::new(),
         facts: BTreeSet::new(),
@@ -280,7 +280,7 @@ fn every_deployed_goal_lies_in_a_domain_of_lower_cost() {
                 .find(|&s| o.situated_cost(s) == best)
                 .unwrap();
             let sp = &o.situated()[s];
-            assert!(sp.domain_contains(&o.regions()[sp.template], inst.goal));
+            assert!(sp.domain_contains(&o.regions()[sp.template()], inst.goal));
             checked += 1;
         }
         assert!(checked > 100, "{checked}");

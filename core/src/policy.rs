@@ -37,16 +37,19 @@ id_bits!(SituatedId);
 id_bits!(PolicyId);
 
 /// A template situated on a ground segment (8): its regions shifted to the segment.
+///
+/// Built only by [`SituatedPolicy::new`], so its boxes are always its template's
+/// shifted to its segment; the fields are read through methods of the same names.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SituatedPolicy {
     /// Index of the template in the planner's template list.
-    pub template: usize,
+    pub(crate) template: usize,
     /// The segment it is situated on.
-    pub segment: Segment,
+    pub(crate) segment: Segment,
     /// World bounding box of the domain.
-    pub domain_box: Box3,
+    pub(crate) domain_box: Box3,
     /// World bounding box of the feasible goal region.
-    pub goal_box: Box3,
+    pub(crate) goal_box: Box3,
 }
 
 impl SituatedPolicy {
@@ -58,6 +61,41 @@ impl SituatedPolicy {
             domain_box: r.domain_box.translated(segment.center, segment.height),
             goal_box: r.goal_box.translated(segment.center, segment.height),
         }
+    }
+
+    /// Index of the template in the planner's template list.
+    pub fn template(&self) -> usize {
+        self.template
+    }
+
+    /// The segment it is situated on.
+    pub fn segment(&self) -> Segment {
+        self.segment
+    }
+
+    /// Takes the `d_e` (34) of `segment`, the same grid slot re-read from more
+    /// ground: sensing beside a segment changes its edge distance without moving
+    /// it, so the policy stays situated where it is. Returns `false`, and changes
+    /// nothing, if `segment` is another slot (index, length or height differ).
+    pub fn update_edge_distance(&mut self, segment: &Segment) -> bool {
+        let s = &mut self.segment;
+        let same = s.index == segment.index
+            && s.half_length == segment.half_length
+            && s.height == segment.height;
+        if same {
+            s.edge_distance = segment.edge_distance;
+        }
+        same
+    }
+
+    /// World bounding box of the domain.
+    pub fn domain_box(&self) -> Box3 {
+        self.domain_box
+    }
+
+    /// World bounding box of the feasible goal region.
+    pub fn goal_box(&self) -> Box3 {
+        self.goal_box
     }
 
     /// A world apex in the template's local frame.
@@ -160,4 +198,36 @@ pub struct InstantiatedPolicy {
     pub goal_margin: f64,
     /// The safety measure `h` of (34).
     pub safety: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::PlanConfig;
+
+    #[test]
+    fn an_edge_distance_update_takes_only_the_same_slot() {
+        let regions = PlanConfig::default().template_regions().unwrap();
+        let cover = Terrain::builtin("rough-10m").unwrap().segments(0.075);
+        let (a, b) = (cover[0], cover[1]);
+        let mut p = SituatedPolicy::new(&regions[0], a);
+        let before = p;
+        assert!(!p.update_edge_distance(&b), "another slot");
+        assert_eq!(p, before);
+        let wider = Segment::new(
+            a.index(),
+            0.075,
+            a.height(),
+            a.edge_distance() + 0.5,
+            a.region(),
+        )
+        .unwrap();
+        assert!(p.update_edge_distance(&wider));
+        assert_eq!(p.segment().edge_distance(), a.edge_distance() + 0.5);
+        // The policy did not move: same boxes as before.
+        assert_eq!(
+            (p.domain_box(), p.goal_box()),
+            (before.domain_box(), before.goal_box())
+        );
+    }
 }

@@ -67,8 +67,8 @@ fn summary(plan: &Plan) -> (usize, usize, usize, Vec<Deployed>) {
             let p = &plan.instantiated[*id];
             let s = &plan.situated[p.situated];
             (
-                s.segment.index,
-                s.template,
+                s.segment().index(),
+                s.template(),
                 [p.goal.y, p.goal.z, p.goal.ydot],
             )
         })

@@ -27,7 +27,7 @@ use stride_core::plan::{Plan, PlanConfig};
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use stride_core::region::{Box3, TemplateRegions};
 use stride_core::template::Interval;
-use stride_core::terrain::Segment;
+use stride_core::terrain::{Segment, SegmentError};
 use thiserror::Error;
 
 /// `b"STRIDEPL"` read as a little-endian `u64`: the first 8 bytes of every header.
@@ -216,26 +216,22 @@ impl PolicyEntry {
     }
 
     /// The segment; `region` (the terrain region index) is not on the wire and is
-    /// given by the caller.
-    pub fn segment(&self, region: usize) -> Segment {
-        Segment {
-            index: self.segment_index,
-            center: self.segment_center,
-            height: self.segment_height,
-            half_length: self.segment_half_length,
-            edge_distance: self.segment_edge_distance,
+    /// given by the caller. Refused ([`Segment::new`]) if the entry's half length,
+    /// height or edge distance cannot be a segment's.
+    pub fn segment(&self, region: usize) -> Result<Segment, SegmentError> {
+        Segment::new(
+            self.segment_index,
+            self.segment_half_length,
+            self.segment_height,
+            self.segment_edge_distance,
             region,
-        }
+        )
     }
 
-    fn situated(&self, region: usize) -> SituatedPolicy {
-        let b = self.domain_box();
-        SituatedPolicy {
-            template: self.template as usize,
-            segment: self.segment(region),
-            domain_box: b,
-            goal_box: b, // not used by the controller
-        }
+    /// The situated policy of this entry on template regions `r`, if its segment
+    /// is one. Its boxes are `r`'s shifted to the segment, as the planner made them.
+    fn situated(&self, r: &TemplateRegions, region: usize) -> Option<SituatedPolicy> {
+        self.segment(region).ok().map(|s| SituatedPolicy::new(r, s))
     }
 }
 
@@ -483,16 +479,16 @@ fn params_into(h: &mut Fnv, p: &Params) {
 fn make_entry(e: &SourceEntry<'_>, t: &stride_core::template::PolicyTemplate) -> PolicyEntry {
     let s = e.situated;
     let g = e.instantiated.goal;
-    let b = s.domain_box;
+    let b = s.domain_box();
     PolicyEntry {
         policy_id: e.policy.to_bits(),
         situated_id: e.situated_id.to_bits(),
         cost: e.cost,
-        segment_index: s.segment.index,
-        segment_center: s.segment.center,
-        segment_height: s.segment.height,
-        segment_half_length: s.segment.half_length,
-        segment_edge_distance: s.segment.edge_distance,
+        segment_index: s.segment().index(),
+        segment_center: s.segment().center(),
+        segment_height: s.segment().height(),
+        segment_half_length: s.segment().half_length(),
+        segment_edge_distance: s.segment().edge_distance(),
         goal_y: g.y,
         goal_z: g.z,
         goal_ydot: g.ydot,
@@ -507,7 +503,7 @@ fn make_entry(e: &SourceEntry<'_>, t: &stride_core::template::PolicyTemplate) ->
         domain_ydot_lo: b.ydot.lo,
         domain_ydot_hi: b.ydot.hi,
         rank: e.rank,
-        template: s.template as u32,
+        template: s.template() as u32,
         flags: if e.instantiated.target.is_none() {
             FLAG_GOAL_POLICY
         } else {
@@ -560,12 +556,13 @@ pub fn prepare_list<'a>(src: &'a dyn ListSource) -> Result<PreparedList<'a>, Wir
     let templates = items
         .iter()
         .map(|e| {
-            regions.get(e.situated.template).map(|r| &r.template).ok_or(
-                WireError::UnknownTemplate {
-                    template: e.situated.template,
+            regions
+                .get(e.situated.template())
+                .map(|r| &r.template)
+                .ok_or(WireError::UnknownTemplate {
+                    template: e.situated.template(),
                     count: regions.len(),
-                },
-            )
+                })
         })
         .collect::<Result<Vec<_>, _>>()?;
     // Each situated policy's lowest rank is selectable (as `index_entries`).
@@ -586,7 +583,7 @@ pub fn prepare_list<'a>(src: &'a dyn ListSource) -> Result<PreparedList<'a>, Wir
         .collect();
     order.sort_by_key(|&(k, sel)| {
         let e = &items[k as usize];
-        (e.situated.segment.index, !sel, e.rank)
+        (e.situated.segment().index(), !sel, e.rank)
     });
     let goal = src.goal();
     let config = src.config();
@@ -602,11 +599,11 @@ pub fn prepare_list<'a>(src: &'a dyn ListSource) -> Result<PreparedList<'a>, Wir
         let (k, sel) = order[i];
         let s = items[k as usize].situated;
         TableKey {
-            segment: s.segment.index,
+            segment: s.segment().index(),
             selectable: sel,
             reach: (
-                s.domain_box.y.lo - s.segment.center,
-                s.domain_box.y.hi - s.segment.center,
+                s.domain_box().y.lo - s.segment().center(),
+                s.domain_box().y.hi - s.segment().center(),
             ),
         }
     })?;
@@ -1023,11 +1020,15 @@ impl ListController {
             return false;
         };
         match &self.terrain {
-            None => e.domain_box().contains(z) && e.situated(0).domain_contains(r, z),
+            None => {
+                e.domain_box().contains(z)
+                    && e.situated(r, 0).is_some_and(|s| s.domain_contains(r, z))
+            }
             Some(t) => {
                 e.domain_box().contains(z) && {
                     let region = t.region_index_at(e.segment_center).unwrap_or(0);
-                    e.situated(region).domain_contains_on(r, t, z)
+                    e.situated(r, region)
+                        .is_some_and(|s| s.domain_contains_on(r, t, z))
                 }
             }
         }

@@ -26,7 +26,7 @@ fn samples(plan: &Plan, n: usize) -> Vec<Apex> {
         .map(|i| {
             if i % 2 == 0 {
                 let id = order[rng.random_range(0..order.len())];
-                let b = plan.situated[plan.instantiated[id].situated].domain_box;
+                let b = plan.situated[plan.instantiated[id].situated].domain_box();
                 Apex::new(
                     rng.random_range(b.y.lo..=b.y.hi),
                     rng.random_range(b.z.lo..=b.z.hi),
@@ -60,7 +60,7 @@ fn check_equal(plan: &Plan, controller: &ListController) {
         if let (Some(e), Some(s)) = (got, want) {
             assert_eq!(e.rank, s.rank);
             assert_eq!(e.goal(), s.goal);
-            assert_eq!(e.segment_index, s.segment.index);
+            assert_eq!(e.segment_index, s.segment.index());
             assert_eq!(e.template as usize, s.template);
             assert_eq!(e.is_goal_policy(), s.is_goal_policy);
             let u = controller

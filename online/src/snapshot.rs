@@ -64,7 +64,7 @@ impl PolicyList {
     ) -> Self {
         let mut index = BoxIndex::default();
         for (i, e) in entries.iter().enumerate() {
-            index.insert(i as u32, e.situated.domain_box);
+            index.insert(i as u32, e.situated.domain_box());
         }
         PolicyList {
             version,
@@ -94,7 +94,7 @@ impl PolicyList {
     }
 
     fn holds(&self, e: &ListEntry, z: Apex) -> bool {
-        let r = &self.regions[e.situated.template];
+        let r = &self.regions[e.situated.template()];
         match (&self.terrain, self.check_descent) {
             (Some(t), true) => e.situated.domain_contains_on(r, t, z),
             _ => e.situated.domain_contains(r, z),
@@ -107,8 +107,8 @@ impl PolicyList {
             policy: e.policy,
             rank,
             goal: e.goal,
-            segment: e.situated.segment,
-            template: e.situated.template,
+            segment: e.situated.segment(),
+            template: e.situated.template(),
             is_goal_policy: e.is_goal_policy,
         }
     }
@@ -156,7 +156,7 @@ impl PolicyList {
             let e = &self.entries[i as usize];
             let m = e
                 .situated
-                .domain_margin(&self.regions[e.situated.template], z);
+                .domain_margin(&self.regions[e.situated.template()], z);
             let better = best.is_none_or(|(bm, bi)| m > bm || (m == bm && i < bi));
             let lands = self
                 .terrain

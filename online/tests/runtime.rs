@@ -32,8 +32,8 @@ fn list_content(l: &stride_online::snapshot::PolicyList) -> Vec<(i64, usize, u64
         .iter()
         .map(|e| {
             (
-                e.situated.segment.index,
-                e.situated.template,
+                e.situated.segment().index(),
+                e.situated.template(),
                 e.cost.to_bits(),
             )
         })

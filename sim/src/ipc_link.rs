@@ -126,11 +126,13 @@ impl IpcPolicies {
     fn select_on_slice(&self, z: Apex) -> Option<Selection> {
         let view = self.sub.view()?;
         let e = self.controller.select(&view, z)?;
+        // A selected entry's segment passed the domain test, so it is a segment.
+        let segment = e.segment(0).ok()?;
         Some(Selection {
             policy: e.policy(),
             rank: e.rank,
             goal: e.goal(),
-            segment: e.segment(0),
+            segment,
             template: e.template as usize,
             is_goal_policy: e.is_goal_policy(),
         })

@@ -254,12 +254,12 @@ pub fn run_with(
         last_goal = Some(sel.goal);
         let seg = sel.segment;
         let window = policies
-            .flat_extent(seg.center)
+            .flat_extent(seg.center())
             .map(|(a, b)| (a + FOOTHOLD_MARGIN, b - FOOTHOLD_MARGIN))
             .filter(|(a, b)| a <= &seg.left() && &seg.right() <= b)
             .unwrap_or((seg.left(), seg.right()));
         let foothold = Foothold {
-            height: seg.height,
+            height: seg.height(),
             window,
         };
         let u = match model.control(measured, aim, &foothold) {
@@ -371,7 +371,7 @@ fn body_failure(y: f64, z: f64, phase: &str, sel: &Selection) -> StanceFailure {
         at: [y, z],
         detail: format!(
             "the body struck the ground while {phase} segment {}",
-            sel.segment.index
+            sel.segment.index()
         ),
     }
 }
@@ -382,7 +382,7 @@ fn leg_failure(y: f64, z: f64, phase: &str, sel: &Selection) -> StanceFailure {
         at: [y, z],
         detail: format!(
             "the leg struck the ground at {phase} segment {}",
-            sel.segment.index
+            sel.segment.index()
         ),
     }
 }
@@ -403,7 +403,7 @@ fn flight_failure(c: &Contact, offset: (f64, f64), phase: &str, sel: &Selection)
         at: [y - offset.0, z - offset.1],
         detail: format!(
             "{what} while {phase} segment {} (contact at y = {y:.3} m)",
-            sel.segment.index
+            sel.segment.index()
         ),
     }
 }

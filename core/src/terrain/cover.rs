@@ -3,6 +3,7 @@
 use std::ops::Range;
 
 use serde::Serialize;
+use thiserror::Error;
 
 use super::{FlatRun, Terrain};
 
@@ -10,25 +11,111 @@ use super::{FlatRun, Terrain};
 /// flat extent, so that e.g. `8.0 * 0.15 = 1.2000000000000002` counts as inside `[.., 1.2]`.
 pub const COVER_TOLERANCE: f64 = 1e-9;
 
+/// Why [`Segment::new`] refused its parts.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
+pub enum SegmentError {
+    /// The half length is not positive and finite.
+    #[error("segment half length {0} m is not positive and finite")]
+    HalfLength(f64),
+    /// The ground height is not finite.
+    #[error("segment height {0} m is not finite")]
+    Height(f64),
+    /// The edge distance `d_e` is NaN or negative.
+    #[error("segment edge distance {0} m is not a non-negative number")]
+    EdgeDistance(f64),
+}
+
 /// One segment of the cover (Section III-C): the grid slot
 /// `[index * 2l, (index + 1) * 2l]` (`l` = `half_length`), lying on flat ground.
+///
+/// The fields are read through methods of the same names: a segment's centre is
+/// its slot's midpoint and its `d_e` is a non-negative distance, which only the
+/// cover ([`Terrain::segments`]) and [`Segment::new`] establish.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Segment {
     /// Global grid index `k`; the segment spans `[k * 2l, (k + 1) * 2l]`.
-    pub index: i64,
+    pub(crate) index: i64,
     /// Midpoint (m).
-    pub center: f64,
+    pub(crate) center: f64,
     /// Ground height under the segment (m).
-    pub height: f64,
+    pub(crate) height: f64,
     /// Half the segment length, `l` (m).
-    pub half_length: f64,
+    pub(crate) half_length: f64,
     /// `d_e` of eq. (34) at the centre: distance to the nearer end of the flat extent (m).
-    pub edge_distance: f64,
+    pub(crate) edge_distance: f64,
     /// Index of the terrain region containing the centre.
-    pub region: usize,
+    pub(crate) region: usize,
 }
 
 impl Segment {
+    /// A segment in grid slot `index` (`[index * 2l, (index + 1) * 2l]`, centre
+    /// computed as the cover computes it), for lists that carry segments outside
+    /// a terrain, such as the shared-memory list. Refuses a non-positive or
+    /// non-finite `half_length`, a non-finite height, and an edge distance `d_e`
+    /// that is NaN or negative (it may be below `half_length` where the planner
+    /// caps it, [`crate::plan::PlanConfig::edge_distance_cap`]).
+    pub fn new(
+        index: i64,
+        half_length: f64,
+        height: f64,
+        edge_distance: f64,
+        region: usize,
+    ) -> Result<Segment, SegmentError> {
+        if !(half_length.is_finite() && half_length > 0.0) {
+            return Err(SegmentError::HalfLength(half_length));
+        }
+        if !height.is_finite() {
+            return Err(SegmentError::Height(height));
+        }
+        if edge_distance.is_nan() || edge_distance < 0.0 {
+            return Err(SegmentError::EdgeDistance(edge_distance));
+        }
+        let (left, right) = (
+            grid_point(index, half_length),
+            grid_point(index + 1, half_length),
+        );
+        Ok(Segment {
+            index,
+            center: 0.5 * (left + right),
+            height,
+            half_length,
+            edge_distance,
+            region,
+        })
+    }
+
+    /// Global grid index `k`; the segment spans `[k * 2l, (k + 1) * 2l]`.
+    pub fn index(&self) -> i64 {
+        self.index
+    }
+
+    /// Midpoint (m).
+    pub fn center(&self) -> f64 {
+        self.center
+    }
+
+    /// Ground height under the segment (m).
+    pub fn height(&self) -> f64 {
+        self.height
+    }
+
+    /// Half the segment length, `l` (m).
+    pub fn half_length(&self) -> f64 {
+        self.half_length
+    }
+
+    /// `d_e` of eq. (34) at the centre: distance to the nearer end of the flat
+    /// extent (m), saturated where the planner caps it.
+    pub fn edge_distance(&self) -> f64 {
+        self.edge_distance
+    }
+
+    /// Index of the terrain region containing the centre.
+    pub fn region(&self) -> usize {
+        self.region
+    }
+
     /// Whether `|y - center| <= half_length`.
     pub fn contains(&self, y: f64) -> bool {
         (y - self.center).abs() <= self.half_length
@@ -330,5 +417,38 @@ mod tests {
         assert!(s.contains(s.center) && s.contains(s.left()) && s.contains(s.right()));
         assert!(!s.contains(s.right() + 1e-6) && !s.contains(f64::NAN));
         assert!((s.right() - s.left() - 0.15).abs() < 1e-12);
+    }
+
+    #[test]
+    fn segments_rebuilt_from_their_parts_are_the_cover_s() {
+        for l in [0.075, 0.1, 0.2] {
+            for s in rough().segments(l) {
+                let again = Segment::new(s.index, l, s.height, s.edge_distance, s.region);
+                assert_eq!(again, Ok(s), "slot {} at l = {l}", s.index);
+            }
+        }
+    }
+
+    #[test]
+    fn parts_that_are_no_segment_are_refused() {
+        for l in [0.0, -0.075, f64::NAN, f64::INFINITY] {
+            let r = Segment::new(3, l, 0.0, 1.0, 0);
+            assert!(
+                matches!(r, Err(SegmentError::HalfLength(_))),
+                "l = {l}: {r:?}"
+            );
+        }
+        assert!(matches!(
+            Segment::new(3, 0.075, f64::NAN, 1.0, 0),
+            Err(SegmentError::Height(_))
+        ));
+        for d in [f64::NAN, -0.01] {
+            assert!(matches!(
+                Segment::new(3, 0.075, 0.0, d, 0),
+                Err(SegmentError::EdgeDistance(_))
+            ));
+        }
+        // A capped d_e below l is a segment's (the online planner caps d_e).
+        assert!(Segment::new(3, 0.075, 0.0, 0.05, 0).is_ok());
     }
 }

@@ -18,7 +18,7 @@ pub mod hazards;
 mod json;
 mod validate;
 
-pub use cover::{Segment, COVER_TOLERANCE};
+pub use cover::{Segment, SegmentError, COVER_TOLERANCE};
 pub use error::TerrainError;
 pub use file::MAX_FILE_BYTES;
 pub use validate::{MAX_HEIGHT, MAX_POSITION};

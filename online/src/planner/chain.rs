@@ -155,7 +155,7 @@ impl OnlinePlanner {
             // fall reaches the segment), as a virtual start: LPA* settles them.
             self.domain_points.for_each_containing(z, |s, _| {
                 let sp = &self.situated[s];
-                let r = &self.regions[sp.template];
+                let r = &self.regions[sp.template()];
                 let holds = match &self.terrain {
                     Some(t) if self.geometry.is_some() => sp.domain_contains_on(r, t, z),
                     _ => sp.domain_contains(r, z),
@@ -244,13 +244,13 @@ impl OnlinePlanner {
         let (ts, tt) = i
             .target
             .and_then(|t| self.situated.get(t))
-            .map(|t| (t.segment.index, t.template))
+            .map(|t| (t.segment().index(), t.template()))
             .unwrap_or((i64::MIN, usize::MAX));
         DeployKey {
             robust: self.robust_cost(a).to_bits(),
             cost: cost.to_bits(),
             safety: Reverse(ordered(i.safety)),
-            tie: (s.segment.index, s.template, ts, tt),
+            tie: (s.segment().index(), s.template(), ts, tt),
         }
     }
 
@@ -309,7 +309,7 @@ impl OnlinePlanner {
         let s = &self.situated[id];
         let l = self.config.plan.half_length;
         let r = &self.reach;
-        let c = s.segment.center;
+        let c = s.segment().center();
         let y = self.goal.y;
         let depth = self.config.frontier_depth;
         let viable = match self.config.frontier {
@@ -332,9 +332,9 @@ impl OnlinePlanner {
         let lb = |d: f64| (d / r.stride).ceil().max(0.0);
         let right = || lb(y - (c + r.dom_hi)).max(1.0);
         let left = || lb((c + r.dom_lo) - y).max(1.0);
-        if open_hi && c >= g_hi.min(hi) - depth && s.goal_box.y.hi > hi + l + r.dom_lo {
+        if open_hi && c >= g_hi.min(hi) - depth && s.goal_box().y.hi > hi + l + r.dom_lo {
             Some((1.0 + lb(y - (hi + l) - r.dom_hi)).max(right()))
-        } else if open_lo && c <= g_lo.max(lo) + depth && s.goal_box.y.lo < lo - l + r.dom_hi {
+        } else if open_lo && c <= g_lo.max(lo) + depth && s.goal_box().y.lo < lo - l + r.dom_hi {
             Some((1.0 + lb((lo - l) + r.dom_lo - y)).max(left()))
         } else if viable == Some(true) {
             Some(HOLD + if y >= c { right() } else { left() })

@@ -177,7 +177,7 @@ impl OnlinePlanner {
             // are unknown: there the nominal cost stands in for the robust one, as
             // the frontier's estimate stands in for the goal.
             let c = self.costs.g(s);
-            if c < HOLD && near_edge(self.situated[s].segment.center) {
+            if c < HOLD && near_edge(self.situated[s].segment().center()) {
                 offer(&mut best, &mut heap, i, c);
             }
             // Holds are safe, not progress: a robust way to a hold must not outrank

@@ -97,7 +97,7 @@ impl OnlinePlanner {
                 ks.extend(
                     t.segments_in(l, k0 as f64 * w, (k1 + 1) as f64 * w)
                         .iter()
-                        .map(|s| s.index),
+                        .map(|s| s.index()),
                 );
             }
         }
@@ -111,14 +111,14 @@ impl OnlinePlanner {
             let fresh = self.terrain.as_ref().and_then(|t| {
                 t.segments_in(l, k as f64 * w, (k + 1) as f64 * w)
                     .into_iter()
-                    .find(|s| s.index == k)
+                    .find(|s| s.index() == k)
                     .map(|s| self.config.plan.capped(s))
             });
             let old = self.slots.get(&k).map(|s| s.segment);
             match (old, fresh) {
                 (None, None) => {}
-                (Some(o), Some(n)) if o.height == n.height && o.center == n.center => {
-                    if o.edge_distance != n.edge_distance {
+                (Some(o), Some(n)) if o.height() == n.height() && o.center() == n.center() => {
+                    if o.edge_distance() != n.edge_distance() {
                         edge_changed.push(k);
                         let slot = self.slots.get_mut(&k).expect("slot exists");
                         slot.segment = n;
@@ -142,13 +142,14 @@ impl OnlinePlanner {
             let slot = &self.slots[&k];
             let seg = slot.segment;
             for &s in &slot.situated.clone() {
-                self.situated[s].segment = seg;
+                let same_slot = self.situated[s].update_edge_distance(&seg);
+                debug_assert!(same_slot, "slot {k} moved in an edge-distance change");
                 let mut ids: Vec<PolicyId> = Vec::new();
                 self.graph.for_each_instance(s, |a| ids.push(a));
                 let w = self.config.plan.weights;
                 for a in ids {
                     let inst = &mut self.instantiated[a];
-                    inst.safety = safety(&w, seg.edge_distance, inst.goal_margin);
+                    inst.safety = safety(&w, seg.edge_distance(), inst.goal_margin);
                     let k = self.fresh_key(a, self.instance_cost(a));
                     self.inst_key.insert(a, k);
                 }
@@ -166,16 +167,16 @@ impl OnlinePlanner {
         let regions = &self.regions;
         let can = |si: &SituatedPolicy, sj: &SituatedPolicy| {
             can_meet(
-                &regions[si.template],
-                &regions[sj.template],
-                si.segment.height - sj.segment.height,
+                &regions[si.template()],
+                &regions[sj.template()],
+                si.segment().height() - sj.segment().height(),
             )
         };
         // The enumeration only reads: one task per new policy.
         let (situated, domains, goal_boxes) = (&self.situated, &self.domains, &self.goal_boxes);
         pairs.extend(flat_map_par(&fresh_situated, |&i, out| {
             let si = &situated[i];
-            domains.for_each_intersecting(&si.goal_box, |j, _| {
+            domains.for_each_intersecting(&si.goal_box(), |j, _| {
                 if can(si, &situated[j]) {
                     out.push((i, j));
                 }
@@ -183,7 +184,7 @@ impl OnlinePlanner {
         }));
         pairs.extend(flat_map_par(&fresh_situated, |&j, out| {
             let sj = &situated[j];
-            goal_boxes.for_each_intersecting(&sj.domain_box, |i, _| {
+            goal_boxes.for_each_intersecting(&sj.domain_box(), |i, _| {
                 if !is_fresh(i, &fresh_situated) && can(&situated[i], sj) {
                     out.push((i, j));
                 }
@@ -259,7 +260,7 @@ impl OnlinePlanner {
         // fall reads changed ground.
         let (goal_points, fresh_inst) = (&self.goal_points, &fresh_instances);
         let mut recheck: Vec<(PolicyId, SituatedId)> = flat_map_par(&fresh_situated, |&s, out| {
-            goal_points.for_each_intersecting(&self.situated[s].domain_box, |a, _| {
+            goal_points.for_each_intersecting(&self.situated[s].domain_box(), |a, _| {
                 if fresh_inst.binary_search(&a).is_err() {
                     out.push((a, s));
                 }
@@ -279,7 +280,7 @@ impl OnlinePlanner {
                         if is_fresh(s, &fresh_situated) {
                             return;
                         }
-                        let seg = situated[s].segment;
+                        let seg = situated[s].segment();
                         let (lo, hi) = (goal.y.min(seg.left()), goal.y.max(seg.right()));
                         if lo <= b && a <= hi {
                             out.push((x, s));
@@ -315,10 +316,10 @@ impl OnlinePlanner {
         for r in self.regions.iter() {
             let s = SituatedPolicy::new(r, seg);
             let id = self.situated.insert(s);
-            self.domains.insert(id, s.domain_box);
+            self.domains.insert(id, s.domain_box());
             self.domain_points
-                .insert(id, self.template_band[s.template], s.domain_box);
-            self.goal_boxes.insert(id, s.goal_box);
+                .insert(id, self.template_band[s.template()], s.domain_box());
+            self.goal_boxes.insert(id, s.goal_box());
             self.graph.add_situated(id);
             self.touched.push(Touched::Situated(id));
             ids.push(id);
@@ -327,7 +328,7 @@ impl OnlinePlanner {
         // New domains change the cells of the goals around them.
         self.cells_stale_around(seg.left(), seg.right());
         self.slots.insert(
-            seg.index,
+            seg.index(),
             Slot {
                 segment: seg,
                 situated: ids.clone(),
@@ -350,11 +351,11 @@ impl OnlinePlanner {
             self.remove_instance(a, report);
         }
         self.graph.remove_situated(s);
-        self.cells_stale_around(sp.segment.left(), sp.segment.right());
-        self.domains.remove(s, &sp.domain_box);
+        self.cells_stale_around(sp.segment().left(), sp.segment().right());
+        self.domains.remove(s, &sp.domain_box());
         self.domain_points
-            .remove(s, self.template_band[sp.template], &sp.domain_box);
-        self.goal_boxes.remove(s, &sp.goal_box);
+            .remove(s, self.template_band[sp.template()], &sp.domain_box());
+        self.goal_boxes.remove(s, &sp.goal_box());
         self.pair_reads.remove(s);
         self.goal_instance.remove(s);
         self.frontier.remove(s);
@@ -454,7 +455,7 @@ impl OnlinePlanner {
         let (situated, regions) = (&self.situated, &self.regions);
         let one = |&(_, (i, j)): &(PairShape, (SituatedId, SituatedId))| {
             let (si, sj) = (&situated[i], &situated[j]);
-            ChoiceTable::compute(&regions[si.template], si, &regions[sj.template], sj).1
+            ChoiceTable::compute(&regions[si.template()], si, &regions[sj.template()], sj).1
         };
         let computed = par_map(&missing, PARALLEL_PAIRS / 8, 8, one);
         // Kept here as well: inserting may retire the table's older generation.
@@ -490,7 +491,7 @@ impl OnlinePlanner {
         let one = |&k: &usize| {
             let (i, j) = pairs[k];
             let (si, sj) = (&situated[i], &situated[j]);
-            let (ri, rj) = (&regions[si.template], &regions[sj.template]);
+            let (ri, rj) = (&regions[si.template()], &regions[sj.template()]);
             let shape = shapes[k].as_deref().expect("live pairs have a shape");
             let mut wk = ChoiceWork::default();
             let c = choose_goal_with(shape, ri, si, rj, sj, terrain, geometry, &mut wk)
@@ -556,7 +557,7 @@ impl OnlinePlanner {
                     goal: c.goal,
                     target: Some(j),
                     goal_margin: c.margin,
-                    safety: safety(&w, si.segment.edge_distance, c.margin),
+                    safety: safety(&w, si.segment().edge_distance(), c.margin),
                 },
                 report,
             );
@@ -572,7 +573,7 @@ impl OnlinePlanner {
             return false; // a goal policy ends the run; its goal prepares nothing
         }
         let sp = &self.situated[s];
-        let r = &self.regions[sp.template];
+        let r = &self.regions[sp.template()];
         r.domain_contains(sp.to_local(inst.goal))
             && match (&self.geometry, &self.terrain) {
                 (Some(_), Some(t)) => sp.descent_is_clear(&self.config.plan.params, t, inst.goal),
@@ -617,7 +618,7 @@ impl OnlinePlanner {
             .range(k(a - w)..=k(a + reach))
             .map(|(_, s)| s)
             .find(|s| survives(s) && s.segment.right() >= a)
-            .map_or(a, |s| a.min(s.segment.center + self.reach.dom_lo));
+            .map_or(a, |s| a.min(s.segment.center() + self.reach.dom_lo));
         // The rightmost surviving segment with left end ≤ b, within reach of b.
         let hi = self
             .slots
@@ -625,7 +626,7 @@ impl OnlinePlanner {
             .map(|(_, s)| s)
             .rev()
             .find(|s| survives(s) && s.segment.left() <= b)
-            .map_or(b, |s| b.max(s.segment.center + self.reach.dom_hi));
+            .map_or(b, |s| b.max(s.segment.center() + self.reach.dom_hi));
         (lo, hi)
     }
 
@@ -646,7 +647,7 @@ impl OnlinePlanner {
     /// with collision pruning, its ascent to it is clear).
     pub(super) fn check_goal_policy(&mut self, s: SituatedId, report: &mut UpdateReport) {
         let sp = self.situated[s];
-        let r = &self.regions[sp.template];
+        let r = &self.regions[sp.template()];
         let ground = match (&self.geometry, &self.terrain) {
             (Some(_), Some(t)) => Some(Some(&**t)),
             (Some(_), None) => None,
@@ -670,7 +671,7 @@ impl OnlinePlanner {
                     goal,
                     target: None,
                     goal_margin: 0.0,
-                    safety: safety(&w, sp.segment.edge_distance, 0.0),
+                    safety: safety(&w, sp.segment().edge_distance(), 0.0),
                 },
                 report,
             );

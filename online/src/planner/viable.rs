@@ -129,7 +129,7 @@ impl OnlinePlanner {
         let inside = |s: SituatedId| {
             self.situated
                 .get(s)
-                .is_some_and(|p| lo <= p.segment.center && p.segment.center <= hi)
+                .is_some_and(|p| lo <= p.segment().center() && p.segment().center() <= hi)
         };
         let members: Vec<SituatedId> = self
             .situated_on_slots(self.slot_of(lo) - 1, self.slot_of(hi) + 1)

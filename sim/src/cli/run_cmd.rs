@@ -24,8 +24,8 @@ fn policy_boxes(plan: &Plan, r: &RunResult) -> Vec<ApexBox> {
             continue;
         };
         let s = &plan.situated[a.situated];
-        let reg = &plan.regions[s.template];
-        let (dy, dz) = (s.segment.center, s.segment.height);
+        let reg = &plan.regions[s.template()];
+        let (dy, dz) = (s.segment().center(), s.segment().height());
         let shift = |((y0, y1), (z0, z1)): ((f64, f64), (f64, f64)), kind| ApexBox {
             y: (y0 + dy, y1 + dy),
             z: (z0 + dz, z1 + dz),
