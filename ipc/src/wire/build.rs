@@ -17,16 +17,16 @@ pub use stride_core::list_source::{ListSource, SourceEntry};
 fn make_entry(e: &SourceEntry<'_>, t: &stride_core::template::PolicyTemplate) -> PolicyEntry {
     let s = e.situated;
     let g = e.instantiated.goal;
-    let b = s.domain_box;
+    let b = s.domain_box();
     PolicyEntry {
         policy_id: e.policy.to_bits(),
         situated_id: e.situated_id.to_bits(),
         cost: e.cost,
-        segment_index: s.segment.index,
-        segment_center: s.segment.center,
-        segment_height: s.segment.height,
-        segment_half_length: s.segment.half_length,
-        segment_edge_distance: s.segment.edge_distance,
+        segment_index: s.segment().index(),
+        segment_center: s.segment().center(),
+        segment_height: s.segment().height(),
+        segment_half_length: s.segment().half_length(),
+        segment_edge_distance: s.segment().edge_distance(),
         goal_y: g.y,
         goal_z: g.z,
         goal_ydot: g.ydot,
@@ -41,7 +41,7 @@ fn make_entry(e: &SourceEntry<'_>, t: &stride_core::template::PolicyTemplate) ->
         domain_ydot_lo: b.ydot.lo,
         domain_ydot_hi: b.ydot.hi,
         rank: e.rank,
-        template: s.template as u32,
+        template: s.template() as u32,
         flags: if e.instantiated.target.is_none() {
             FLAG_GOAL_POLICY
         } else {
@@ -94,12 +94,13 @@ pub fn prepare_list<'a>(src: &'a dyn ListSource) -> Result<PreparedList<'a>, Wir
     let templates = items
         .iter()
         .map(|e| {
-            regions.get(e.situated.template).map(|r| &r.template).ok_or(
-                WireError::UnknownTemplate {
-                    template: e.situated.template,
+            regions
+                .get(e.situated.template())
+                .map(|r| &r.template)
+                .ok_or(WireError::UnknownTemplate {
+                    template: e.situated.template(),
                     count: regions.len(),
-                },
-            )
+                })
         })
         .collect::<Result<Vec<_>, _>>()?;
     // Each situated policy's lowest rank is selectable (as `index_entries`).
@@ -120,7 +121,7 @@ pub fn prepare_list<'a>(src: &'a dyn ListSource) -> Result<PreparedList<'a>, Wir
         .collect();
     order.sort_by_key(|&(k, sel)| {
         let e = &items[k as usize];
-        (e.situated.segment.index, !sel, e.rank)
+        (e.situated.segment().index(), !sel, e.rank)
     });
     let goal = src.goal();
     let config = src.config();
@@ -135,11 +136,11 @@ pub fn prepare_list<'a>(src: &'a dyn ListSource) -> Result<PreparedList<'a>, Wir
         let (k, sel) = order[i];
         let s = items[k as usize].situated;
         TableKey {
-            segment: s.segment.index,
+            segment: s.segment().index(),
             selectable: sel,
             reach: (
-                s.domain_box.y.lo - s.segment.center,
-                s.domain_box.y.hi - s.segment.center,
+                s.domain_box().y.lo - s.segment().center(),
+                s.domain_box().y.hi - s.segment().center(),
             ),
         }
     })?;

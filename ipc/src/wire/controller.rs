@@ -77,11 +77,15 @@ impl ListController {
             return false;
         };
         match &self.terrain {
-            None => e.domain_box().contains(z) && e.situated(0).domain_contains(r, z),
+            None => {
+                e.domain_box().contains(z)
+                    && e.situated(r, 0).is_some_and(|s| s.domain_contains(r, z))
+            }
             Some(t) => {
                 e.domain_box().contains(z) && {
                     let region = t.region_index_at(e.segment_center).unwrap_or(0);
-                    e.situated(region).domain_contains_on(r, t, z)
+                    e.situated(r, region)
+                        .is_some_and(|s| s.domain_contains_on(r, t, z))
                 }
             }
         }

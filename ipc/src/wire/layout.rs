@@ -15,8 +15,9 @@ use iceoryx2::prelude::ZeroCopySend;
 use stride_core::model::Apex;
 use stride_core::policy::{PolicyId, SituatedPolicy};
 use stride_core::region::Box3;
+use stride_core::region::TemplateRegions;
 use stride_core::template::Interval;
-use stride_core::terrain::Segment;
+use stride_core::terrain::{Segment, SegmentError};
 
 /// `b"STRIDEPL"` read as a little-endian `u64`: the first 8 bytes of every header.
 pub const MAGIC: u64 = u64::from_le_bytes(*b"STRIDEPL");
@@ -264,28 +265,22 @@ impl PolicyEntry {
     }
 
     /// The segment; `region` (the terrain region index) is not on the wire and is
-    /// given by the caller.
-    pub fn segment(&self, region: usize) -> Segment {
-        Segment {
-            index: self.segment_index,
-            center: self.segment_center,
-            height: self.segment_height,
-            half_length: self.segment_half_length,
-            edge_distance: self.segment_edge_distance,
+    /// given by the caller. Refused ([`Segment::new`]) if the entry's half length,
+    /// height or edge distance cannot be a segment's.
+    pub fn segment(&self, region: usize) -> Result<Segment, SegmentError> {
+        Segment::new(
+            self.segment_index,
+            self.segment_half_length,
+            self.segment_height,
+            self.segment_edge_distance,
             region,
-        }
+        )
     }
 
-    /// The situated policy the controller tests: the entry's template and segment,
-    /// its domain box as both boxes (the goal box is not on the wire).
-    pub(crate) fn situated(&self, region: usize) -> SituatedPolicy {
-        let b = self.domain_box();
-        SituatedPolicy {
-            template: self.template as usize,
-            segment: self.segment(region),
-            domain_box: b,
-            goal_box: b, // not used by the controller
-        }
+    /// The situated policy of this entry on template regions `r`, if its segment
+    /// is one. Its boxes are `r`'s shifted to the segment, as the planner made them.
+    pub(crate) fn situated(&self, r: &TemplateRegions, region: usize) -> Option<SituatedPolicy> {
+        self.segment(region).ok().map(|s| SituatedPolicy::new(r, s))
     }
 }
 
