@@ -66,12 +66,41 @@ fn point_box(z: Apex) -> Box3 {
     }
 }
 
+/// The situated policies an update created, sorted for membership tests.
+struct Fresh(Vec<SituatedId>);
+
+impl Fresh {
+    fn contains(&self, s: SituatedId) -> bool {
+        self.0.binary_search(&s).is_ok()
+    }
+}
+
 impl OnlinePlanner {
+    /// Redoes what reads the changed intervals of ground, in the order of the
+    /// table in the [module docs](self): segment slots, pairs' goals, prepares
+    /// facts, goal policies.
     pub(super) fn apply_changes(&mut self, changed: &[(f64, f64)], report: &mut UpdateReport) {
+        let ks = self.slots_to_recheck(changed);
+        for &(a, b) in changed {
+            // The cells read the ground under the goals' falls.
+            self.cells_stale_around(a, b);
+        }
+        let (fresh, edge_changed) = self.resituate_slots(ks, report);
+        self.take_edge_distances(edge_changed);
+        let pairs = self.pairs_to_choose(changed, &fresh);
+        let fresh_instances = self.choose_pairs(pairs, &fresh, report);
+        let t = std::time::Instant::now();
+        self.update_facts(changed, &fresh, fresh_instances);
+        report.facts_seconds += t.elapsed().as_secs_f64();
+        self.update_goal_policies(&fresh, report);
+    }
+
+    /// Step 1: the segment slots whose existence, height or capped `d_e` a change may
+    /// have moved.
+    fn slots_to_recheck(&self, changed: &[(f64, f64)]) -> BTreeSet<i64> {
         let l = self.config.plan.half_length;
         let w = 2.0 * l;
         let cap = self.config.plan.edge_distance_cap.unwrap_or(f64::INFINITY);
-        // 1. Segment slots whose existence, height or capped d_e may have changed.
         let mut ks: BTreeSet<i64> = BTreeSet::new();
         // Without a cap a change moves d_e along its whole flat run: every slot of
         // the known span may change (clamped there, so the slot numbers stay finite).
@@ -101,10 +130,19 @@ impl OnlinePlanner {
                 );
             }
         }
-        for &(a, b) in changed {
-            // The cells read the ground under the goals' falls.
-            self.cells_stale_around(a, b);
-        }
+        ks
+    }
+
+    /// Re-reads slots `ks`: a slot that appeared, vanished or moved height has its
+    /// policies retired and/or situated afresh; one whose only change is `d_e`
+    /// is returned in the second list.
+    fn resituate_slots(
+        &mut self,
+        ks: BTreeSet<i64>,
+        report: &mut UpdateReport,
+    ) -> (Fresh, Vec<i64>) {
+        let l = self.config.plan.half_length;
+        let w = 2.0 * l;
         let mut fresh_situated: Vec<SituatedId> = Vec::new();
         let mut edge_changed: Vec<i64> = Vec::new();
         for k in ks {
@@ -137,7 +175,14 @@ impl OnlinePlanner {
                 }
             }
         }
-        // d_e changed in place: safety of every instance of the slot's policies.
+        fresh_situated.sort();
+        (Fresh(fresh_situated), edge_changed)
+    }
+
+    /// `d_e` changed in place: the safety (34), hence the key, of every instance
+    /// of the slots' policies.
+    fn take_edge_distances(&mut self, edge_changed: Vec<i64>) {
+        let w = self.config.plan.weights;
         for k in edge_changed {
             let slot = &self.slots[&k];
             let seg = slot.segment;
@@ -146,7 +191,6 @@ impl OnlinePlanner {
                 debug_assert!(same_slot, "slot {k} moved in an edge-distance change");
                 let mut ids: Vec<PolicyId> = Vec::new();
                 self.graph.for_each_instance(s, |a| ids.push(a));
-                let w = self.config.plan.weights;
                 for a in ids {
                     let inst = &mut self.instantiated[a];
                     inst.safety = safety(&w, seg.edge_distance(), inst.goal_margin);
@@ -156,14 +200,27 @@ impl OnlinePlanner {
                 self.dirty.insert(s, ());
             }
         }
-        let is_fresh = |s: SituatedId, fresh: &[SituatedId]| fresh.binary_search(&s).is_ok();
-        fresh_situated.sort();
+    }
 
-        // 2. Pairs: every pair with a new policy, and surviving pairs whose choice
-        // read changed ground.
-        let mut pairs: Vec<(SituatedId, SituatedId)> = Vec::new();
-        // Pairs whose energies cannot meet (never instantiated, and a pair's height
-        // step is fixed for its life) are left out.
+    /// Step 2: the pairs to choose a goal for: every pair with a new policy, and the
+    /// surviving pairs whose choice read changed ground; sorted, no repeats.
+    fn pairs_to_choose(
+        &self,
+        changed: &[(f64, f64)],
+        fresh: &Fresh,
+    ) -> Vec<(SituatedId, SituatedId)> {
+        let mut pairs = self.pairs_of_fresh(fresh);
+        for &(a, b) in changed {
+            self.pairs_reading(a, b, fresh, &mut pairs);
+        }
+        sort_dedup(&mut pairs);
+        pairs
+    }
+
+    /// The pairs with a new policy on either side. Pairs whose energies cannot
+    /// meet (never instantiated, and a pair's height step is fixed for its life)
+    /// are left out. The enumeration only reads: one task per new policy.
+    fn pairs_of_fresh(&self, fresh: &Fresh) -> Vec<(SituatedId, SituatedId)> {
         let regions = &self.regions;
         let can = |si: &SituatedPolicy, sj: &SituatedPolicy| {
             can_meet(
@@ -172,56 +229,69 @@ impl OnlinePlanner {
                 si.segment().height() - sj.segment().height(),
             )
         };
-        // The enumeration only reads: one task per new policy.
         let (situated, domains, goal_boxes) = (&self.situated, &self.domains, &self.goal_boxes);
-        pairs.extend(flat_map_par(&fresh_situated, |&i, out| {
+        let mut pairs = flat_map_par(&fresh.0, |&i, out| {
             let si = &situated[i];
             domains.for_each_intersecting(&si.goal_box(), |j, _| {
                 if can(si, &situated[j]) {
                     out.push((i, j));
                 }
             });
-        }));
-        pairs.extend(flat_map_par(&fresh_situated, |&j, out| {
+        });
+        pairs.extend(flat_map_par(&fresh.0, |&j, out| {
             let sj = &situated[j];
             goal_boxes.for_each_intersecting(&sj.domain_box(), |i, _| {
-                if !is_fresh(i, &fresh_situated) && can(&situated[i], sj) {
+                if !fresh.contains(i) && can(&situated[i], sj) {
                     out.push((i, j));
                 }
             });
         }));
-        for &(a, b) in changed {
-            // The policies whose domain meets the band within the pairs' reach of
-            // the change: those on segments with centres in it, widened by the
-            // domains' extent (slots are cheaper to walk than the box index here,
-            // which holds each box in several buckets).
-            let (lo, hi) = (
-                a - self.reach.pair - self.reach.dom_hi,
-                b + self.reach.pair - self.reach.dom_lo,
-            );
-            let ids = self.situated_on_slots(self.slot_of(lo) - 1, self.slot_of(hi) + 1);
-            for i in ids {
-                if is_fresh(i, &fresh_situated) {
-                    continue;
-                }
-                if let Some(reads) = self.pair_reads.get(i) {
-                    if reads.hull.0 > b || a > reads.hull.1 {
-                        continue;
-                    }
-                    for &(j, lo, hi) in &reads.pairs {
-                        if self.situated.contains_key(j)
-                            && !is_fresh(j, &fresh_situated)
-                            && lo <= b
-                            && a <= hi
-                        {
-                            pairs.push((i, j));
-                        }
-                    }
+        pairs
+    }
+
+    /// The surviving pairs whose choice read ground in `[a, b]`: among the
+    /// policies whose domain meets the band within the pairs' reach of the change
+    /// (those on segments with centres in it, widened by the domains' extent;
+    /// slots are cheaper to walk than the box index here, which holds each box in
+    /// several buckets).
+    fn pairs_reading(
+        &self,
+        a: f64,
+        b: f64,
+        fresh: &Fresh,
+        pairs: &mut Vec<(SituatedId, SituatedId)>,
+    ) {
+        let (lo, hi) = (
+            a - self.reach.pair - self.reach.dom_hi,
+            b + self.reach.pair - self.reach.dom_lo,
+        );
+        let ids = self.situated_on_slots(self.slot_of(lo) - 1, self.slot_of(hi) + 1);
+        for i in ids {
+            if fresh.contains(i) {
+                continue;
+            }
+            let Some(reads) = self.pair_reads.get(i) else {
+                continue;
+            };
+            if reads.hull.0 > b || a > reads.hull.1 {
+                continue;
+            }
+            for &(j, lo, hi) in &reads.pairs {
+                if self.situated.contains_key(j) && !fresh.contains(j) && lo <= b && a <= hi {
+                    pairs.push((i, j));
                 }
             }
         }
-        sort_dedup(&mut pairs);
-        // The choices are independent: computed in parallel, applied in order.
+    }
+
+    /// Chooses the pairs' goals (independent: in parallel, applied in order),
+    /// records what each read, and applies the choices; returns the new instances.
+    fn choose_pairs(
+        &mut self,
+        pairs: Vec<(SituatedId, SituatedId)>,
+        fresh: &Fresh,
+        report: &mut UpdateReport,
+    ) -> Vec<PolicyId> {
         let t = std::time::Instant::now();
         let shapes = self.shapes_of(&pairs);
         let choices = self.choose_all(&pairs, &shapes);
@@ -241,52 +311,32 @@ impl OnlinePlanner {
         }
         for ((i, j), (choice, _)) in pairs.into_iter().zip(choices) {
             // A pair with a new policy has no instance yet.
-            let new = is_fresh(i, &fresh_situated) || is_fresh(j, &fresh_situated);
+            let new = fresh.contains(i) || fresh.contains(j);
             if !(new && choice.is_none()) {
                 self.apply_choice(i, j, choice, new, &mut fresh_instances, report);
             }
         }
+        fresh_instances
+    }
 
-        let t = std::time::Instant::now();
-        // 3. Prepares facts: of every new instance; into every new domain; and
-        // those whose fall reads changed ground.
+    /// Step 3, prepares facts: of every new instance; into every new domain; and those
+    /// whose fall reads changed ground.
+    fn update_facts(
+        &mut self,
+        changed: &[(f64, f64)],
+        fresh: &Fresh,
+        mut fresh_instances: Vec<PolicyId>,
+    ) {
         let facts = self.facts_of_all(&fresh_instances);
         for (&a, ss) in fresh_instances.iter().zip(facts) {
             self.graph.add_prepares_all(a, ss);
             self.touched.push(Touched::Instance(a));
         }
         fresh_instances.sort();
-        // Facts to test again: surviving instances into new domains, and facts whose
-        // fall reads changed ground.
-        let (goal_points, fresh_inst) = (&self.goal_points, &fresh_instances);
-        let mut recheck: Vec<(PolicyId, SituatedId)> = flat_map_par(&fresh_situated, |&s, out| {
-            goal_points.for_each_intersecting(&self.situated[s].domain_box(), |a, _| {
-                if fresh_inst.binary_search(&a).is_err() {
-                    out.push((a, s));
-                }
-            });
-        });
+        let mut recheck = self.facts_into_fresh(fresh, &fresh_instances);
         if self.config.plan.collision.is_some() {
             for &(a, b) in changed {
-                let (lo, hi) = self.fall_band(a, b, &fresh_situated);
-                let mut aa = Vec::new();
-                self.goal_points
-                    .for_each_intersecting(&y_band(lo, hi), |x, _| aa.push(x));
-                aa.retain(|x| fresh_instances.binary_search(x).is_err());
-                let (instantiated, situated) = (&self.instantiated, &self.situated);
-                recheck.extend(flat_map_par(&aa, |&x, out| {
-                    let goal = instantiated[x].goal;
-                    self.domain_points.for_each_containing(goal, |s, _| {
-                        if is_fresh(s, &fresh_situated) {
-                            return;
-                        }
-                        let seg = situated[s].segment();
-                        let (lo, hi) = (goal.y.min(seg.left()), goal.y.max(seg.right()));
-                        if lo <= b && a <= hi {
-                            out.push((x, s));
-                        }
-                    });
-                }));
+                recheck.extend(self.facts_reading(a, b, fresh, &fresh_instances));
             }
         }
         sort_dedup(&mut recheck);
@@ -296,14 +346,62 @@ impl OnlinePlanner {
         for (&(a, s), h) in recheck.iter().zip(holds) {
             self.set_fact(a, s, h);
         }
-        report.facts_seconds += t.elapsed().as_secs_f64();
-        // 4. Goal policies: new policies, and the few whose goal region holds the
-        // goal (their ascent may read changed ground).
+    }
+
+    /// Facts of surviving instances into new domains.
+    fn facts_into_fresh(
+        &self,
+        fresh: &Fresh,
+        fresh_instances: &[PolicyId],
+    ) -> Vec<(PolicyId, SituatedId)> {
+        let goal_points = &self.goal_points;
+        flat_map_par(&fresh.0, |&s, out| {
+            goal_points.for_each_intersecting(&self.situated[s].domain_box(), |a, _| {
+                if fresh_instances.binary_search(&a).is_err() {
+                    out.push((a, s));
+                }
+            });
+        })
+    }
+
+    /// Facts of surviving instances into surviving domains whose fall (goal to
+    /// segment) passes over `[a, b]`.
+    fn facts_reading(
+        &self,
+        a: f64,
+        b: f64,
+        fresh: &Fresh,
+        fresh_instances: &[PolicyId],
+    ) -> Vec<(PolicyId, SituatedId)> {
+        let (lo, hi) = self.fall_band(a, b, &fresh.0);
+        let mut aa = Vec::new();
+        self.goal_points
+            .for_each_intersecting(&y_band(lo, hi), |x, _| aa.push(x));
+        aa.retain(|x| fresh_instances.binary_search(x).is_err());
+        let (instantiated, situated) = (&self.instantiated, &self.situated);
+        flat_map_par(&aa, |&x, out| {
+            let goal = instantiated[x].goal;
+            self.domain_points.for_each_containing(goal, |s, _| {
+                if fresh.contains(s) {
+                    return;
+                }
+                let seg = situated[s].segment();
+                let (lo, hi) = (goal.y.min(seg.left()), goal.y.max(seg.right()));
+                if lo <= b && a <= hi {
+                    out.push((x, s));
+                }
+            });
+        })
+    }
+
+    /// Step 4, goal policies: new policies, and the few whose goal region meets the
+    /// success box (their ascent may read changed ground).
+    fn update_goal_policies(&mut self, fresh: &Fresh, report: &mut UpdateReport) {
         let mut gs = Vec::new();
         let success = success_box(self.goal, self.config.plan.goal_tolerance);
         self.goal_boxes
             .for_each_intersecting(&success, |s, _| gs.push(s));
-        gs.extend(fresh_situated.iter().copied());
+        gs.extend(fresh.0.iter().copied());
         gs.sort();
         gs.dedup();
         for s in gs {
