@@ -1,10 +1,11 @@
 //! The library refuses bad values at its entry points with the right error,
 //! instead of planning on NaN or returning nothing (issue 14).
 
+use std::mem::discriminant;
 use stride_core::model::bhop::{self, BhopControl};
 use stride_core::model::slip::{self, SlipError, SlipLimits};
 use stride_core::model::{Apex, ModelError, Params, MAX_APEX_COMPONENT};
-use stride_core::plan::{Plan, PlanConfig, PlanError};
+use stride_core::plan::{ConfigError, Plan, PlanConfig, PlanError};
 use stride_core::terrain::Terrain;
 use stride_online::sensing::{Sensor, SensorConfig, SensorError};
 use stride_online::{OnlineConfig, OnlineError, OnlinePlanner};
@@ -15,30 +16,63 @@ fn rough() -> Terrain {
 
 const GOAL: Apex = Apex::new(9.5, 1.3, 0.0);
 
-/// A named change to a configuration.
-type Change = (&'static str, fn(&mut PlanConfig));
+/// A named change to a configuration, and the refusal it must meet.
+type Change = (&'static str, fn(&mut PlanConfig), ConfigError);
 
 #[test]
 fn a_nan_or_negative_plan_setting_is_refused_before_planning() {
-    let bad: [Change; 7] = [
-        ("δ too large", |c| c.disturbance.y = 1e6),
-        ("margin NaN", |c| c.min_goal_margin = f64::NAN),
-        ("margin < 0", |c| c.min_goal_margin = -0.1),
-        ("w_e NaN", |c| c.weights.edge = f64::NAN),
-        ("w_g inf", |c| c.weights.goal = f64::INFINITY),
-        ("no templates", |c| c.templates.clear()),
-        ("depth weight NaN", |c| {
-            c.pick_best = stride_core::deploy::PickBest::SafetyLessDepth(f64::NAN)
-        }),
+    let margin = |value| ConfigError::NotFiniteNonNegative {
+        what: "the minimum goal margin",
+        value,
+    };
+    let bad: [Change; 9] = [
+        (
+            "δ too large",
+            |c| c.disturbance.y = 1e6,
+            ConfigError::Disturbance(Default::default()),
+        ),
+        (
+            "margin NaN",
+            |c| c.min_goal_margin = f64::NAN,
+            margin(f64::NAN),
+        ),
+        ("margin < 0", |c| c.min_goal_margin = -0.1, margin(-0.1)),
+        ("w_e NaN", |c| c.weights.edge = f64::NAN, margin(0.0)),
+        ("w_g inf", |c| c.weights.goal = f64::INFINITY, margin(0.0)),
+        (
+            "no templates",
+            |c| c.templates.clear(),
+            ConfigError::NoTemplates,
+        ),
+        (
+            "depth weight NaN",
+            |c| c.pick_best = stride_core::deploy::PickBest::SafetyLessDepth(f64::NAN),
+            ConfigError::DepthWeight(0.0),
+        ),
+        (
+            "half length 0",
+            |c| c.half_length = 0.0,
+            ConfigError::HalfLength(0.0),
+        ),
+        (
+            "cap 0",
+            |c| c.edge_distance_cap = Some(0.0),
+            ConfigError::EdgeDistanceCap(0.0),
+        ),
     ];
-    for (what, change) in bad {
+    for (what, change, expected) in bad {
         let mut c = PlanConfig::default();
         change(&mut c);
+        let got = c.validate();
         assert!(
-            matches!(c.validate(), Err(PlanError::Config(_))),
-            "{what}: {:?}",
-            c.validate()
+            got.as_ref()
+                .is_err_and(|e| discriminant(e) == discriminant(&expected)),
+            "{what}: {got:?}, expected {expected:?}"
         );
+        assert!(got
+            .unwrap_err()
+            .to_string()
+            .starts_with("invalid planner configuration: "));
         assert!(matches!(
             Plan::build(c, rough(), GOAL),
             Err(PlanError::Config(_))
@@ -61,7 +95,9 @@ fn hopper_parameters_that_are_not_positive_are_refused() {
         };
         assert!(matches!(
             Plan::build(c.clone(), rough(), GOAL),
-            Err(PlanError::Params(ModelError::InvalidParams { .. }))
+            Err(PlanError::Config(ConfigError::Params(
+                ModelError::InvalidParams { .. }
+            )))
         ));
         assert!(matches!(
             OnlinePlanner::new(
@@ -71,7 +107,7 @@ fn hopper_parameters_that_are_not_positive_are_refused() {
                 },
                 GOAL
             ),
-            Err(OnlineError::Plan(PlanError::Params(_)))
+            Err(OnlineError::Plan(PlanError::Config(ConfigError::Params(_))))
         ));
         let from = Apex::new(0.0, 1.3, 0.5);
         assert!(bhop::deadbeat(&params, from, Apex::new(0.5, 1.3, 0.5), 0.0).is_err());

@@ -2,185 +2,23 @@
 //! graph → deployment (the data flow of `docs/ARCHITECTURE.md`), for a goal known
 //! in advance and a terrain known in full.
 
-use crate::collision::{CollisionError, CollisionParams, TerrainGeometry};
-use crate::deploy::{Deployment, PickBest, Robustness};
-use crate::goal_set::goal_in_box;
-use crate::index::BoxIndex;
-use crate::instantiate::{choose_goal_with, ChoiceTable, ChoiceWork};
-use crate::model::{Apex, ModelError, Params};
+mod build;
+mod config;
+
+pub use crate::plan_limits::{MAX_STATIC_REGIONS, MAX_STATIC_SPAN};
+pub use config::{BroadPhase, ConfigError, PlanConfig, MAX_DISTURBANCE};
+
+use crate::collision::{CollisionError, TerrainGeometry};
+use crate::deploy::{Deployment, Robustness};
+use crate::model::{Apex, ModelError};
 use crate::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use crate::prepares::PreparesGraph;
-use crate::region::{RegionError, SlipAdjust, TemplateRegions};
-use crate::robust::{CoverageMap, Disturbance};
-use crate::safety::{safety, SafetyWeights};
-use crate::template::{paper_templates, PolicyTemplate};
-use crate::terrain::{Segment, Terrain};
+use crate::region::{RegionError, TemplateRegions};
+use crate::robust::CoverageMap;
+use crate::terrain::Terrain;
 use serde::Serialize;
 use slotmap::SlotMap;
 use thiserror::Error;
-
-/// Largest component of the disturbance bound `δ` (m, m, m/s): every instance's
-/// robust cost looks up the cells its goal's δ-box can meet, so their number grows
-/// with `δ`. At 10 (ten leg lengths) `stride plan` on `rough-10m` took 2.8 s
-/// against 1.6 s at the default `δ`; a bound that large already covers the course.
-pub const MAX_DISTURBANCE: f64 = 10.0;
-
-pub use crate::plan_limits::{MAX_STATIC_REGIONS, MAX_STATIC_SPAN};
-
-/// What the planner is built from.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlanConfig {
-    /// The hopper.
-    pub params: Params,
-    /// Half segment length `l` (the paper's `2l = 0.15 m`).
-    pub half_length: f64,
-    /// The templates (4); default the paper's twenty (33).
-    pub templates: Vec<PolicyTemplate>,
-    /// Weights of the safety measure (34).
-    pub weights: SafetyWeights,
-    /// How candidate pairs of regions are found.
-    pub broad_phase: BroadPhase,
-    /// How the deployment orders policies.
-    pub pick_best: PickBest,
-    /// Plan BHop policies for a SLIP runner, with the adjustments of Section VII-A.
-    pub slip: Option<SlipAdjust>,
-    /// Pairs whose best intermediate goal lies closer than this to the prepared
-    /// domain's boundary (`d_g` of (34)) are not instantiated: such a goal is missed
-    /// by any disturbance. 0 keeps every pair, as the paper; the default, 1 cm,
-    /// drops 8 % of the instances on `rough-10m` but only 3 of its 4 870
-    /// global-domain starts, and on `well-14m` lifts BHop success under sensor
-    /// noise from 5 % to 98 %.
-    pub min_goal_margin: f64,
-    /// Body–ground collision pruning (issue 4): the nominal flight of every
-    /// intermediate goal, and the fall from any apex the controller accepts, must
-    /// clear the terrain with the body of this radius and the leg. `None` plans for
-    /// the paper's point hopper that passes through walls.
-    pub collision: Option<CollisionParams>,
-    /// Saturate `d_e` of (34) at this distance, m. `None` (the default) is the
-    /// paper's measure. The online planner needs a cap: without one, revealing the
-    /// far end of a long platform changes `d_e`, hence the safety, of every policy
-    /// on it, and an update's cost would follow the platform's length instead of
-    /// the change. Past a metre of flat ground on both sides no stride can tell.
-    pub edge_distance_cap: Option<f64>,
-    /// The bound `δ` on one stride's arrival error that the robust `pickbest`
-    /// ([`PickBest::Robust`]) orders by.
-    pub disturbance: Disturbance,
-    /// Half-width of the success box around the goal, in every apex coordinate
-    /// (the runner's goal tolerance): situated policies whose feasible goal region
-    /// meets it are goal policies ([`crate::goal_set`]). 0 is the paper's test.
-    pub goal_tolerance: f64,
-}
-
-/// How the planner finds the pairs of regions to compare.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum BroadPhase {
-    /// Through the bounding-box index (Section V-A): linear in terrain length.
-    #[default]
-    Indexed,
-    /// Every pair of situated policies goes to the exact comparison, and every
-    /// goal is tested against every domain: quadratic. The baseline the index is
-    /// measured against.
-    AllPairs,
-}
-
-impl Default for PlanConfig {
-    fn default() -> Self {
-        PlanConfig {
-            params: Params::default(),
-            half_length: 0.075,
-            templates: paper_templates(),
-            weights: SafetyWeights::default(),
-            broad_phase: BroadPhase::default(),
-            pick_best: PickBest::default(),
-            slip: None,
-            min_goal_margin: 0.01,
-            collision: Some(CollisionParams::default()),
-            edge_distance_cap: None,
-            disturbance: Disturbance::default(),
-            goal_tolerance: 0.05,
-        }
-    }
-}
-
-impl PlanConfig {
-    /// `segment` with its `d_e` saturated at [`PlanConfig::edge_distance_cap`].
-    pub fn capped(&self, mut segment: Segment) -> Segment {
-        if let Some(cap) = self.edge_distance_cap {
-            segment.edge_distance = segment.edge_distance.min(cap);
-        }
-        segment
-    }
-
-    /// Refuses a configuration the planner cannot plan with: parameters that are
-    /// not positive, NaN or negative margins, weights, tolerances and bounds (a NaN
-    /// margin would silently drop every pair). [`Plan::build`] and the online
-    /// planner call it, through [`PlanConfig::template_regions`].
-    pub fn validate(&self) -> Result<(), PlanError> {
-        self.params.validate().map_err(PlanError::Params)?;
-        let nonneg = |what: &str, v: f64| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err(PlanError::Config(format!(
-                    "{what} must be a finite number ≥ 0, got {v}"
-                )))
-            }
-        };
-        nonneg("the minimum goal margin", self.min_goal_margin)?;
-        nonneg("the safety weight w_e", self.weights.edge)?;
-        nonneg("the safety weight w_g", self.weights.goal)?;
-        if let PickBest::SafetyLessDepth(w) = self.pick_best {
-            if !w.is_finite() {
-                return Err(PlanError::Config(format!(
-                    "the depth weight must be a finite number, got {w}"
-                )));
-            }
-        }
-        if self.templates.is_empty() {
-            return Err(PlanError::Config("no policy templates".to_string()));
-        }
-        if !(self.half_length > 0.0 && self.half_length.is_finite()) {
-            return Err(PlanError::Config(format!(
-                "half segment length must be positive, got {}",
-                self.half_length
-            )));
-        }
-        let d = self.disturbance;
-        if !(d.is_valid() && [d.y, d.z, d.ydot].iter().all(|v| *v <= MAX_DISTURBANCE)) {
-            return Err(PlanError::Config(format!(
-                "the disturbance bound must be finite, non-negative and at most \
-                 {MAX_DISTURBANCE}, got {d:?}"
-            )));
-        }
-        if !(self.goal_tolerance.is_finite() && self.goal_tolerance >= 0.0) {
-            return Err(PlanError::Config(format!(
-                "the goal tolerance must be finite and non-negative, got {}",
-                self.goal_tolerance
-            )));
-        }
-        if let Some(cap) = self.edge_distance_cap {
-            if cap.is_nan() || cap <= 0.0 {
-                return Err(PlanError::Config(format!(
-                    "edge distance cap must be positive, got {cap}"
-                )));
-            }
-        }
-        Ok(())
-    }
-
-    /// Builds the regions of every template, in order, after [`PlanConfig::validate`].
-    pub fn template_regions(&self) -> Result<Vec<TemplateRegions>, PlanError> {
-        self.validate()?;
-        Ok(self
-            .templates
-            .iter()
-            .enumerate()
-            .map(|(i, t)| {
-                TemplateRegions::with_adjustment(i, *t, self.params, self.half_length, self.slip)
-            })
-            .collect::<Result<Vec<_>, _>>()?)
-    }
-}
 
 /// Why a plan cannot be built.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -205,12 +43,9 @@ pub enum PlanError {
     /// The terrain has no segment of length `2l` anywhere.
     #[error("the terrain has no flat stretch of at least 2l = {0} m: no foothold")]
     NoSegments(f64),
-    /// Bad configuration.
-    #[error("invalid planner configuration: {0}")]
-    Config(String),
-    /// Bad hopper parameters.
-    #[error("invalid hopper parameters: {0}")]
-    Params(#[source] ModelError),
+    /// Bad configuration (hopper parameters included).
+    #[error(transparent)]
+    Config(#[from] ConfigError),
     /// Bad collision parameters.
     #[error(transparent)]
     Collision(#[from] CollisionError),
@@ -338,133 +173,24 @@ impl Plan {
             segments: segments.len(),
             ..PlanStats::default()
         };
-
-        // P_S (8), with an index over their domains.
-        let mut situated = SlotMap::with_key();
-        let mut domains: BoxIndex<SituatedId> = BoxIndex::default();
-        let mut graph = PreparesGraph::new();
-        for seg in &segments {
-            let seg = config.capped(*seg);
-            for r in &regions {
-                let s = SituatedPolicy::new(r, seg);
-                let id = situated.insert(s);
-                domains.insert(id, s.domain_box);
-                graph.add_situated(id);
-            }
-        }
-        stats.situated = situated.len();
-
-        let mut instantiated: SlotMap<PolicyId, InstantiatedPolicy> = SlotMap::with_key();
-        let w = config.weights;
-
-        // findGoalPolicies: situated policies whose goal region meets the success
-        // box around Z_g and whose ascent to their goal clears the terrain.
-        let mut goal_policies = Vec::new();
-        let ground = geometry.as_ref().map(|_| &terrain);
-        for (sid, s) in &situated {
-            let r = &regions[s.template];
-            let Some(g) = goal_in_box(s, r, &config.params, ground, goal, config.goal_tolerance)
-            else {
-                if ground.is_some() && s.goal_contains(r, goal) {
-                    stats.pruned.goal_policies += 1;
-                }
-                continue;
-            };
-            let id = instantiated.insert(InstantiatedPolicy {
-                situated: sid,
-                goal: g,
-                target: None,
-                goal_margin: 0.0,
-                safety: safety(&w, s.segment.edge_distance, 0.0),
-            });
-            goal_policies.push(id);
-        }
+        let ctx = build::Context {
+            config: &config,
+            regions: &regions,
+            terrain: &terrain,
+            geometry: geometry.as_ref(),
+        };
+        let mut p = ctx.situate_policies(&segments);
+        stats.situated = p.situated.len();
+        let goal_policies = ctx.find_goal_policies(&mut p, goal, &mut stats);
         if goal_policies.is_empty() {
             return Err(PlanError::GoalUnreachable { goal });
         }
         stats.goal_policies = goal_policies.len();
+        ctx.instantiate_policies(&mut p, &mut stats);
+        stats.instantiated = p.instantiated.len();
+        ctx.build_prepares_graph(&mut p, &mut stats);
 
-        // instantiatePolicies (31): one instance per pair i ⪰_c j (Def. 1).
-        let mut work = ChoiceWork::default();
-        let mut table = ChoiceTable::new();
-        let ids: Vec<SituatedId> = situated.keys().collect();
-        for &i in &ids {
-            let si = situated[i];
-            let ri = &regions[si.template];
-            let mut cands = Vec::new();
-            match config.broad_phase {
-                BroadPhase::Indexed => {
-                    domains.for_each_intersecting(&si.goal_box, |j, _| cands.push(j))
-                }
-                BroadPhase::AllPairs => cands.extend(ids.iter().copied()),
-            }
-            stats.comparisons_max = stats.comparisons_max.max(cands.len());
-            stats.comparisons_mean += cands.len() as f64;
-            for j in cands {
-                let sj = situated[j];
-                let rj = &regions[sj.template];
-                let mut wk = ChoiceWork::default();
-                let shape = table.entry(ri, &si, rj, &sj);
-                let choice = choose_goal_with(
-                    &shape,
-                    ri,
-                    &si,
-                    rj,
-                    &sj,
-                    &terrain,
-                    geometry.as_ref(),
-                    &mut wk,
-                );
-                stats.pruned.pairs += usize::from(wk.pruned);
-                if let Some(c) = choice.filter(|c| c.margin >= config.min_goal_margin) {
-                    instantiated.insert(InstantiatedPolicy {
-                        situated: i,
-                        goal: c.goal,
-                        target: Some(j),
-                        goal_margin: c.margin,
-                        safety: safety(&w, si.segment.edge_distance, c.margin),
-                    });
-                }
-                work.candidates += wk.candidates;
-                stats.blocked_choices += usize::from(wk.blocked);
-            }
-        }
-        stats.comparisons_mean /= ids.len().max(1) as f64;
-        stats.candidates_scored = work.candidates;
-        stats.instantiated = instantiated.len();
-
-        // buildPreparesGraph (Def. 2).
-        let mut pruned_prepares = 0;
-        for (a, inst) in &instantiated {
-            graph.add_instantiated(a, inst.situated);
-        }
-        for (a, inst) in &instantiated {
-            if inst.target.is_none() {
-                continue; // a goal policy ends the run; its goal prepares nothing
-            }
-            let mut add = |s: SituatedId| {
-                let sp = &situated[s];
-                let r = &regions[sp.template];
-                if r.domain_contains(sp.to_local(inst.goal)) {
-                    if geometry.is_none()
-                        || sp.descent_is_clear(&config.params, &terrain, inst.goal)
-                    {
-                        graph.add_prepares(a, s);
-                    } else {
-                        pruned_prepares += 1;
-                    }
-                }
-            };
-            match config.broad_phase {
-                BroadPhase::Indexed => domains.for_each_containing(inst.goal, |s, _| add(s)),
-                BroadPhase::AllPairs => ids.iter().for_each(|&s| add(s)),
-            }
-        }
-        stats.pruned.prepares = pruned_prepares;
-        stats.edges = graph.prepares_pairs();
-        stats.stored_edges = graph.edge_count();
-
-        let cover = CoverageMap::new(&terrain, &regions, &situated);
+        let cover = CoverageMap::new(&terrain, &regions, &p.situated);
         let robust = Robustness {
             map: &cover,
             delta: config.disturbance,
@@ -473,9 +199,9 @@ impl Plan {
             config.pick_best,
             Some(robust),
             &goal_policies,
-            &situated,
-            &instantiated,
-            &graph,
+            &p.situated,
+            &p.instantiated,
+            &p.graph,
         );
         stats.deployed = deployment.len();
         stats.deployed_situated = deployment.first_instance.len();
@@ -486,10 +212,10 @@ impl Plan {
             regions,
             terrain,
             goal,
-            situated,
-            instantiated,
+            situated: p.situated,
+            instantiated: p.instantiated,
             goal_policies,
-            graph,
+            graph: p.graph,
             deployment,
             stats,
             geometry,

@@ -52,7 +52,7 @@ use stride_core::collision::{CollisionError, TerrainGeometry};
 use stride_core::index::{BandIndex, BoxIndex, FastMap, DEFAULT_BUCKET, POINT_YDOT_BUCKET};
 use stride_core::instantiate::ChoiceTable;
 use stride_core::model::{Apex, ModelError};
-use stride_core::plan::{PlanConfig, PlanError};
+use stride_core::plan::{ConfigError, PlanConfig, PlanError};
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use stride_core::prepares::PreparesGraph;
 use stride_core::region::TemplateRegions;
@@ -341,7 +341,7 @@ impl OnlinePlanner {
             ("frontier_depth", config.frontier_depth),
         ] {
             if v.is_nan() || v < 0.0 {
-                return Err(PlanError::Config(format!("{what} must be ≥ 0, got {v}")).into());
+                return Err(PlanError::Config(ConfigError::Negative { what, value: v }).into());
             }
         }
         if let Some(c) = &config.plan.collision {
