@@ -186,6 +186,134 @@ fn cost(r: &[f64; 3]) -> f64 {
     r.iter().map(|x| x * x).sum()
 }
 
+/// A point of the search: `x = (θ_td, ln(k_c/k0))`, its control, the apex it
+/// reaches and the residuals to the target.
+#[derive(Clone, Copy)]
+struct Candidate {
+    x: Vector2<f64>,
+    u: SlipControl,
+    apex: Apex,
+    r: [f64; 3],
+}
+
+impl Problem<'_> {
+    fn candidate(&mut self, x: Vector2<f64>) -> Option<Candidate> {
+        self.eval(x).map(|(u, apex, r)| Candidate { x, u, apex, r })
+    }
+
+    /// The starting point: the BHop deadbeat's angle `theta0` (the same leg-angle
+    /// meaning), then, unless that is already close, the best of a coarse grid
+    /// over `(θ_td, k_c)`.
+    fn start(&mut self, theta0: f64) -> Option<Candidate> {
+        let consider = |pb: &mut Self, best: &mut Option<Candidate>, x: Vector2<f64>| {
+            if let Some(c) = pb.candidate(x) {
+                if best.as_ref().is_none_or(|b| cost(&c.r) < cost(&b.r)) {
+                    *best = Some(c);
+                }
+            }
+        };
+        let theta = self.lim.theta_td;
+        let mut best: Option<Candidate> = None;
+        consider(self, &mut best, Vector2::new(theta.clamp(theta0), 0.0));
+        if best.as_ref().is_none_or(|b| cost(&b.r) > 1e-4) {
+            for i in 0..GRID_THETA {
+                let th = -0.6 + 1.2 * i as f64 / (GRID_THETA - 1) as f64;
+                for s0 in [-0.7, 0.0, 0.7] {
+                    consider(self, &mut best, Vector2::new(theta.clamp(th), s0));
+                }
+            }
+        }
+        best
+    }
+
+    /// Forward-difference Jacobian of the three residuals in `(θ, ln k_c)` at `c`
+    /// (backward where the forward stride fails); `None` where neither evaluates.
+    fn jacobian(&mut self, c: &Candidate) -> Option<[[f64; 2]; 3]> {
+        let mut jac = [[0.0; 2]; 3];
+        for j in 0..2 {
+            let mut got = false;
+            for h_fd in [FD_STEP, -FD_STEP] {
+                let mut xp = c.x;
+                xp[j] += h_fd;
+                if let Some((_, _, rp)) = self.eval(xp) {
+                    for i in 0..3 {
+                        jac[i][j] = (rp[i] - c.r[i]) / h_fd;
+                    }
+                    got = true;
+                    break;
+                }
+            }
+            if !got {
+                return None;
+            }
+        }
+        Some(jac)
+    }
+
+    /// One Levenberg–Marquardt step from `c` with damping `lambda` (adapted in
+    /// place): the first of up to six damped steps that lowers the cost.
+    fn lm_step(&mut self, c: &Candidate, lambda: &mut f64) -> Option<Candidate> {
+        let jac = self.jacobian(c)?;
+        let mut jtj = Matrix2::<f64>::zeros();
+        let mut jtr = Vector2::<f64>::zeros();
+        for (row, ri) in jac.iter().zip(c.r) {
+            for a in 0..2 {
+                jtr[a] += row[a] * ri;
+                for b in 0..2 {
+                    jtj[(a, b)] += row[a] * row[b];
+                }
+            }
+        }
+        for _ in 0..6 {
+            let mut m = jtj;
+            m[(0, 0)] += *lambda * jtj[(0, 0)].max(1e-12);
+            m[(1, 1)] += *lambda * jtj[(1, 1)].max(1e-12);
+            let step = m.lu().solve(&(-jtr))?;
+            if let Some(n) = self.candidate(c.x + step) {
+                if cost(&n.r) < cost(&c.r) {
+                    *lambda = (*lambda / 3.0).max(1e-9);
+                    return Some(n);
+                }
+            }
+            *lambda *= 4.0;
+        }
+        None
+    }
+
+    /// Levenberg–Marquardt on the true return map from `c` until every residual
+    /// is within [`TOLERANCE`], no step improves, or [`MAX_ITERATIONS`].
+    fn refine(&mut self, mut c: Candidate) -> Candidate {
+        let mut lambda: f64 = 1e-3;
+        for _ in 0..MAX_ITERATIONS {
+            if c.r.iter().all(|e| e.abs() < TOLERANCE) {
+                break;
+            }
+            match self.lm_step(&c, &mut lambda) {
+                Some(n) => c = n,
+                None => break,
+            }
+        }
+        c
+    }
+}
+
+fn check_finite(from: Apex, to: Apex, h: f64) -> Result<(), SlipError> {
+    for (what, v) in [
+        ("from y", from.y),
+        ("from z", from.z),
+        ("from ydot", from.ydot),
+        ("to y", to.y),
+        ("to z", to.z),
+        ("to ydot", to.ydot),
+        ("ground h", h),
+    ] {
+        if !v.is_finite() {
+            return Err(SlipError::NonFinite { what, value: v });
+        }
+    }
+    Ok(())
+}
+
 /// The position-aware deadbeat control (12)–(16) from apex `from` to apex `to`,
 /// touching down and lifting off on flat ground of height `h`.
 ///
@@ -200,19 +328,7 @@ pub fn deadbeat(
     h: f64,
     limits: &SlipLimits,
 ) -> Result<SlipDeadbeat, SlipError> {
-    for (what, v) in [
-        ("from y", from.y),
-        ("from z", from.z),
-        ("from ydot", from.ydot),
-        ("to y", to.y),
-        ("to z", to.z),
-        ("to ydot", to.ydot),
-        ("ground h", h),
-    ] {
-        if !v.is_finite() {
-            return Err(SlipError::NonFinite { what, value: v });
-        }
-    }
+    check_finite(from, to, h)?;
     if to.z <= h {
         return Err(SlipError::TargetBelowGround { z: to.z, ground: h });
     }
@@ -226,39 +342,10 @@ pub fn deadbeat(
         de: energy(to) - energy(from),
         strides: 0,
     };
-    // Starting point: the BHop deadbeat's angle (the same leg-angle meaning), then,
-    // unless that is already close, a coarse grid over (θ_td, k_c).
     let theta0 = bhop::deadbeat(p, from, to, h)
         .map(|u| u.theta)
         .unwrap_or(0.0);
-    let mut best: Option<(Vector2<f64>, SlipControl, Apex, [f64; 3])> = None;
-    let consider = |pb: &mut Problem,
-                    best: &mut Option<(Vector2<f64>, SlipControl, Apex, [f64; 3])>,
-                    x: Vector2<f64>| {
-        if let Some((u, a, r)) = pb.eval(x) {
-            if best.as_ref().is_none_or(|b| cost(&r) < cost(&b.3)) {
-                *best = Some((x, u, a, r));
-            }
-        }
-    };
-    consider(
-        &mut pb,
-        &mut best,
-        Vector2::new(limits.theta_td.clamp(theta0), 0.0),
-    );
-    if best.as_ref().is_none_or(|b| cost(&b.3) > 1e-4) {
-        for i in 0..GRID_THETA {
-            let th = -0.6 + 1.2 * i as f64 / (GRID_THETA - 1) as f64;
-            for s0 in [-0.7, 0.0, 0.7] {
-                consider(
-                    &mut pb,
-                    &mut best,
-                    Vector2::new(limits.theta_td.clamp(th), s0),
-                );
-            }
-        }
-    }
-    let Some((mut x, mut u, mut apex, mut r)) = best else {
+    let Some(start) = pb.start(theta0) else {
         // Nothing evaluates: report why, from the plain stride at the start.
         let u = SlipControl::new(
             limits.theta_td.clamp(theta0),
@@ -269,70 +356,11 @@ pub fn deadbeat(
             .err()
             .unwrap_or(SlipError::NoApex { zdot: 0.0 }));
     };
-    let mut lambda: f64 = 1e-3;
-    for _ in 0..MAX_ITERATIONS {
-        if r.iter().all(|e| e.abs() < TOLERANCE) {
-            break;
-        }
-        // Forward-difference Jacobian of the three residuals in (θ, ln k_c).
-        let mut jac = [[0.0; 2]; 3];
-        let mut ok = true;
-        for j in 0..2 {
-            // Forward difference, or backward where the forward stride fails.
-            let mut got = false;
-            for h_fd in [FD_STEP, -FD_STEP] {
-                let mut xp = x;
-                xp[j] += h_fd;
-                if let Some((_, _, rp)) = pb.eval(xp) {
-                    for i in 0..3 {
-                        jac[i][j] = (rp[i] - r[i]) / h_fd;
-                    }
-                    got = true;
-                    break;
-                }
-            }
-            ok &= got;
-        }
-        if !ok {
-            break;
-        }
-        let mut jtj = Matrix2::<f64>::zeros();
-        let mut jtr = Vector2::<f64>::zeros();
-        for i in 0..3 {
-            for a in 0..2 {
-                jtr[a] += jac[i][a] * r[i];
-                for b in 0..2 {
-                    jtj[(a, b)] += jac[i][a] * jac[i][b];
-                }
-            }
-        }
-        let mut improved = false;
-        for _ in 0..6 {
-            let mut m = jtj;
-            m[(0, 0)] += lambda * jtj[(0, 0)].max(1e-12);
-            m[(1, 1)] += lambda * jtj[(1, 1)].max(1e-12);
-            let Some(step) = m.lu().solve(&(-jtr)) else {
-                break;
-            };
-            let xn = x + step;
-            if let Some((un, an, rn)) = pb.eval(xn) {
-                if cost(&rn) < cost(&r) {
-                    (x, u, apex, r) = (xn, un, an, rn);
-                    lambda = (lambda / 3.0).max(1e-9);
-                    improved = true;
-                    break;
-                }
-            }
-            lambda *= 4.0;
-        }
-        if !improved {
-            break;
-        }
-    }
-    let error = r.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
+    let c = pb.refine(start);
+    let error = c.r.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
     Ok(SlipDeadbeat {
-        u,
-        reached: apex,
+        u: c.u,
+        reached: c.apex,
         error,
         strides: pb.strides,
     })

@@ -148,18 +148,16 @@ fn initial_step(p: &Params, k: f64) -> f64 {
     (tau * (p.mass / k).sqrt()).min(tau * (p.rho0 / p.g).sqrt()) / 32.0
 }
 
-/// SLIP stance (10) from a touchdown state of the body on flat ground of height
-/// `h`, the toe at the touchdown position `(td.y + ρ0 sin θ_td, h)`; `td.z` must
-/// be `h + ρ0 cos θ_td` (to 1e-9 m), as [`super::descent`] gives it.
-///
-/// The spring is `k_c` until the bottom (the first `ρ̇ = 0`) and `k_d` from then
-/// until liftoff (`ρ = ρ0` with `ρ̇ > 0`), at most [`MAX_STANCE_TIME`].
-pub fn stance(
+/// Checks a touchdown state for [`stance`] and returns the toe's `y` and the
+/// body's state relative to the toe: the inputs finite, the body at the leg's
+/// rest length above the ground, and the leg loaded (the body moving towards
+/// the toe, or at rest with gravity pulling it in).
+fn loaded_touchdown(
     p: &Params,
     td: FlightState,
     u: SlipControl,
     h: f64,
-) -> Result<StanceResult, SlipError> {
+) -> Result<(f64, State), SlipError> {
     check_params(p)?;
     check_control(u)?;
     finite("ground height h", h)?;
@@ -172,7 +170,6 @@ pub fn stance(
     if (td.z - expected).abs() > 1e-9 * (1.0 + h.abs() + p.rho0) {
         return Err(SlipError::NotAtTouchdown { z: td.z, expected });
     }
-    let toe_y = td.y + p.rho0 * s;
     let x0: State = [-p.rho0 * s, p.rho0 * c, td.ydot, td.zdot];
     // ρ̇ (10) at touchdown, and ρ ρ̈ + ρ̇² = |v|² + q·q̈ with the spring at rest.
     let rho_dot = -td.ydot * s + td.zdot * c;
@@ -180,6 +177,42 @@ pub fn stance(
     if rho_dot > 0.0 || (rho_dot == 0.0 && pull >= 0.0) {
         return Err(SlipError::LegNotLoaded { rho_dot });
     }
+    Ok((td.y + p.rho0 * s, x0))
+}
+
+/// Refuses a step on which the body reaches the ground (`z = 0` relative to the
+/// toe, values `hp` before and `hc` after) at or before the phase event at
+/// fraction `s_event` of the step.
+fn body_hits_before(
+    last: &Step,
+    t_prev: f64,
+    (hp, hc): (f64, f64),
+    s_event: f64,
+) -> Result<(), SlipError> {
+    let s_hit = locate(last, |x: &State| x[1], hp, hc);
+    if s_hit <= s_event {
+        let at = last.at(s_hit);
+        return Err(SlipError::BodyHitsGround {
+            t: t_prev + s_hit * last.h,
+            theta: (-at[0]).atan2(at[1]),
+        });
+    }
+    Ok(())
+}
+
+/// SLIP stance (10) from a touchdown state of the body on flat ground of height
+/// `h`, the toe at the touchdown position `(td.y + ρ0 sin θ_td, h)`; `td.z` must
+/// be `h + ρ0 cos θ_td` (to 1e-9 m), as [`super::descent`] gives it.
+///
+/// The spring is `k_c` until the bottom (the first `ρ̇ = 0`) and `k_d` from then
+/// until liftoff (`ρ = ρ0` with `ρ̇ > 0`), at most [`MAX_STANCE_TIME`].
+pub fn stance(
+    p: &Params,
+    td: FlightState,
+    u: SlipControl,
+    h: f64,
+) -> Result<StanceResult, SlipError> {
+    let (toe_y, x0) = loaded_touchdown(p, td, u, h)?;
     let sys = Spring {
         k_over_m: u.k_c / p.mass,
         rho0: p.rho0,
@@ -229,14 +262,7 @@ pub fn stance(
             f64::INFINITY
         };
         if hit {
-            let s_hit = locate(&last, ground, hp, hc);
-            if s_hit <= s_event {
-                let at = last.at(s_hit);
-                return Err(SlipError::BodyHitsGround {
-                    t: t_prev + s_hit * last.h,
-                    theta: (-at[0]).atan2(at[1]),
-                });
-            }
+            body_hits_before(&last, t_prev, (hp, hc), s_event)?;
         }
         match bottom {
             None => {
