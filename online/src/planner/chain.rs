@@ -124,13 +124,32 @@ impl OnlinePlanner {
     /// Touches every node queued by the change, repairs the costs, and re-deploys
     /// the situated policies whose instances changed cost. Returns the nodes settled.
     pub(super) fn repair_costs(&mut self) -> usize {
+        let fresh_costs = self.touch_queued();
+        let starts = self.robot_domains();
+        let starts = (!starts.is_empty()).then_some(&starts[..]);
+        let view = View {
+            graph: &self.graph,
+            instantiated: &self.instantiated,
+            frontier: &self.frontier,
+        };
+        let mut changed_domains = Vec::new();
+        let settled = self
+            .costs
+            .repair(&view, starts, |t| changed_domains.push(t));
+        let changed = self.recost_instances(fresh_costs, changed_domains);
+        self.redeploy_changed(changed);
+        settled
+    }
+
+    /// Touches the nodes queued by the change; returns the instances touched (an
+    /// instance's facts or existence feed its situated policy's lookahead).
+    fn touch_queued(&mut self) -> Vec<PolicyId> {
         let touched = std::mem::take(&mut self.touched);
         let view = View {
             graph: &self.graph,
             instantiated: &self.instantiated,
             frontier: &self.frontier,
         };
-        // An instance's facts or existence feed its situated policy's lookahead.
         let mut fresh_costs: Vec<PolicyId> = Vec::new();
         let mut owners: Vec<Node> = touched
             .into_iter()
@@ -149,10 +168,15 @@ impl OnlinePlanner {
         for (n, la) in owners.into_iter().zip(las) {
             self.costs.touch_with(n, la);
         }
+        fresh_costs
+    }
+
+    /// The domains the controller would select from at the robot's apex (exact
+    /// test, and the fall reaches the segment): LPA*'s virtual start. Empty
+    /// without a robot or when the repair is not focused.
+    fn robot_domains(&self) -> Vec<SituatedId> {
         let mut starts = Vec::new();
         if let (Some(z), true) = (self.robot, self.focus) {
-            // The domains the controller would select from (exact test, and the
-            // fall reaches the segment), as a virtual start: LPA* settles them.
             self.domain_points.for_each_containing(z, |s, _| {
                 let sp = &self.situated[s];
                 let r = &self.regions[sp.template()];
@@ -165,19 +189,27 @@ impl OnlinePlanner {
                 }
             });
         }
-        let starts = (!starts.is_empty()).then_some(&starts[..]);
-        let mut changed_domains = Vec::new();
-        let settled = self
-            .costs
-            .repair(&view, starts, |t| changed_domains.push(t));
-        // The instances whose goal lies in a domain whose cost changed, and those
-        // whose facts changed: their costs, kept for the deployment keys.
+        starts
+    }
+
+    /// The instances whose goal lies in a domain whose cost changed, and those
+    /// whose facts changed: their costs, kept for the deployment keys. Returns them.
+    fn recost_instances(
+        &mut self,
+        fresh_costs: Vec<PolicyId>,
+        mut changed_domains: Vec<SituatedId>,
+    ) -> Vec<PolicyId> {
         changed_domains.sort_unstable();
         changed_domains.dedup();
         let mut changed = fresh_costs;
         for &t in &changed_domains {
             self.graph.for_each_preparer(t, |a| changed.push(a));
         }
+        let view = View {
+            graph: &self.graph,
+            instantiated: &self.instantiated,
+            frontier: &self.frontier,
+        };
         // (Repeats are cheaper to recompute than to sort away.)
         let cs = map_all(&changed, |&a| view.instance_rhs(a, &self.costs).0);
         for (&a, c) in changed.iter().zip(cs) {
@@ -185,12 +217,14 @@ impl OnlinePlanner {
                 k.cost = c.to_bits();
             }
         }
+        changed
+    }
 
-        // Policies whose instances were added, removed or changed safety are
-        // re-deployed in full; for an instance whose cost alone changed, comparing
-        // it with the deployed first instance suffices, unless it was that one and
-        // got worse.
-        // The keys depend on the instance costs, fixed from here on.
+    /// Policies whose instances were added, removed or changed safety are
+    /// re-deployed in full; for an instance whose cost alone changed, comparing
+    /// it with the deployed first instance suffices, unless it was that one and
+    /// got worse. The keys depend on the instance costs, fixed from here on.
+    fn redeploy_changed(&mut self, changed: Vec<PolicyId>) {
         let keys = map_all(&changed, |&a| {
             let s = self.instantiated.get(a).map(|i| i.situated)?;
             Some((s, self.deployable_key(a)))
@@ -221,7 +255,6 @@ impl OnlinePlanner {
                 self.deploy_first(s, b);
             }
         }
-        settled
     }
 
     /// The cost-to-goal of instance `a` (strides), as of the last repair.
