@@ -270,6 +270,58 @@ struct Reach {
     pair: f64,
 }
 
+impl Reach {
+    /// The reach of `regions`' boxes, for segments of `plan`'s length.
+    fn of(regions: &[TemplateRegions], plan: &PlanConfig) -> Reach {
+        let l = plan.half_length;
+        let fold = |f: &dyn Fn(&TemplateRegions) -> f64, min: bool| {
+            regions.iter().map(f).fold(
+                if min {
+                    f64::INFINITY
+                } else {
+                    f64::NEG_INFINITY
+                },
+                |a, b| if min { a.min(b) } else { a.max(b) },
+            )
+        };
+        let dom_lo = fold(&|r| r.domain_box.y.lo, true);
+        let dom_hi = fold(&|r| r.domain_box.y.hi, false);
+        let goal_lo = fold(&|r| r.goal_box.y.lo, true);
+        let goal_hi = fold(&|r| r.goal_box.y.hi, false);
+        let stride = fold(&|r| r.goal_box.y.hi - r.domain_box.y.lo, false)
+            .max(fold(&|r| r.domain_box.y.hi - r.goal_box.y.lo, false));
+        let body = plan.collision.map_or(0.0, |c| c.body_radius);
+        // A pair's flights run from liftoff near segment i to touchdown on a segment
+        // j whose domain meets i's goal box; half a metre covers the stance shift.
+        let pair = (goal_hi - dom_lo).max(dom_hi - goal_lo) + 2.0 * l + body + 0.5;
+        Reach {
+            dom_lo,
+            dom_hi,
+            goal_lo,
+            goal_hi,
+            stride,
+            pair,
+        }
+    }
+}
+
+/// The templates' domain-box velocity bands (33), each once, and each
+/// template's band.
+fn velocity_bands(regions: &[TemplateRegions]) -> (Vec<Interval>, Vec<usize>) {
+    let mut bands: Vec<Interval> = Vec::new();
+    let template_band = regions
+        .iter()
+        .map(|r| {
+            let v = r.domain_box.ydot;
+            bands.iter().position(|b| *b == v).unwrap_or_else(|| {
+                bands.push(v);
+                bands.len() - 1
+            })
+        })
+        .collect();
+    (bands, template_band)
+}
+
 /// The incremental planner; see the [module docs](self).
 #[derive(Debug)]
 pub struct OnlinePlanner {
@@ -348,50 +400,12 @@ impl OnlinePlanner {
             c.validate()?;
         }
         let regions = config.plan.template_regions()?;
-        let l = config.plan.half_length;
-        let fold = |f: &dyn Fn(&TemplateRegions) -> f64, min: bool| {
-            regions.iter().map(f).fold(
-                if min {
-                    f64::INFINITY
-                } else {
-                    f64::NEG_INFINITY
-                },
-                |a, b| if min { a.min(b) } else { a.max(b) },
-            )
-        };
-        let dom_lo = fold(&|r| r.domain_box.y.lo, true);
-        let dom_hi = fold(&|r| r.domain_box.y.hi, false);
-        let goal_lo = fold(&|r| r.goal_box.y.lo, true);
-        let goal_hi = fold(&|r| r.goal_box.y.hi, false);
-        let stride = fold(&|r| r.goal_box.y.hi - r.domain_box.y.lo, false)
-            .max(fold(&|r| r.domain_box.y.hi - r.goal_box.y.lo, false));
-        let body = config.plan.collision.map_or(0.0, |c| c.body_radius);
-        // A pair's flights run from liftoff near segment i to touchdown on a segment
-        // j whose domain meets i's goal box; half a metre covers the stance shift.
-        let pair = (goal_hi - dom_lo).max(dom_hi - goal_lo) + 2.0 * l + body + 0.5;
-        // The templates' domain-box velocity bands (33), each once.
-        let mut bands: Vec<Interval> = Vec::new();
-        let template_band = regions
-            .iter()
-            .map(|r| {
-                let v = r.domain_box.ydot;
-                bands.iter().position(|b| *b == v).unwrap_or_else(|| {
-                    bands.push(v);
-                    bands.len() - 1
-                })
-            })
-            .collect();
+        let reach = Reach::of(&regions, &config.plan);
+        let (bands, template_band) = velocity_bands(&regions);
         Ok(OnlinePlanner {
             domain_points: BandIndex::new(DEFAULT_BUCKET, bands),
             template_band,
-            reach: Reach {
-                dom_lo,
-                dom_hi,
-                goal_lo,
-                goal_hi,
-                stride,
-                pair,
-            },
+            reach,
             regions: Arc::new(regions),
             config,
             goal,
