@@ -9,6 +9,7 @@
 //! the edge distance `d_e` of eq. (34) and the segment cover of Section III-C
 //! ([`Terrain::segments`]) are derived.
 
+mod builder;
 mod builtin;
 mod cover;
 mod error;
@@ -18,6 +19,7 @@ pub mod hazards;
 mod json;
 mod validate;
 
+pub use builder::TerrainBuilder;
 pub use cover::{Segment, COVER_TOLERANCE};
 pub use error::TerrainError;
 pub use file::MAX_FILE_BYTES;
@@ -40,6 +42,14 @@ pub struct Region {
     pub to: f64,
     /// Ground height (m).
     pub height: f64,
+}
+
+impl Region {
+    /// The stretch `[from, to)` at `height` (m), unchecked: a [`Terrain`] or
+    /// [`Region::check`] validates it.
+    pub const fn new(from: f64, to: f64, height: f64) -> Region {
+        Region { from, to, height }
+    }
 }
 
 /// A maximal run of touching equal-height regions `first..=last`.
@@ -220,33 +230,34 @@ impl Terrain {
 mod tests {
     use super::*;
 
-    fn r(from: f64, to: f64, height: f64) -> Region {
-        Region { from, to, height }
-    }
-
     /// Within [`HEIGHT_TOLERANCE`] of this height, but not equal: not joined into one region.
     const LEVEL: f64 = 1e-13;
 
     /// [0,1)@0, [1,2)@LEVEL, [2,3)@0.5, hole, [4,5)@0.5, [5,6]@0.5 + LEVEL (touching, last).
     fn sample() -> Terrain {
-        Terrain::new(vec![
-            r(0.0, 1.0, 0.0),
-            r(1.0, 2.0, LEVEL),
-            r(2.0, 3.0, 0.5),
-            r(4.0, 5.0, 0.5),
-            r(5.0, 6.0, 0.5 + LEVEL),
-        ])
-        .unwrap()
+        Terrain::builder()
+            .flat(0.0..1.0, 0.0)
+            .flat(1.0..2.0, LEVEL)
+            .flat(2.0..3.0, 0.5)
+            .flat(4.0..5.0, 0.5)
+            .flat(5.0..6.0, 0.5 + LEVEL)
+            .build()
+            .unwrap()
     }
 
     #[test]
     fn new_does_not_sort_and_checks_finiteness() {
-        let e = Terrain::new(vec![r(2.0, 3.0, 0.0), r(0.0, 1.0, 0.0)]).unwrap_err();
+        let e =
+            Terrain::new(vec![Region::new(2.0, 3.0, 0.0), Region::new(0.0, 1.0, 0.0)]).unwrap_err();
         assert!(
             matches!(e, TerrainError::OutOfOrder { region: 1, .. }),
             "{e}"
         );
-        let e = Terrain::new(vec![r(0.0, 1.0, 0.0), r(1.0, f64::INFINITY, 0.0)]).unwrap_err();
+        let e = Terrain::new(vec![
+            Region::new(0.0, 1.0, 0.0),
+            Region::new(1.0, f64::INFINITY, 0.0),
+        ])
+        .unwrap_err();
         assert!(
             matches!(
                 e,
@@ -258,7 +269,7 @@ mod tests {
             ),
             "{e}"
         );
-        let e = Terrain::new(vec![r(0.0, 1.0, f64::NAN)]).unwrap_err();
+        let e = Terrain::new(vec![Region::new(0.0, 1.0, f64::NAN)]).unwrap_err();
         assert!(
             matches!(
                 e,
@@ -321,11 +332,23 @@ mod tests {
         assert_eq!(t.flat_extent(6.0), Some((4.0, 6.0)));
         assert_eq!(t.flat_extent(3.5), None);
         // Within tolerances.
-        let t = Terrain::new(vec![r(0.0, 1.0, 0.2), r(1.0 + 1e-10, 2.0, 0.2 + 1e-13)]).unwrap();
+        let t = Terrain::builder()
+            .flat(0.0..1.0, 0.2)
+            .flat(1.0 + 1e-10..2.0, 0.2 + 1e-13)
+            .build()
+            .unwrap();
         assert_eq!(t.flat_extent(0.5), Some((0.0, 2.0)));
-        let t = Terrain::new(vec![r(0.0, 1.0, 0.2), r(1.0 + 1e-8, 2.0, 0.2)]).unwrap();
+        let t = Terrain::builder()
+            .flat(0.0..1.0, 0.2)
+            .flat(1.0 + 1e-8..2.0, 0.2)
+            .build()
+            .unwrap();
         assert_eq!(t.flat_extent(0.5), Some((0.0, 1.0)));
-        let t = Terrain::new(vec![r(0.0, 1.0, 0.2), r(1.0, 2.0, 0.2 + 1e-9)]).unwrap();
+        let t = Terrain::builder()
+            .flat(0.0..1.0, 0.2)
+            .flat(1.0..2.0, 0.2 + 1e-9)
+            .build()
+            .unwrap();
         assert_eq!(t.flat_extent(1.5), Some((1.0, 2.0)));
     }
 
