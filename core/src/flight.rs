@@ -351,27 +351,15 @@ fn touchdown_in(arc: &BallisticArc, h: f64, t_a: f64, t_b: f64) -> Option<Contac
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::terrain::{Region, Terrain};
+    use crate::terrain::Terrain;
 
     fn steps() -> Terrain {
-        Terrain::new(vec![
-            Region {
-                from: 0.0,
-                to: 1.0,
-                height: 0.0,
-            },
-            Region {
-                from: 1.0,
-                to: 2.0,
-                height: 0.5,
-            },
-            Region {
-                from: 2.5,
-                to: 4.0,
-                height: 0.0,
-            },
-        ])
-        .unwrap()
+        Terrain::builder()
+            .flat(0.0..1.0, 0.0)
+            .flat(1.0..2.0, 0.5)
+            .flat(2.5..4.0, 0.0)
+            .build()
+            .unwrap()
     }
 
     /// The virtual foot, 1 m below a body at (y0, z0).
@@ -429,19 +417,11 @@ mod tests {
         // No edge crossed.
         assert_eq!(edge_clearance(&steps(), &a, 0.0, 0.05), f64::INFINITY);
         // A seam between touching regions of one height (within 1e-9 m) is no edge.
-        let seam = Terrain::new(vec![
-            Region {
-                from: 0.0,
-                to: 1.0,
-                height: 0.0,
-            },
-            Region {
-                from: 1.0,
-                to: 2.0,
-                height: 1e-10,
-            },
-        ])
-        .unwrap();
+        let seam = Terrain::builder()
+            .flat(0.0..1.0, 0.0)
+            .flat(1.0..2.0, 1e-10)
+            .build()
+            .unwrap();
         assert_eq!(seam.regions().len(), 2);
         assert_eq!(edge_clearance(&seam, &a, 0.0, 0.25), f64::INFINITY);
     }

@@ -13,27 +13,23 @@ use std::time::Instant;
 /// Goals and margins of the new path and the reference agree within this.
 const TOL: f64 = 1e-9;
 
-fn reg(from: f64, to: f64, height: f64) -> Region {
-    Region { from, to, height }
-}
-
 /// Long flat parts, steps up and down, a gap, a narrow pit, and two touching
 /// regions of one height (one flat extent, but a boundary that the clearance walk
 /// sees, so the terrain search runs over ground that is flat).
 fn handmade() -> Terrain {
-    Terrain::new(vec![
-        reg(-1.0, 2.4, 0.0),
-        reg(2.4, 3.0, 0.3),
-        reg(3.0, 3.6, 0.55),
-        reg(3.6, 4.2, 0.2),
+    Terrain::builder()
+        .flat(-1.0..2.4, 0.0)
+        .flat(2.4..3.0, 0.3)
+        .flat(3.0..3.6, 0.55)
+        .flat(3.6..4.2, 0.2)
         // gap 4.2 .. 4.8
-        reg(4.8, 6.6, 0.1),
-        reg(6.6, 8.4, 0.1),
-        reg(8.4, 8.85, -0.25),
-        reg(8.85, 9.3, 0.0),
-        reg(9.3, 12.0, 0.4),
-    ])
-    .unwrap()
+        .flat(4.8..6.6, 0.1)
+        .flat(6.6..8.4, 0.1)
+        .flat(8.4..8.85, -0.25)
+        .flat(8.85..9.3, 0.0)
+        .flat(9.3..12.0, 0.4)
+        .build()
+        .unwrap()
 }
 
 /// A course with its situated policies, as [`crate::plan::Plan::build`] makes them.

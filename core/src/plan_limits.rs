@@ -60,12 +60,7 @@ mod tests {
 
     #[test]
     fn a_terrain_longer_than_the_limit_is_refused_naming_both_and_the_online_planner() {
-        let e = build(vec![Region {
-            from: -1.0,
-            to: MAX_STATIC_SPAN,
-            height: 0.0,
-        }])
-        .unwrap_err();
+        let e = build(vec![Region::new(-1.0, MAX_STATIC_SPAN, 0.0)]).unwrap_err();
         assert_eq!(
             e,
             PlanError::TerrainTooLong {
@@ -84,10 +79,12 @@ mod tests {
     fn a_terrain_with_too_many_regions_is_refused() {
         // Alternating heights, so nothing is joined: 0.01 m regions over 200 m.
         let regions: Vec<Region> = (0..=MAX_STATIC_REGIONS)
-            .map(|i| Region {
-                from: i as f64 * 0.01,
-                to: (i + 1) as f64 * 0.01,
-                height: 0.001 * (i % 2) as f64,
+            .map(|i| {
+                Region::new(
+                    i as f64 * 0.01,
+                    (i + 1) as f64 * 0.01,
+                    0.001 * (i % 2) as f64,
+                )
             })
             .collect();
         let e = build(regions).unwrap_err();

@@ -12,20 +12,12 @@ use stride_core::terrain::{Region, Terrain};
 fn course() -> impl Strategy<Value = Vec<Region>> {
     let platform = (0u32..=4, 6u32..=16, -3i32..=3); // gap, length (dm), height (dm)
     prop::collection::vec(platform, 0..=3).prop_map(|ps| {
-        let mut regions = vec![Region {
-            from: -1.0,
-            to: 1.5,
-            height: 0.0,
-        }];
+        let mut regions = vec![Region::new(-1.0, 1.5, 0.0)];
         let mut at = 1.5;
         for (gap, len, h) in ps.into_iter().chain([(0, 25, 0)]) {
             at += f64::from(gap) * 0.1;
             let to = at + f64::from(len) * 0.1;
-            regions.push(Region {
-                from: at,
-                to,
-                height: f64::from(h) * 0.1,
-            });
+            regions.push(Region::new(at, to, f64::from(h) * 0.1));
             at = to;
         }
         regions
@@ -113,20 +105,15 @@ proptest! {
 
 #[test]
 fn a_flat_course_in_a_thousand_pieces_is_the_flat_course() {
-    let whole = vec![Region {
-        from: -1.0,
-        to: 9.0,
-        height: 0.0,
-    }];
+    let whole = vec![Region::new(-1.0, 9.0, 0.0)];
     let pieces: Vec<Region> = (0..1000)
-        .map(|i| Region {
-            from: -1.0 + f64::from(i) * 0.01,
-            to: if i == 999 {
+        .map(|i| {
+            let to = if i == 999 {
                 9.0
             } else {
                 -1.0 + f64::from(i + 1) * 0.01
-            },
-            height: 0.0,
+            };
+            Region::new(-1.0 + f64::from(i) * 0.01, to, 0.0)
         })
         .collect();
     let (a, b) = (plan(whole).unwrap(), plan(pieces).unwrap());

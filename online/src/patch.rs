@@ -149,17 +149,13 @@ impl TerrainPatch {
 mod tests {
     use super::*;
 
-    fn r(from: f64, to: f64, height: f64) -> Region {
-        Region { from, to, height }
-    }
-
     #[test]
     fn pieces_cover_the_interval_with_holes_between_regions() {
         let p = TerrainPatch {
             from: 0.0,
             to: 3.0,
             stamp: 1,
-            regions: vec![r(-1.0, 1.0, 0.0), r(1.5, 2.0, 0.2)],
+            regions: vec![Region::new(-1.0, 1.0, 0.0), Region::new(1.5, 2.0, 0.2)],
         };
         assert_eq!(
             p.pieces(),
@@ -181,8 +177,8 @@ mod tests {
             to: 3.0,
             stamp: 1,
             regions: vec![
-                r(0.0, 1.0, 0.0),
-                r(1.0, 2.0, 2.0 * stride_core::terrain::MAX_HEIGHT),
+                Region::new(0.0, 1.0, 0.0),
+                Region::new(1.0, 2.0, 2.0 * stride_core::terrain::MAX_HEIGHT),
             ],
         };
         let e = p.validate().unwrap_err();
@@ -210,12 +206,12 @@ mod tests {
         };
         assert!(matches!(p.validate(), Err(PatchError::Interval { .. })));
         p.to = 2.0;
-        p.regions = vec![r(1.0, f64::NAN, 0.0)];
+        p.regions = vec![Region::new(1.0, f64::NAN, 0.0)];
         assert!(matches!(
             p.validate(),
             Err(PatchError::Region { index: 0, .. })
         ));
-        p.regions = vec![r(1.0, 1.5, 0.0), r(1.4, 1.8, 0.0)];
+        p.regions = vec![Region::new(1.0, 1.5, 0.0), Region::new(1.4, 1.8, 0.0)];
         assert!(matches!(
             p.validate(),
             Err(PatchError::Overlap { index: 1, .. })

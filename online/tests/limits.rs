@@ -35,11 +35,7 @@ fn malformed() -> TerrainPatch {
         from: 2.0,
         to: 3.0,
         stamp: 1,
-        regions: vec![Region {
-            from: 2.0,
-            to: f64::NAN,
-            height: 0.0,
-        }],
+        regions: vec![Region::new(2.0, f64::NAN, 0.0)],
     }
 }
 
@@ -103,11 +99,7 @@ fn a_patch_far_from_what_the_planner_knows_is_refused() {
         from: 500.0,
         to: 503.0,
         stamp: 2,
-        regions: vec![Region {
-            from: 500.0,
-            to: 503.0,
-            height: 0.0,
-        }],
+        regions: vec![Region::new(500.0, 503.0, 0.0)],
     };
     let out = apply_patches(&mut p, &[far]);
     assert!(

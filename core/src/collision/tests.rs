@@ -7,24 +7,12 @@ const G: f64 = 9.81;
 
 /// Flat at 0 on [0, 1), a 0.5 m step on [1, 2), a hole (2, 2.5), flat at 0 on [2.5, 4].
 fn steps() -> TerrainGeometry {
-    let terrain = Terrain::new(vec![
-        Region {
-            from: 0.0,
-            to: 1.0,
-            height: 0.0,
-        },
-        Region {
-            from: 1.0,
-            to: 2.0,
-            height: 0.5,
-        },
-        Region {
-            from: 2.5,
-            to: 4.0,
-            height: 0.0,
-        },
-    ])
-    .unwrap();
+    let terrain = Terrain::builder()
+        .flat(0.0..1.0, 0.0)
+        .flat(1.0..2.0, 0.5)
+        .flat(2.5..4.0, 0.0)
+        .build()
+        .unwrap();
     TerrainGeometry::new(&terrain, CollisionParams::default()).unwrap()
 }
 
@@ -165,19 +153,11 @@ fn chords_keep_the_sagitta_under_a_quarter_radius() {
 
 #[test]
 fn regions_touching_within_tolerance_leave_no_gap() {
-    let terrain = Terrain::new(vec![
-        Region {
-            from: 0.0,
-            to: 1.0,
-            height: 0.0,
-        },
-        Region {
-            from: 1.0 + 1e-10,
-            to: 2.0,
-            height: 0.0,
-        },
-    ])
-    .unwrap();
+    let terrain = Terrain::builder()
+        .flat(0.0..1.0, 0.0)
+        .flat(1.0 + 1e-10..2.0, 0.0)
+        .build()
+        .unwrap();
     let geo = TerrainGeometry::new(&terrain, CollisionParams::default()).unwrap();
     assert!(geo.segment_intersects((1.0 + 5e-11, 1.0), (1.0 + 5e-11, -1.0)));
 }
@@ -188,10 +168,12 @@ fn regions_touching_within_tolerance_leave_no_gap() {
 #[test]
 fn arcs_far_from_every_box_skip_their_chords_with_the_same_answer() {
     let regions: Vec<Region> = (0..40)
-        .map(|k| Region {
-            from: 0.3 * k as f64,
-            to: 0.3 * k as f64 + 0.28,
-            height: 0.2 * ((k * 7 % 5) as f64),
+        .map(|k| {
+            Region::new(
+                0.3 * k as f64,
+                0.3 * k as f64 + 0.28,
+                0.2 * ((k * 7 % 5) as f64),
+            )
         })
         .collect();
     let geo =

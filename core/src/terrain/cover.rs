@@ -208,19 +208,11 @@ mod tests {
     fn tolerance_admits_rounded_grid_ends() {
         // 3 * 2 * 0.05 = 0.30000000000000004 > 0.3, the end of the first region.
         assert!(grid_point(3, 0.05) > 0.3);
-        let t = Terrain::new(vec![
-            Region {
-                from: 0.0,
-                to: 0.3,
-                height: 0.0,
-            },
-            Region {
-                from: 0.3,
-                to: 0.6,
-                height: 1.0,
-            },
-        ])
-        .unwrap();
+        let t = Terrain::builder()
+            .flat(0.0..0.3, 0.0)
+            .flat(0.3..0.6, 1.0)
+            .build()
+            .unwrap();
         let segs = t.segments(0.05);
         let got: Vec<(i64, usize)> = segs.iter().map(|s| (s.index, s.region)).collect();
         assert_eq!(got, [(0, 0), (1, 0), (2, 0), (3, 1), (4, 1), (5, 1)]);
@@ -236,20 +228,12 @@ mod tests {
 
     #[test]
     fn merged_extent_is_covered_across_the_seam() {
-        let t = Terrain::new(vec![
-            Region {
-                from: 0.0,
-                to: 1.0,
-                height: 0.0,
-            },
-            Region {
-                from: 1.0,
-                to: 2.0,
-                // Level within HEIGHT_TOLERANCE but not equal: two regions, one extent.
-                height: 1e-13,
-            },
-        ])
-        .unwrap();
+        // Level within HEIGHT_TOLERANCE but not equal: two regions, one extent.
+        let t = Terrain::builder()
+            .flat(0.0..1.0, 0.0)
+            .flat(1.0..2.0, 1e-13)
+            .build()
+            .unwrap();
         assert_eq!(t.regions().len(), 2);
         let segs = t.segments(0.3);
         // Slots [0, .6], [.6, 1.2], [1.2, 1.8]: the middle one spans the seam.

@@ -96,14 +96,7 @@ mod tests {
     fn parses_minimal_and_meta() {
         let t = Terrain::from_json_str(r#"{"regions": [{"from": 0, "to": 1, "height": 0.5}]}"#)
             .unwrap();
-        assert_eq!(
-            t.regions(),
-            &[Region {
-                from: 0.0,
-                to: 1.0,
-                height: 0.5
-            }]
-        );
+        assert_eq!(t.regions(), &[Region::new(0.0, 1.0, 0.5)]);
         assert_eq!((t.name(), t.description()), (None, None));
         let t = Terrain::from_json_str(
             r#"{"name": "a", "description": "b", "regions": [{"from": 0, "to": 1, "height": 0}]}"#,

@@ -108,48 +108,48 @@ fn check_region(i: usize, r: &Region) -> Result<(), TerrainError> {
 mod tests {
     use super::*;
 
-    fn r(from: f64, to: f64, height: f64) -> Region {
-        Region { from, to, height }
-    }
-
     #[test]
     fn joins_only_exactly_touching_equal_heights() {
         let got = canonical(vec![
-            r(0.0, 1.0, 0.0),
-            r(1.0, 2.0, 0.0),
-            r(2.0, 3.0, 0.0),
-            r(3.0, 4.0, 0.5),
-            r(4.0 + 1e-12, 5.0, 0.5),
-            r(5.0, 6.0, 0.5 + 1e-15),
+            Region::new(0.0, 1.0, 0.0),
+            Region::new(1.0, 2.0, 0.0),
+            Region::new(2.0, 3.0, 0.0),
+            Region::new(3.0, 4.0, 0.5),
+            Region::new(4.0 + 1e-12, 5.0, 0.5),
+            Region::new(5.0, 6.0, 0.5 + 1e-15),
         ])
         .unwrap();
         assert_eq!(
             got,
             [
-                r(0.0, 3.0, 0.0),
-                r(3.0, 4.0, 0.5),
-                r(4.0 + 1e-12, 5.0, 0.5),
-                r(5.0, 6.0, 0.5 + 1e-15)
+                Region::new(0.0, 3.0, 0.0),
+                Region::new(3.0, 4.0, 0.5),
+                Region::new(4.0 + 1e-12, 5.0, 0.5),
+                Region::new(5.0, 6.0, 0.5 + 1e-15)
             ]
         );
     }
 
     #[test]
     fn magnitudes_are_bounded() {
-        let e = canonical(vec![r(-1e308, 1e308, 0.0)]).unwrap_err();
+        let e = canonical(vec![Region::new(-1e308, 1e308, 0.0)]).unwrap_err();
         assert!(
             matches!(e, TerrainError::OutOfBounds { region: 0, field: "from", limit, .. }
                 if limit == MAX_POSITION),
             "{e}"
         );
         assert!(e.to_string().contains("2000000"), "{e}");
-        let e = canonical(vec![r(0.0, 1.0, 0.0), r(1.0, 1e20, 0.0)]).unwrap_err();
+        let e = canonical(vec![
+            Region::new(0.0, 1.0, 0.0),
+            Region::new(1.0, 1e20, 0.0),
+        ])
+        .unwrap_err();
         assert!(
             matches!(e, TerrainError::OutOfBounds { region: 1, field: "to", value, .. }
                 if value == 1e20),
             "{e}"
         );
-        let e = canonical(vec![r(0.0, 1.0, -1e6)]).unwrap_err();
+        let e = canonical(vec![Region::new(0.0, 1.0, -1e6)]).unwrap_err();
         assert!(
             matches!(
                 e,
@@ -161,14 +161,14 @@ mod tests {
             "{e}"
         );
         assert!(matches!(
-            r(0.0, 1.0, 2e4).check(7),
+            Region::new(0.0, 1.0, 2e4).check(7),
             Err(TerrainError::OutOfBounds { region: 7, .. })
         ));
-        assert!(r(0.0, 1.0, 0.0).check(0).is_ok());
+        assert!(Region::new(0.0, 1.0, 0.0).check(0).is_ok());
         // The limits themselves are fine.
         let edge = [
-            r(-MAX_POSITION, 0.0, MAX_HEIGHT),
-            r(0.0, MAX_POSITION, -MAX_HEIGHT),
+            Region::new(-MAX_POSITION, 0.0, MAX_HEIGHT),
+            Region::new(0.0, MAX_POSITION, -MAX_HEIGHT),
         ];
         assert_eq!(canonical(edge.to_vec()).unwrap(), edge);
     }
