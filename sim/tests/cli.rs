@@ -1,18 +1,12 @@
 //! The `stride` binary: JSON outputs carry the documented fields, and bad input
 //! is refused on stderr with a non-zero exit code and a message naming the fault.
 
-use serde_json::Value;
-use std::process::{Command, Output};
+mod support;
 
-fn stride(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_stride"))
-        .args(args)
-        .output()
-        .expect("the stride binary runs")
-}
+use serde_json::Value;
 
 fn json(args: &[&str]) -> Value {
-    let out = stride(args);
+    let out = support::run(args);
     assert!(
         out.status.success(),
         "stride {args:?} failed: {}",
@@ -28,7 +22,7 @@ fn json(args: &[&str]) -> Value {
 }
 
 fn refused(args: &[&str], needle: &str) {
-    let out = stride(args);
+    let out = support::run(args);
     assert!(!out.status.success(), "stride {args:?} should fail");
     assert!(
         out.stdout.is_empty(),

@@ -2,20 +2,14 @@
 //! with a non-zero exit code, nothing on stdout, and a first stderr line that
 //! names the option and the limit; values at the limits still work.
 
-use proptest::prelude::*;
-use std::process::{Command, Output};
+mod support;
 
-fn stride(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_stride"))
-        .args(args)
-        .output()
-        .expect("the stride binary runs")
-}
+use proptest::prelude::*;
 
 /// `args` is refused: exit code not 0, stdout empty, the first stderr line an
 /// error that contains every one of `needles`.
 fn refused(args: &[&str], needles: &[&str]) {
-    let out = stride(args);
+    let out = support::run(args);
     assert!(!out.status.success(), "stride {args:?} should fail");
     assert!(out.stdout.is_empty(), "stdout of refused {args:?}");
     let err = String::from_utf8_lossy(&out.stderr);
@@ -30,7 +24,7 @@ fn refused(args: &[&str], needles: &[&str]) {
 }
 
 fn accepted(args: &[&str]) -> serde_json::Value {
-    let out = stride(args);
+    let out = support::run(args);
     assert!(
         out.status.success(),
         "stride {args:?} failed: {}",

@@ -31,7 +31,7 @@ struct Planner {
 
 impl Planner {
     fn start(prefix: &str, extra: &[&str]) -> Planner {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_stride"))
+        let mut child = support::stride()
             .args(["planner", "--goal", GOAL, "--prefix", prefix])
             .args(["--max-idle-s", "30"])
             .args(extra)
@@ -138,11 +138,7 @@ fn window(regions: &[Region], a: f64, b: f64) -> TerrainPatchMsg {
     let inside: Vec<Region> = regions
         .iter()
         .filter(|r| r.to > a && r.from < b)
-        .map(|r| Region {
-            from: r.from.max(a),
-            to: r.to.min(b),
-            height: r.height,
-        })
+        .map(|r| Region::new(r.from.max(a), r.to.min(b), r.height))
         .collect();
     msg(a, b, &inside)
 }
@@ -160,11 +156,7 @@ fn a_burst_of_350_patches_arrives_whole() {
     let link = PlannerLink::new(&IpcOptions::with_prefix(p.as_str())).unwrap();
     // 22 regions of 0.6 m, 0.2 m apart, over [0, 17.5].
     let regions: Vec<Region> = (0..22)
-        .map(|i| Region {
-            from: i as f64 * 0.8,
-            to: i as f64 * 0.8 + 0.6,
-            height: 0.01 * (i % 3) as f64,
-        })
+        .map(|i| Region::new(i as f64 * 0.8, i as f64 * 0.8 + 0.6, 0.01 * (i % 3) as f64))
         .collect();
     for i in 0..350 {
         let (a, b) = (i as f64 * 0.05, (i + 1) as f64 * 0.05);
@@ -218,11 +210,7 @@ fn a_glitching_apex_leaves_the_lists_whole() {
     let p = prefix("apex");
     let mut pl = Planner::start(&p, &[]);
     let link = PlannerLink::new(&IpcOptions::with_prefix(p.as_str())).unwrap();
-    let ground = [Region {
-        from: 0.0,
-        to: 12.0,
-        height: 0.0,
-    }];
+    let ground = [Region::new(0.0, 12.0, 0.0)];
     for a in 0..4 {
         link.send_terrain(&window(&ground, 3.0 * a as f64, 3.0 * (a + 1) as f64))
             .unwrap();
@@ -261,17 +249,7 @@ impl Rng {
 /// Malformed or out-of-limit patch messages: each, if merged, would change the
 /// known ground (add ground, split a region, or hide one).
 fn bad_patches(rng: &mut Rng) -> Vec<TerrainPatchMsg> {
-    let flat = |a: f64, b: f64, h: f64| {
-        msg(
-            a,
-            b,
-            &[Region {
-                from: a,
-                to: b,
-                height: h,
-            }],
-        )
-    };
+    let flat = |a: f64, b: f64, h: f64| msg(a, b, &[Region::new(a, b, h)]);
     let mut too_many = flat(1.0, 2.0, 0.0);
     too_many.count = PATCH_REGIONS as u32 + 1 + rng.below(1000) as u32;
     let y = 1.0 + rng.below(8) as f64;
@@ -280,29 +258,13 @@ fn bad_patches(rng: &mut Rng) -> Vec<TerrainPatchMsg> {
         flat(0.0, f64::INFINITY, 0.0),
         flat(4.0, 2.0, 0.0),
         msg(y, y, &[]),
-        msg(
-            y,
-            y + 1.0,
-            &[Region {
-                from: y,
-                to: y + 0.5,
-                height: f64::NAN,
-            }],
-        ),
+        msg(y, y + 1.0, &[Region::new(y, y + 0.5, f64::NAN)]),
         msg(
             y,
             y + 2.0,
             &[
-                Region {
-                    from: y,
-                    to: y + 1.0,
-                    height: 0.3,
-                },
-                Region {
-                    from: y + 0.5,
-                    to: y + 2.0,
-                    height: 0.3,
-                },
+                Region::new(y, y + 1.0, 0.3),
+                Region::new(y + 0.5, y + 2.0, 0.3),
             ],
         ),
         too_many,
@@ -331,11 +293,7 @@ fn a_seeded_corpus_of_bad_messages_costs_no_valid_ground() {
     while at < 12.0 {
         let len = 1.0 + rng.below(3) as f64 * 0.5;
         let to = f64::min(at + len, 12.0);
-        regions.push(Region {
-            from: at,
-            to,
-            height: 0.02 * rng.below(5) as f64,
-        });
+        regions.push(Region::new(at, to, 0.02 * rng.below(5) as f64));
         at = to + if rng.below(3) == 0 { 0.2 } else { 0.0 };
     }
     // What the planner's map must hold: touching regions of one height are one.

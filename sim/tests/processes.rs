@@ -7,13 +7,9 @@
 mod support;
 
 use serde_json::Value;
-use std::process::{Child, Command, Stdio};
+use std::process::{Child, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
-
-fn exe() -> &'static str {
-    env!("CARGO_BIN_EXE_stride")
-}
 
 fn prefix(test: &str) -> String {
     format!("stride-test-{}-{test}", std::process::id())
@@ -22,7 +18,7 @@ fn prefix(test: &str) -> String {
 fn course(name: &str, length: u32) -> (String, String) {
     let path = std::env::temp_dir().join(format!("stride-proc-{}-{name}.json", std::process::id()));
     let path = path.display().to_string();
-    let out = Command::new(exe())
+    let out = support::stride()
         .args([
             "--json",
             "course",
@@ -43,7 +39,7 @@ fn course(name: &str, length: u32) -> (String, String) {
 }
 
 fn planner(prefix: &str, goal: &str) -> Child {
-    Command::new(exe())
+    support::stride()
         .args([
             "planner",
             "--goal",
@@ -66,7 +62,7 @@ fn controller(
     goal: &str,
     start: &str,
 ) -> (Child, mpsc::Receiver<String>) {
-    let mut c = Command::new(exe())
+    let mut c = support::stride()
         .args([
             "--json",
             "controller",
@@ -129,7 +125,7 @@ fn stop(mut c: Child) {
 
 #[test]
 fn the_demo_runs_a_course_across_two_processes() {
-    let out = Command::new(exe())
+    let out = support::stride()
         .args([
             "--json",
             "demo",

@@ -1,8 +1,26 @@
-//! What the process tests share.
+//! What the tests of the `stride` binary share: the binary as a command, a run
+//! of it to its end, and a child's stderr line by line.
+//!
+//! Each test binary includes this module and uses a part of it.
+#![allow(dead_code)]
 
 use std::io::{BufRead, BufReader};
-use std::process::Child;
+use std::process::{Child, Command, Output};
 use std::sync::mpsc;
+
+/// The `stride` binary these tests were built with, as a command to add
+/// arguments and pipes to.
+pub fn stride() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_stride"))
+}
+
+/// `stride args`, run to its end (stdout and stderr captured).
+pub fn run(args: &[&str]) -> Output {
+    stride()
+        .args(args)
+        .output()
+        .expect("the stride binary runs")
+}
 
 /// The child's stderr, line by line, on a channel (read on a thread of its own,
 /// so the child never blocks on a full pipe).
