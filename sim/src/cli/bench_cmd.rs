@@ -10,7 +10,7 @@ use std::io::IsTerminal;
 use std::time::Instant;
 use stride_core::model::Apex;
 use stride_core::plan::Plan;
-use stride_core::terrain::generate::CourseSpec;
+use stride_core::terrain::generate::{Course, CourseSpec};
 use stride_core::terrain::Terrain;
 use stride_online::sensing::patch_of;
 use stride_online::{OnlineConfig, OnlinePlanner};
@@ -125,152 +125,253 @@ impl OnlineBench {
         let mut lengths = self.known.clone();
         lengths.sort_by(f64::total_cmp);
         let longest = lengths.last().copied().unwrap_or(20.0).max(self.rebuild_at);
-        let extra = self.step * (self.samples as f64 + 2.0) + self.range + 5.0;
-        let course = CourseSpec {
-            length: longest + extra,
-            seed: self.seed,
-            difficulty: self.difficulty,
-        }
-        .generate()?;
+        let course = self.course(longest)?;
         let t = &course.terrain;
         // The goal beyond everything sensed: every cost rests on the frontier, the
         // rolling-horizon situation.
-        let goal = course.goal;
         let cfg = OnlineConfig {
             retire: false,
             ..OnlineConfig::default()
         };
-        let mut o = OnlinePlanner::new(cfg.clone(), goal)?;
-        let (start, _) = t.span();
-        let mut edge = start;
-        let bar = if std::io::stderr().is_terminal() {
-            ProgressBar::new(longest.ceil() as u64)
-        } else {
-            ProgressBar::hidden()
-        };
-        bar.set_style(
-            ProgressStyle::with_template("{spinner} revealing [{bar:40}] {pos}/{len} m, {elapsed}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        let mut reveal = Reveal::new(
+            OnlinePlanner::new(cfg.clone(), course.goal)?,
+            t,
+            self.step,
+            self.range,
         );
-        let robot = |t: &Terrain, y: f64| {
-            t.height_at(y)
-                .map(|h| Apex::new(y, h + 1.3, 0.5))
-                .unwrap_or(Apex::new(y, 1.5, 0.5))
-        };
-        let step = |o: &mut OnlinePlanner, edge: &mut f64| -> anyhow::Result<f64> {
-            let t0 = Instant::now();
-            o.apex(robot(t, *edge - self.range))?;
-            o.update(&[patch_of(t, *edge, *edge + self.step, 1)])?;
-            *edge += self.step;
-            Ok(t0.elapsed().as_secs_f64())
-        };
+        let bar = progress_bar(longest);
         let mut out_lengths = Vec::new();
-        let (mut rebuild_static_ms, mut rebuild_online_ms, mut at_rebuild) =
-            (f64::NAN, f64::NAN, f64::NAN);
-        let mut static_deployed = 0;
+        let mut rebuild = None;
         let mut marks: Vec<f64> = lengths.clone();
         if !marks.contains(&self.rebuild_at) {
             marks.push(self.rebuild_at);
             marks.sort_by(f64::total_cmp);
         }
         for &len in &marks {
-            while edge - start < len {
-                step(&mut o, &mut edge)?;
-                bar.set_position((edge - start) as u64);
+            while reveal.known() < len {
+                reveal.update()?;
+                bar.set_position(reveal.known() as u64);
             }
             let times: Vec<f64> = (0..self.samples)
-                .map(|_| step(&mut o, &mut edge).map(|s| s * 1e3))
+                .map(|_| reveal.update().map(|s| s * 1e3))
                 .collect::<anyhow::Result<_>>()?;
             let p50 = quantile(&times, 0.5);
-            let p90 = quantile(&times, 0.9);
             if len == self.rebuild_at {
-                at_rebuild = p50;
-                let known = Terrain::new(patch_of(t, start, edge, 1).regions)?;
-                // The static planner needs a goal on known ground: at rest over
-                // the last platform long enough to stand on.
-                let last = known
-                    .regions()
-                    .iter()
-                    .rev()
-                    .find(|r| r.to - r.from >= 0.5)
-                    .copied()
-                    .ok_or_else(|| anyhow::anyhow!("no platform in the known terrain"))?;
-                let static_goal = Apex::new(0.5 * (last.from + last.to), last.height + 1.3, 0.0);
-                let t0 = Instant::now();
-                let plan = Plan::build(cfg.plan.clone(), known, static_goal)?;
-                rebuild_static_ms = t0.elapsed().as_secs_f64() * 1e3;
-                static_deployed = plan.stats.deployed;
-                let t0 = Instant::now();
-                let mut fresh = OnlinePlanner::new(cfg.clone(), goal)?;
-                fresh.update(&[patch_of(t, start, edge, 1)])?;
-                fresh.settle_all();
-                rebuild_online_ms = t0.elapsed().as_secs_f64() * 1e3;
+                rebuild = Some((
+                    p50,
+                    Rebuild::time(&cfg, t, reveal.known_span(), course.goal)?,
+                ));
             }
             if lengths.contains(&len) {
                 out_lengths.push(AtLength {
                     known_m: len,
-                    live_policies: o.live_policies(),
+                    live_policies: reveal.planner.live_policies(),
                     update_ms_p50: p50,
-                    update_ms_p90: p90,
+                    update_ms_p90: quantile(&times, 0.9),
                     update_ms_per_metre_p50: p50 / self.step,
                 });
             }
         }
         bar.finish_and_clear();
-        let flat = match (out_lengths.first(), out_lengths.last()) {
-            (Some(a), Some(b)) => b.update_ms_per_metre_p50 / a.update_ms_per_metre_p50,
-            _ => f64::NAN,
-        };
-        let out = OnlineBenchOut {
-            course: t.name().unwrap_or("generated").to_string(),
-            step_m: self.step,
-            samples: self.samples,
-            lengths: out_lengths,
-            rebuild_at_m: self.rebuild_at,
-            rebuild_static_ms,
-            rebuild_static_deployed: static_deployed,
-            rebuild_online_ms,
-            speedup_vs_static_rebuild: rebuild_static_ms / at_rebuild,
-            speedup_vs_online_rebuild: rebuild_online_ms / at_rebuild,
-            flatness_ratio: flat,
-            peak_rss_mb: peak_rss_mb(),
-        };
+        let out = self.summary(t, out_lengths, rebuild);
         if json {
             return super::print_json(&out);
         }
-        outln!(
-            "online planner on {}, {} m sensed per update, {} updates measured per length",
-            out.course,
-            out.step_m,
-            out.samples
-        );
-        outln!(
-            "  known (m)   live policies   update p50 (ms)   p90 (ms)   per sensed metre p50 (ms)"
-        );
-        for l in &out.lengths {
-            outln!(
-                "  {:>9.0}   {:>13}   {:>15.2}   {:>8.2}   {:>25.2}",
-                l.known_m,
-                l.live_policies,
-                l.update_ms_p50,
-                l.update_ms_p90,
-                l.update_ms_per_metre_p50
-            );
-        }
-        outln!(
-            "  rebuild at {} m known: static plan {:.0} ms ({:.0}× the median update), fresh online planner {:.0} ms ({:.0}×)",
-            out.rebuild_at_m,
-            out.rebuild_static_ms,
-            out.speedup_vs_static_rebuild,
-            out.rebuild_online_ms,
-            out.speedup_vs_online_rebuild
-        );
-        outln!(
-            "  per-metre update at {} m over at {} m: {:.2}×",
-            out.lengths.last().map_or(0.0, |l| l.known_m),
-            out.lengths.first().map_or(0.0, |l| l.known_m),
-            out.flatness_ratio
-        );
+        print_text(&out);
         Ok(())
     }
+
+    /// A generated course long enough for every length, the samples after the
+    /// longest, and the sensor range beyond them.
+    fn course(&self, longest: f64) -> anyhow::Result<Course> {
+        let extra = self.step * (self.samples as f64 + 2.0) + self.range + 5.0;
+        Ok(CourseSpec {
+            length: longest + extra,
+            seed: self.seed,
+            difficulty: self.difficulty,
+        }
+        .generate()?)
+    }
+
+    /// The output: the lengths as measured, and the rebuild against the median
+    /// update at `rebuild_at` (`(p50, rebuild)`).
+    fn summary(
+        &self,
+        t: &Terrain,
+        lengths: Vec<AtLength>,
+        rebuild: Option<(f64, Rebuild)>,
+    ) -> OnlineBenchOut {
+        let flat = match (lengths.first(), lengths.last()) {
+            (Some(a), Some(b)) => b.update_ms_per_metre_p50 / a.update_ms_per_metre_p50,
+            _ => f64::NAN,
+        };
+        let (at_rebuild, r) = rebuild.unwrap_or((f64::NAN, Rebuild::NONE));
+        OnlineBenchOut {
+            course: t.name().unwrap_or("generated").to_string(),
+            step_m: self.step,
+            samples: self.samples,
+            lengths,
+            rebuild_at_m: self.rebuild_at,
+            rebuild_static_ms: r.static_ms,
+            rebuild_static_deployed: r.static_deployed,
+            rebuild_online_ms: r.online_ms,
+            speedup_vs_static_rebuild: r.static_ms / at_rebuild,
+            speedup_vs_online_rebuild: r.online_ms / at_rebuild,
+            flatness_ratio: flat,
+            peak_rss_mb: peak_rss_mb(),
+        }
+    }
+}
+
+/// The benchmark's situation: the course revealed `step` metres per update,
+/// the robot `range` behind the sensed edge.
+struct Reveal<'a> {
+    planner: OnlinePlanner,
+    terrain: &'a Terrain,
+    start: f64,
+    edge: f64,
+    step: f64,
+    range: f64,
+}
+
+impl<'a> Reveal<'a> {
+    fn new(planner: OnlinePlanner, terrain: &'a Terrain, step: f64, range: f64) -> Reveal<'a> {
+        let (start, _) = terrain.span();
+        Reveal {
+            planner,
+            terrain,
+            start,
+            edge: start,
+            step,
+            range,
+        }
+    }
+
+    /// Metres of the course sensed so far.
+    fn known(&self) -> f64 {
+        self.edge - self.start
+    }
+
+    /// `(start, sensed edge)` of the course.
+    fn known_span(&self) -> (f64, f64) {
+        (self.start, self.edge)
+    }
+
+    /// One timed update: the robot's apex, then the next `step` of ground; seconds.
+    fn update(&mut self) -> anyhow::Result<f64> {
+        let t0 = Instant::now();
+        self.planner
+            .apex(robot(self.terrain, self.edge - self.range))?;
+        let patch = patch_of(self.terrain, self.edge, self.edge + self.step, 1);
+        self.planner.update(&[patch])?;
+        self.edge += self.step;
+        Ok(t0.elapsed().as_secs_f64())
+    }
+}
+
+/// The robot's apex at `y`: 1.3 m above the ground there (1.5 m over a hole), at 0.5 m/s.
+fn robot(t: &Terrain, y: f64) -> Apex {
+    t.height_at(y)
+        .map(|h| Apex::new(y, h + 1.3, 0.5))
+        .unwrap_or(Apex::new(y, 1.5, 0.5))
+}
+
+/// A progress bar over the metres revealed, shown only on a terminal.
+fn progress_bar(longest: f64) -> ProgressBar {
+    let bar = if std::io::stderr().is_terminal() {
+        ProgressBar::new(longest.ceil() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} revealing [{bar:40}] {pos}/{len} m, {elapsed}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+/// Planning the known ground from scratch, the baseline of an update.
+struct Rebuild {
+    /// `Plan::build` on the known terrain, ms.
+    static_ms: f64,
+    /// Policies that plan deployed.
+    static_deployed: usize,
+    /// A fresh online planner fed the known terrain in one patch, ms.
+    online_ms: f64,
+}
+
+impl Rebuild {
+    /// No rebuild measured.
+    const NONE: Rebuild = Rebuild {
+        static_ms: f64::NAN,
+        static_deployed: 0,
+        online_ms: f64::NAN,
+    };
+
+    /// Times both rebuilds of the ground `span` of `t`.
+    fn time(
+        cfg: &OnlineConfig,
+        t: &Terrain,
+        span: (f64, f64),
+        goal: Apex,
+    ) -> anyhow::Result<Rebuild> {
+        let (start, edge) = span;
+        let known = Terrain::new(patch_of(t, start, edge, 1).regions)?;
+        // The static planner needs a goal on known ground: at rest over
+        // the last platform long enough to stand on.
+        let last = known
+            .regions()
+            .iter()
+            .rev()
+            .find(|r| r.to - r.from >= 0.5)
+            .copied()
+            .ok_or_else(|| anyhow::anyhow!("no platform in the known terrain"))?;
+        let static_goal = Apex::new(0.5 * (last.from + last.to), last.height + 1.3, 0.0);
+        let t0 = Instant::now();
+        let plan = Plan::build(cfg.plan.clone(), known, static_goal)?;
+        let static_ms = t0.elapsed().as_secs_f64() * 1e3;
+        let t0 = Instant::now();
+        let mut fresh = OnlinePlanner::new(cfg.clone(), goal)?;
+        fresh.update(&[patch_of(t, start, edge, 1)])?;
+        fresh.settle_all();
+        Ok(Rebuild {
+            static_ms,
+            static_deployed: plan.stats.deployed,
+            online_ms: t0.elapsed().as_secs_f64() * 1e3,
+        })
+    }
+}
+
+fn print_text(out: &OnlineBenchOut) {
+    outln!(
+        "online planner on {}, {} m sensed per update, {} updates measured per length",
+        out.course,
+        out.step_m,
+        out.samples
+    );
+    outln!("  known (m)   live policies   update p50 (ms)   p90 (ms)   per sensed metre p50 (ms)");
+    for l in &out.lengths {
+        outln!(
+            "  {:>9.0}   {:>13}   {:>15.2}   {:>8.2}   {:>25.2}",
+            l.known_m,
+            l.live_policies,
+            l.update_ms_p50,
+            l.update_ms_p90,
+            l.update_ms_per_metre_p50
+        );
+    }
+    outln!(
+        "  rebuild at {} m known: static plan {:.0} ms ({:.0}× the median update), fresh online planner {:.0} ms ({:.0}×)",
+        out.rebuild_at_m,
+        out.rebuild_static_ms,
+        out.speedup_vs_static_rebuild,
+        out.rebuild_online_ms,
+        out.speedup_vs_online_rebuild
+    );
+    outln!(
+        "  per-metre update at {} m over at {} m: {:.2}×",
+        out.lengths.last().map_or(0.0, |l| l.known_m),
+        out.lengths.first().map_or(0.0, |l| l.known_m),
+        out.flatness_ratio
+    );
 }
