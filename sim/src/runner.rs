@@ -14,7 +14,7 @@ use stride_core::control::{Selection, StrideController};
 use stride_core::flight::{first_contact, BallisticArc, Contact};
 use stride_core::model::{Apex, FlightState, Params};
 use stride_core::plan::Plan;
-use stride_core::terrain::Terrain;
+use stride_core::terrain::{Segment, Terrain};
 
 /// Simulation settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -184,9 +184,37 @@ pub fn run_with(
     start: Apex,
     rng: &mut ChaCha8Rng,
 ) -> RunResult {
-    let cfg = setup.config;
     let goal = policies.goal();
-    let mut res = RunResult {
+    let mut run = Loop {
+        model,
+        policies,
+        world: *setup,
+        goal,
+        res: started_at(start),
+        aim: Compensation::new(setup.config.compensation),
+    };
+    let mut z = start;
+    loop {
+        match run.apex(z, rng) {
+            Ok(next) => z = next,
+            Err(End::Reached(at)) => {
+                run.res.reached_goal = true;
+                run.res.final_error = at.max_abs_diff(goal);
+                return run.res;
+            }
+            Err(End::Failed(f)) => {
+                run.res.failure = Some(f.kind);
+                run.res.failure_at = Some(f.at);
+                run.res.failure_detail = Some(f.detail);
+                return run.res;
+            }
+        }
+    }
+}
+
+/// A run's record before its first stride: the start as apex and path.
+fn started_at(start: Apex) -> RunResult {
+    RunResult {
         reached_goal: false,
         steps: 0,
         failure: None,
@@ -199,103 +227,125 @@ pub fn run_with(
         footholds: Vec::new(),
         path: vec![[start.y, start.z]],
         final_error: f64::NAN,
-    };
-    let mut z = start;
-    // Estimated systematic apex error of a stride, and the goal aimed at last.
-    let mut bias = [0.0; 3];
-    let mut last_goal: Option<Apex> = None;
-    let fail = |res: &mut RunResult, f: Failure, at: [f64; 2], why: String| {
-        res.failure = Some(f);
-        res.failure_at = Some(at);
-        res.failure_detail = Some(why);
-    };
-    loop {
-        if z.max_abs_diff(goal) <= cfg.goal_tolerance {
-            res.reached_goal = true;
-            res.final_error = z.max_abs_diff(goal);
-            return res;
-        }
-        if res.steps >= cfg.max_steps {
-            fail(
-                &mut res,
-                Failure::StepLimit,
-                [z.y, z.z],
-                format!("{} strides without reaching the goal", cfg.max_steps),
-            );
-            return res;
-        }
-        let measured = match setup.noise.measure(z, rng) {
-            Ok(m) => m,
-            Err(e) => {
-                fail(&mut res, Failure::Setup, [z.y, z.z], e.to_string());
-                return res;
-            }
+    }
+}
+
+/// How a run ends.
+enum End {
+    /// At this apex, the goal: within the tolerance, or after a goal policy's stride.
+    Reached(Apex),
+    /// Short of it.
+    Failed(StanceFailure),
+}
+
+/// The closed loop's state between apexes.
+struct Loop<'a> {
+    model: &'a dyn Hopper,
+    policies: &'a mut dyn Policies,
+    world: World<'a>,
+    goal: Apex,
+    res: RunResult,
+    aim: Compensation,
+}
+
+impl Loop<'_> {
+    /// The stride from the true apex `z`: measure, select (Fig. 8), control,
+    /// fly; the next apex, or how the run ends.
+    fn apex(&mut self, z: Apex, rng: &mut ChaCha8Rng) -> Result<Apex, End> {
+        let cfg = self.world.config;
+        let failed = |kind, detail| {
+            End::Failed(StanceFailure {
+                kind,
+                at: [z.y, z.z],
+                detail,
+            })
         };
-        if let (Some(g), true) = (last_goal, cfg.compensation > 0.0) {
-            let e = [g.y - measured.y, g.z - measured.z, g.ydot - measured.ydot];
-            for (b, e) in bias.iter_mut().zip(e) {
-                *b += cfg.compensation * (e - *b);
-            }
+        if z.max_abs_diff(self.goal) <= cfg.goal_tolerance {
+            return Err(End::Reached(z));
         }
-        policies.at_apex(z, measured);
-        let Some(sel) = policies.select(measured, cfg.recovery) else {
+        if self.res.steps >= cfg.max_steps {
+            let why = format!("{} strides without reaching the goal", cfg.max_steps);
+            return Err(failed(Failure::StepLimit, why));
+        }
+        let measured = (self.world.noise.measure(z, rng))
+            .map_err(|e| failed(Failure::Setup, e.to_string()))?;
+        self.aim.learn(measured);
+        self.policies.at_apex(z, measured);
+        let Some(sel) = self.policies.select(measured, cfg.recovery) else {
             let why = format!(
                 "measured apex [{:.3}, {:.3}, {:.3}] is outside every deployed policy's domain",
                 measured.y, measured.z, measured.ydot
             );
-            fail(&mut res, Failure::NoPolicy, [z.y, z.z], why);
-            return res;
+            return Err(failed(Failure::NoPolicy, why));
         };
-        let aim = Apex::new(
-            sel.goal.y + bias[0],
-            sel.goal.z + bias[1],
-            sel.goal.ydot + bias[2],
-        );
-        last_goal = Some(sel.goal);
-        let seg = sel.segment;
-        let window = policies
-            .flat_extent(seg.center)
-            .map(|(a, b)| (a + FOOTHOLD_MARGIN, b - FOOTHOLD_MARGIN))
-            .filter(|(a, b)| a <= &seg.left() && &seg.right() <= b)
-            .unwrap_or((seg.left(), seg.right()));
-        let foothold = Foothold {
-            height: seg.height,
-            window,
-        };
-        let u = match model.control(measured, aim, &foothold) {
-            Ok(u) => u,
-            Err(e) => {
-                fail(
-                    &mut res,
-                    Failure::NoPolicy,
-                    [z.y, z.z],
-                    format!("deadbeat control failed: {e}"),
-                );
-                return res;
-            }
-        };
-        res.controls.push(u);
-        res.policies.push(sel.policy.to_bits());
-        res.goals.push(sel.goal.to_array());
-        res.steps += 1;
-        match stride(model, setup, &mut res, z, &u, &sel) {
-            Ok(next) => {
-                z = next;
-                res.apexes.push(z.to_array());
-                if sel.is_goal_policy {
-                    // The plan's last policy has been executed: with no disturbance
-                    // this apex is the goal itself; otherwise it is off by what the
-                    // last stride's disturbance did (reported as `final_error`).
-                    res.reached_goal = true;
-                    res.final_error = z.max_abs_diff(goal);
-                    return res;
-                }
-            }
-            Err(f) => {
-                fail(&mut res, f.kind, f.at, f.detail);
-                return res;
+        let aim = self.aim.aim_at(sel.goal);
+        let foothold = foothold(&*self.policies, &sel.segment);
+        let u = (self.model.control(measured, aim, &foothold))
+            .map_err(|e| failed(Failure::NoPolicy, format!("deadbeat control failed: {e}")))?;
+        self.res.controls.push(u);
+        self.res.policies.push(sel.policy.to_bits());
+        self.res.goals.push(sel.goal.to_array());
+        self.res.steps += 1;
+        let next =
+            stride(self.model, &self.world, &mut self.res, z, &u, &sel).map_err(End::Failed)?;
+        self.res.apexes.push(next.to_array());
+        if sel.is_goal_policy {
+            // The plan's last policy has been executed: with no disturbance
+            // this apex is the goal itself; otherwise it is off by what the
+            // last stride's disturbance did (reported as `final_error`).
+            return Err(End::Reached(next));
+        }
+        Ok(next)
+    }
+}
+
+/// The disturbance compensation ([`SimConfig::compensation`]): the estimated
+/// systematic apex error of a stride, and the goal aimed at last.
+struct Compensation {
+    gain: f64,
+    bias: [f64; 3],
+    last_goal: Option<Apex>,
+}
+
+impl Compensation {
+    fn new(gain: f64) -> Compensation {
+        Compensation {
+            gain,
+            bias: [0.0; 3],
+            last_goal: None,
+        }
+    }
+
+    /// Folds in the error of the last stride, which ended at `measured`.
+    fn learn(&mut self, measured: Apex) {
+        if let (Some(g), true) = (self.last_goal, self.gain > 0.0) {
+            let e = [g.y - measured.y, g.z - measured.z, g.ydot - measured.ydot];
+            for (b, e) in self.bias.iter_mut().zip(e) {
+                *b += self.gain * (e - *b);
             }
         }
+    }
+
+    /// Where to aim for the policy goal `goal`: the goal plus the bias.
+    fn aim_at(&mut self, goal: Apex) -> Apex {
+        self.last_goal = Some(goal);
+        let b = self.bias;
+        Apex::new(goal.y + b[0], goal.z + b[1], goal.ydot + b[2])
+    }
+}
+
+/// Where the foot of the stride onto `seg` may land: the flat ground around it
+/// as the planner knows it, [`FOOTHOLD_MARGIN`] in from its edges, or the
+/// segment itself where that is narrower.
+fn foothold(policies: &dyn Policies, seg: &Segment) -> Foothold {
+    let window = policies
+        .flat_extent(seg.center)
+        .map(|(a, b)| (a + FOOTHOLD_MARGIN, b - FOOTHOLD_MARGIN))
+        .filter(|(a, b)| a <= &seg.left() && &seg.right() <= b)
+        .unwrap_or((seg.left(), seg.right()));
+    Foothold {
+        height: seg.height,
+        window,
     }
 }
 
