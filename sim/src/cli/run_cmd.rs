@@ -8,6 +8,7 @@ use serde::Serialize;
 use stride_core::model::Apex;
 use stride_core::plan::Plan;
 use stride_core::policy::PolicyId;
+use stride_core::terrain::Terrain;
 use stride_sim::noise::run_rng;
 use stride_sim::online::OnlinePolicies;
 use stride_sim::outcome::RunResult;
@@ -60,6 +61,29 @@ fn print_outcome(start: Apex, summary: &str, r: &RunResult) {
 fn write_svg(path: &std::path::Path, pic: &RunPicture) -> anyhow::Result<()> {
     std::fs::write(path, run_svg(pic))
         .map_err(|err| anyhow::anyhow!("cannot write the SVG to {}: {err}", path.display()))
+}
+
+/// The picture of run `r` on the true terrain, titled; without legs or boxes
+/// (set `rho0` and `boxes` to draw them).
+fn picture<'a>(
+    truth: &'a Terrain,
+    r: &'a RunResult,
+    goal: Apex,
+    title: &'a str,
+    subtitle: &'a str,
+) -> RunPicture<'a> {
+    RunPicture {
+        terrain: truth,
+        rho0: 0.0,
+        path: &r.path,
+        apexes: &r.apexes,
+        footholds: &r.footholds,
+        goal: goal.to_array(),
+        failure: r.failure.zip(r.failure_at).map(|(f, at)| (f.as_str(), at)),
+        title,
+        subtitle,
+        boxes: &[],
+    }
 }
 
 /// Arguments of `stride run`.
@@ -127,19 +151,11 @@ impl RunCmd {
                 g.z,
                 g.ydot
             );
-            let failure = r.failure.zip(r.failure_at).map(|(f, at)| (f.as_str(), at));
             let boxes = policy_boxes(&e.plan, &r);
             let pic = RunPicture {
-                terrain: &e.truth,
                 rho0: e.plan.config.params.rho0,
-                path: &r.path,
-                apexes: &r.apexes,
-                footholds: &r.footholds,
-                goal: g.to_array(),
-                failure,
-                title: &title,
-                subtitle: &summary,
                 boxes: &boxes,
+                ..picture(&e.truth, &r, g, &title, &summary)
             };
             write_svg(path, &pic)?;
         }
@@ -174,7 +190,7 @@ impl RunCmd {
     }
 }
 
-#[derive(Serialize)]
+#[derive(Debug, Clone, Copy, Serialize)]
 struct LatencyMs {
     p50: f64,
     p99: f64,
@@ -226,15 +242,7 @@ impl RunCmd {
             self.start,
             &mut run_rng(self.exp.seed, self.stream),
         );
-        let (p50, p99, max) = pol.latency_ms();
-        let per_m: Vec<f64> = pol
-            .updates
-            .iter()
-            .filter(|u| u.sensed_metres > 0.0)
-            .map(|u| u.seconds * 1e3 / u.sensed_metres)
-            .collect();
-        let per_m_p50 = stride_sim::stats::quantile(&per_m, 0.5).unwrap_or(0.0);
-        let peak = pol.planner().peak_policies();
+        let updates = UpdateStats::of(&pol);
         let summary = summary(&r);
         if let Some(path) = &self.svg {
             let title = format!(
@@ -243,18 +251,9 @@ impl RunCmd {
                 self.plan.terrain,
                 self.online.range
             );
-            let failure = r.failure.zip(r.failure_at).map(|(f, at)| (f.as_str(), at));
             let pic = RunPicture {
-                terrain: &b.truth,
                 rho0: stride_core::model::Params::default().rho0,
-                path: &r.path,
-                apexes: &r.apexes,
-                footholds: &r.footholds,
-                goal: goal.to_array(),
-                failure,
-                title: &title,
-                subtitle: &summary,
-                boxes: &[],
+                ..picture(&b.truth, &r, goal, &title, &summary)
             };
             write_svg(path, &pic)?;
         }
@@ -269,35 +268,76 @@ impl RunCmd {
                 seed: self.exp.seed,
                 run: &r,
                 planner_updates: pol.updates.len(),
-                update_ms: LatencyMs { p50, p99, max },
-                update_ms_per_metre_p50: per_m_p50,
-                peak_policies: peak,
+                update_ms: updates.latency,
+                update_ms_per_metre_p50: updates.per_metre_p50,
+                peak_policies: updates.peak_policies,
                 peak_rss_mb: peak_rss_mb(),
                 planner_error: pol.error.as_ref().map(|e| e.to_string()),
                 svg: self.svg.as_ref().map(|p| p.display().to_string()),
             });
         }
+        self.print_online(&b.truth, goal, &summary, &r, &pol, &updates);
+        Ok(())
+    }
+
+    /// The text output of a rolling-horizon run.
+    fn print_online(
+        &self,
+        truth: &Terrain,
+        goal: Apex,
+        summary: &str,
+        r: &RunResult,
+        pol: &OnlinePolicies,
+        updates: &UpdateStats,
+    ) {
         outln!(
             "online planner, sensor range {} m, on {} ({:.0} m) towards [{}, {}, {}]",
             self.online.range,
             self.plan.terrain,
-            b.truth.span().1 - b.truth.span().0,
+            truth.span().1 - truth.span().0,
             goal.y,
             goal.z,
             goal.ydot
         );
-        print_outcome(self.start, &summary, &r);
+        print_outcome(self.start, summary, r);
+        let LatencyMs { p50, p99, max } = updates.latency;
         outln!(
-            "  {} planner updates: p50 {p50:.2} ms, p99 {p99:.2} ms, max {max:.2} ms ({per_m_p50:.2} ms per sensed metre, median)",
-            pol.updates.len()
+            "  {} planner updates: p50 {p50:.2} ms, p99 {p99:.2} ms, max {max:.2} ms ({:.2} ms per sensed metre, median)",
+            pol.updates.len(),
+            updates.per_metre_p50
         );
-        outln!("  peak live policies {peak}");
+        outln!("  peak live policies {}", updates.peak_policies);
         if let Some(e) = &pol.error {
             outln!("  planner error: {e}");
         }
         if let Some(p) = &self.svg {
             outln!("  picture: {}", p.display());
         }
-        Ok(())
+    }
+}
+
+/// What the online planner's updates cost over a run.
+struct UpdateStats {
+    latency: LatencyMs,
+    /// Update time per metre of newly sensed ground, ms: the median over the
+    /// updates that sensed ground (0 if none did).
+    per_metre_p50: f64,
+    peak_policies: usize,
+}
+
+impl UpdateStats {
+    fn of(pol: &OnlinePolicies) -> UpdateStats {
+        let (p50, p99, max) = pol.latency_ms();
+        let per_m: Vec<f64> = pol
+            .updates
+            .iter()
+            .filter(|u| u.sensed_metres > 0.0)
+            .map(|u| u.seconds * 1e3 / u.sensed_metres)
+            .collect();
+        UpdateStats {
+            latency: LatencyMs { p50, p99, max },
+            per_metre_p50: stride_sim::stats::quantile(&per_m, 0.5).unwrap_or(0.0),
+            peak_policies: pol.planner().peak_policies(),
+        }
     }
 }
