@@ -153,7 +153,27 @@ impl SweepCmd {
     pub fn run(self, json: bool) -> anyhow::Result<()> {
         let t0 = std::time::Instant::now();
         let e = self.exp.prepare(&self.plan, 0)?;
-        let spec = self.spec(&e);
+        let grid = match (self.y, self.z, self.n) {
+            (Some(y), Some(z), Some(n)) => Grid::Box { y, z, n },
+            _ => Grid::Global {
+                dy: self.spacing.0,
+                dz: self.spacing.1,
+            },
+        };
+        let spec = SweepSpec {
+            terrain: self.plan.terrain.clone(),
+            terrain_digest: terrain_digest(&e.truth),
+            goal: e.plan.goal.to_array(),
+            model: self.exp.model_name().to_string(),
+            ydot0: self.ydot0,
+            grid,
+            noise: e.noise,
+            seed: self.exp.seed,
+            max_steps: e.config.max_steps,
+            goal_tolerance: e.config.goal_tolerance,
+            online_range: (self.online.planner == PlannerKind::Online).then_some(self.online.range),
+            options: self.options(&e),
+        };
         let setup = Setup {
             plan: &e.plan,
             terrain: &e.truth,
@@ -171,7 +191,34 @@ impl SweepCmd {
                 self.shard,
                 progress,
             )?,
-            PlannerKind::Online => self.sweep_online(&e, &setup, spec, progress)?,
+            PlannerKind::Online => {
+                // Every run starts with a planner that knows nothing, on the truth
+                // seen through the sensor (with the ground noise as height error).
+                let goal = e.plan.goal;
+                let slip = e.plan.config.slip;
+                self.online.planner(&self.plan, slip, goal)?;
+                self.online
+                    .sensor(&e.truth, self.exp.ground_noise, self.exp.seed)?;
+                let make = || -> Box<dyn Policies> {
+                    Box::new(OnlinePolicies::new(
+                        self.online
+                            .planner(&self.plan, slip, goal)
+                            .expect("checked above"),
+                        self.online
+                            .sensor(&e.truth, self.exp.ground_noise, self.exp.seed)
+                            .expect("checked above"),
+                    ))
+                };
+                sweep_with(
+                    e.model.as_ref(),
+                    &e.ideal,
+                    &setup.world(),
+                    spec,
+                    self.shard,
+                    progress,
+                    &make,
+                )?
+            }
         };
         let seconds = t0.elapsed().as_secs_f64();
         if let Some(path) = &self.svg {
@@ -185,69 +232,6 @@ impl SweepCmd {
         }
         print_summary(&report, seconds);
         Ok(())
-    }
-
-    /// What the sweep is: course, goal, model, grid, noise and every option
-    /// that changes its outcomes (what `stride merge` compares).
-    fn spec(&self, e: &Experiment) -> SweepSpec {
-        let grid = match (self.y, self.z, self.n) {
-            (Some(y), Some(z), Some(n)) => Grid::Box { y, z, n },
-            _ => Grid::Global {
-                dy: self.spacing.0,
-                dz: self.spacing.1,
-            },
-        };
-        SweepSpec {
-            terrain: self.plan.terrain.clone(),
-            terrain_digest: terrain_digest(&e.truth),
-            goal: e.plan.goal.to_array(),
-            model: self.exp.model_name().to_string(),
-            ydot0: self.ydot0,
-            grid,
-            noise: e.noise,
-            seed: self.exp.seed,
-            max_steps: e.config.max_steps,
-            goal_tolerance: e.config.goal_tolerance,
-            online_range: (self.online.planner == PlannerKind::Online).then_some(self.online.range),
-            options: self.options(e),
-        }
-    }
-
-    /// The sweep with an online planner: every run starts with a planner that
-    /// knows nothing, on the truth seen through the sensor (with the ground
-    /// noise as height error).
-    fn sweep_online(
-        &self,
-        e: &Experiment,
-        setup: &Setup,
-        spec: SweepSpec,
-        progress: bool,
-    ) -> anyhow::Result<SweepReport> {
-        let goal = e.plan.goal;
-        let slip = e.plan.config.slip;
-        // Checked once here, so that making one per run cannot fail.
-        self.online.planner(&self.plan, slip, goal)?;
-        self.online
-            .sensor(&e.truth, self.exp.ground_noise, self.exp.seed)?;
-        let make = || -> Box<dyn Policies> {
-            Box::new(OnlinePolicies::new(
-                self.online
-                    .planner(&self.plan, slip, goal)
-                    .expect("checked above"),
-                self.online
-                    .sensor(&e.truth, self.exp.ground_noise, self.exp.seed)
-                    .expect("checked above"),
-            ))
-        };
-        Ok(sweep_with(
-            e.model.as_ref(),
-            &e.ideal,
-            &setup.world(),
-            spec,
-            self.shard,
-            progress,
-            &make,
-        )?)
     }
 }
 
