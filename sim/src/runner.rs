@@ -14,7 +14,7 @@ use stride_core::control::{Selection, StrideController};
 use stride_core::flight::{first_contact, BallisticArc, Contact};
 use stride_core::model::{Apex, FlightState, Params};
 use stride_core::plan::Plan;
-use stride_core::terrain::{Segment, Terrain};
+use stride_core::terrain::Terrain;
 
 /// Simulation settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,6 +73,22 @@ pub struct Foothold {
 
 /// Margin kept from the edges of the flat ground a foot is meant to land on, m.
 pub const FOOTHOLD_MARGIN: f64 = 0.05;
+
+impl Foothold {
+    /// The foothold of a stride onto `seg`, on the flat stretch `flat` the planner
+    /// knows around it ([`Policies::flat_extent`]) less [`FOOTHOLD_MARGIN`]; the
+    /// segment itself if that would not hold it.
+    pub fn on(seg: &stride_core::terrain::Segment, flat: Option<(f64, f64)>) -> Foothold {
+        let window = flat
+            .map(|(a, b)| (a + FOOTHOLD_MARGIN, b - FOOTHOLD_MARGIN))
+            .filter(|(a, b)| a <= &seg.left() && &seg.right() <= b)
+            .unwrap_or((seg.left(), seg.right()));
+        Foothold {
+            height: seg.height(),
+            window,
+        }
+    }
+}
 
 /// What the closed loop needs of a running model.
 pub trait Hopper {
@@ -279,7 +295,8 @@ impl Loop<'_> {
             return Err(failed(Failure::NoPolicy, why));
         };
         let aim = self.aim.aim_at(sel.goal);
-        let foothold = foothold(&*self.policies, &sel.segment);
+        let seg = sel.segment;
+        let foothold = Foothold::on(&seg, self.policies.flat_extent(seg.center()));
         let u = (self.model.control(measured, aim, &foothold))
             .map_err(|e| failed(Failure::NoPolicy, format!("deadbeat control failed: {e}")))?;
         self.res.controls.push(u);
@@ -331,21 +348,6 @@ impl Compensation {
         self.last_goal = Some(goal);
         let b = self.bias;
         Apex::new(goal.y + b[0], goal.z + b[1], goal.ydot + b[2])
-    }
-}
-
-/// Where the foot of the stride onto `seg` may land: the flat ground around it
-/// as the planner knows it, [`FOOTHOLD_MARGIN`] in from its edges, or the
-/// segment itself where that is narrower.
-fn foothold(policies: &dyn Policies, seg: &Segment) -> Foothold {
-    let window = policies
-        .flat_extent(seg.center())
-        .map(|(a, b)| (a + FOOTHOLD_MARGIN, b - FOOTHOLD_MARGIN))
-        .filter(|(a, b)| a <= &seg.left() && &seg.right() <= b)
-        .unwrap_or((seg.left(), seg.right()));
-    Foothold {
-        height: seg.height(),
-        window,
     }
 }
 
