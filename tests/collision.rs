@@ -173,11 +173,7 @@ fn synthetic() -> impl Strategy<Value = Terrain> {
         let regions = spec
             .into_iter()
             .map(|(width, height, _, gap)| {
-                let r = Region {
-                    from: y,
-                    to: y + width,
-                    height,
-                };
+                let r = Region::new(y, y + width, height);
                 y += width
                     + if gap < 0.3 {
                         0.1 + gap * 5.0 / 3.0
