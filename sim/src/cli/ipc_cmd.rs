@@ -13,10 +13,10 @@ use std::time::{Duration, Instant};
 use stride_core::model::Apex;
 use stride_core::terrain::generate::CourseSpec;
 use stride_ipc::service::{
-    quiet_logs, IpcOptions, PlannerInbox, PlannerLink, PolicyPublisher, PolicySubscriber,
+    quiet_logs, Inbound, IpcOptions, PlannerInbox, PlannerLink, PolicyPublisher, PolicySubscriber,
 };
 use stride_ipc::wire::{config_fingerprint, prepare_list, ListController};
-use stride_online::TerrainPatch;
+use stride_online::{OnlinePlanner, TerrainPatch};
 use stride_sim::bhop::Bhop;
 use stride_sim::ipc_link::IpcPolicies;
 use stride_sim::noise::{run_rng, Noise};
@@ -123,36 +123,8 @@ impl PlannerCmd {
                 continue;
             }
             last_heard = Instant::now();
-            // A burst is one update: every patch that arrived, then the newest apex.
-            let mut patches: Vec<TerrainPatch> = Vec::with_capacity(inb.patches.len());
-            for m in &inb.patches {
-                match m.checked_regions() {
-                    Ok(regions) => patches.push(TerrainPatch {
-                        from: m.from,
-                        to: m.to,
-                        stamp: m.stamp_ns,
-                        regions,
-                    }),
-                    Err(e) => stderr_line(format_args!("planner: refused a terrain patch: {e}")),
-                }
-            }
             let t = Instant::now();
-            // One rule with the in-process runtime: a refused patch costs only itself.
-            let out = stride_online::batch::apply_patches(&mut planner, &patches);
-            for (_, e) in &out.refused {
-                stderr_line(format_args!("planner: refused a terrain patch: {e}"));
-            }
-            if let Some(Err(e)) = out.update {
-                stderr_line(format_args!(
-                    "planner: update of {} patches failed: {e}",
-                    out.applied
-                ));
-            }
-            if let Some(a) = inb.apexes.last() {
-                if let Err(e) = planner.apex(a.apex()) {
-                    stderr_line(format_args!("planner: bad apex: {e}"));
-                }
-            }
+            apply_burst(&mut planner, &inb);
             // Written straight into the loaned shared-memory sample.
             if inb.apexes.is_empty() {
                 // Terrain without the apex that follows it: wait for the apex, so
@@ -163,18 +135,57 @@ impl PlannerCmd {
             let list = prepare_list(&planner)?;
             let v = publisher.publish_prepared(&list)?;
             updates += 1;
-            let (regions, metres) = planner.terrain().map_or((0, 0.0), |g| {
-                let r = g.regions();
-                (r.len(), r.iter().map(|r| r.to - r.from).sum::<f64>())
-            });
-            stderr_line(format_args!(
-                "planner: list {v}: {} entries, {} live policies, ground {regions} regions {metres:.4} m, update {:.1} ms",
-                list.len(),
-                planner.live_policies(),
-                t.elapsed().as_secs_f64() * 1e3
-            ));
+            log_list(v, list.len(), &planner, t);
         }
     }
+}
+
+/// One burst from the robot side is one update: every patch that arrived (a
+/// refused one costs only itself, the rule of the in-process runtime), then
+/// the newest apex. Refusals and failures go to stderr; the planner goes on.
+fn apply_burst(planner: &mut OnlinePlanner, inb: &Inbound) {
+    let mut patches: Vec<TerrainPatch> = Vec::with_capacity(inb.patches.len());
+    for m in &inb.patches {
+        match m.checked_regions() {
+            Ok(regions) => patches.push(TerrainPatch {
+                from: m.from,
+                to: m.to,
+                stamp: m.stamp_ns,
+                regions,
+            }),
+            Err(e) => stderr_line(format_args!("planner: refused a terrain patch: {e}")),
+        }
+    }
+    // One rule with the in-process runtime: a refused patch costs only itself.
+    let out = stride_online::batch::apply_patches(planner, &patches);
+    for (_, e) in &out.refused {
+        stderr_line(format_args!("planner: refused a terrain patch: {e}"));
+    }
+    if let Some(Err(e)) = out.update {
+        stderr_line(format_args!(
+            "planner: update of {} patches failed: {e}",
+            out.applied
+        ));
+    }
+    if let Some(a) = inb.apexes.last() {
+        if let Err(e) = planner.apex(a.apex()) {
+            stderr_line(format_args!("planner: bad apex: {e}"));
+        }
+    }
+}
+
+/// The planner's line for list version `v` of `entries` entries, the update
+/// having started at `t`.
+fn log_list(v: u64, entries: usize, planner: &OnlinePlanner, t: Instant) {
+    let (regions, metres) = planner.terrain().map_or((0, 0.0), |g| {
+        let r = g.regions();
+        (r.len(), r.iter().map(|r| r.to - r.from).sum::<f64>())
+    });
+    stderr_line(format_args!(
+        "planner: list {v}: {entries} entries, {} live policies, ground {regions} regions {metres:.4} m, update {:.1} ms",
+        planner.live_policies(),
+        t.elapsed().as_secs_f64() * 1e3
+    ));
 }
 
 /// Arguments of `stride controller`.
