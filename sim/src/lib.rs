@@ -3,7 +3,9 @@
 //! Simulators, experiments, figures and the `stride` command-line tool.
 
 pub mod bhop;
+pub mod experiment;
 pub mod ipc_link;
+pub mod limits;
 pub mod noise;
 pub mod online;
 pub mod outcome;

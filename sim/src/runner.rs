@@ -74,6 +74,22 @@ pub struct Foothold {
 /// Margin kept from the edges of the flat ground a foot is meant to land on, m.
 pub const FOOTHOLD_MARGIN: f64 = 0.05;
 
+impl Foothold {
+    /// The foothold of a stride onto `seg`, on the flat stretch `flat` the planner
+    /// knows around it ([`Policies::flat_extent`]) less [`FOOTHOLD_MARGIN`]; the
+    /// segment itself if that would not hold it.
+    pub fn on(seg: &stride_core::terrain::Segment, flat: Option<(f64, f64)>) -> Foothold {
+        let window = flat
+            .map(|(a, b)| (a + FOOTHOLD_MARGIN, b - FOOTHOLD_MARGIN))
+            .filter(|(a, b)| a <= &seg.left() && &seg.right() <= b)
+            .unwrap_or((seg.left(), seg.right()));
+        Foothold {
+            height: seg.height,
+            window,
+        }
+    }
+}
+
 /// What the closed loop needs of a running model.
 pub trait Hopper {
     /// Model parameters.
@@ -253,15 +269,7 @@ pub fn run_with(
         );
         last_goal = Some(sel.goal);
         let seg = sel.segment;
-        let window = policies
-            .flat_extent(seg.center)
-            .map(|(a, b)| (a + FOOTHOLD_MARGIN, b - FOOTHOLD_MARGIN))
-            .filter(|(a, b)| a <= &seg.left() && &seg.right() <= b)
-            .unwrap_or((seg.left(), seg.right()));
-        let foothold = Foothold {
-            height: seg.height,
-            window,
-        };
+        let foothold = Foothold::on(&seg, policies.flat_extent(seg.center));
         let u = match model.control(measured, aim, &foothold) {
             Ok(u) => u,
             Err(e) => {

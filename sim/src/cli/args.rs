@@ -1,9 +1,11 @@
 //! Argument types shared by the subcommands.
 
 use clap::{Args, ValueEnum};
+use stride_core::deploy::PickBest;
 use stride_core::model::Apex;
 use stride_core::robust::Disturbance;
 use stride_core::terrain::Terrain;
+use stride_sim::experiment::PlanOptions;
 
 use super::bounds::{body_radius, depth_weight, tolerance};
 
@@ -171,15 +173,26 @@ pub enum PickBestArg {
 impl PlanArgs {
     /// The goal: `--goal`, or the default on `terrain`.
     pub fn goal_on(&self, terrain: &Terrain) -> Apex {
-        self.goal.unwrap_or_else(|| {
-            let (_, end) = terrain.span();
-            let h = terrain.regions().last().map_or(0.0, |r| r.height);
-            Apex::new(
-                end - 1.0,
-                h + stride_core::terrain::generate::GOAL_HEIGHT,
-                0.0,
-            )
-        })
+        self.goal
+            .unwrap_or_else(|| stride_sim::experiment::default_goal(terrain))
+    }
+
+    /// These options as the library's.
+    pub fn options(&self) -> PlanOptions {
+        PlanOptions {
+            all_pairs: self.all_pairs,
+            pick_best: match self.pick_best {
+                PickBestArg::Robust => PickBest::Robust,
+                PickBestArg::Safety => PickBest::Safety,
+                PickBestArg::Depth => PickBest::DepthThenSafety,
+                PickBestArg::Blend => PickBest::SafetyLessDepth(self.depth_weight),
+            },
+            disturbance: self.disturbance,
+            body_radius: self.body_radius,
+            collision_pruning: !self.no_collision_pruning,
+            min_goal_margin: self.min_goal_margin,
+            goal_box: self.goal_box,
+        }
     }
 
     /// Loads the terrain.

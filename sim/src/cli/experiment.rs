@@ -2,17 +2,10 @@
 
 use super::args::{finite, ModelKind, PlanArgs};
 use super::bounds::{steps, tolerance, unit, within, MAX_SLIP_SLOPE, MAX_TOLERANCE};
-use super::plan_cmd::build_on;
 use clap::Args;
-use stride_core::collision::{CollisionParams, TerrainGeometry};
-use stride_core::model::slip::SlipLimits;
-use stride_core::plan::Plan;
-use stride_core::region::{ShiftLimits, SlipAdjust};
-use stride_core::terrain::Terrain;
-use stride_sim::bhop::Bhop;
+use stride_core::region::ShiftLimits;
+use stride_sim::experiment::RunOptions;
 use stride_sim::noise::{Noise, MAX_GROUND, MAX_SENSOR_POSITION, MAX_SENSOR_VELOCITY, MAX_WIND};
-use stride_sim::runner::{Hopper, SimConfig};
-use stride_sim::slip::Slip;
 
 /// Parses `P,V` sensor-noise magnitudes, within [`MAX_SENSOR_POSITION`] and
 /// [`MAX_SENSOR_VELOCITY`].
@@ -96,39 +89,8 @@ pub struct ExperimentArgs {
     pub goal_tolerance: f64,
 }
 
-/// An experiment ready to run.
-pub struct Experiment {
-    /// The plan on the true terrain: its domain defines the starts of a sweep.
-    pub ideal: Plan,
-    /// The plan the controller uses (on the planner's noisy map, if any).
-    pub plan: Plan,
-    /// The true terrain.
-    pub truth: Terrain,
-    /// Its solid geometry, for the simulator's collision checks.
-    pub geometry: TerrainGeometry,
-    /// Disturbances.
-    pub noise: Noise,
-    /// Simulation settings.
-    pub config: SimConfig,
-    /// The model.
-    pub model: Box<dyn Hopper + Sync>,
-}
-
-/// An experiment's world, before any planning.
-pub struct Base {
-    /// The true terrain.
-    pub truth: Terrain,
-    /// Its solid geometry.
-    pub geometry: TerrainGeometry,
-    /// Disturbances.
-    pub noise: Noise,
-    /// Simulation settings.
-    pub config: SimConfig,
-    /// The model.
-    pub model: Box<dyn Hopper + Sync>,
-    /// The SLIP adjustments of the plans, for the SLIP model.
-    pub slip: Option<SlipAdjust>,
-}
+/// An experiment ready to run (the library's: the Python bindings build the same).
+pub use stride_sim::experiment::{Base, Experiment};
 
 impl ExperimentArgs {
     /// The disturbances.
@@ -140,61 +102,37 @@ impl ExperimentArgs {
         }
     }
 
+    /// These options as the library's.
+    pub fn options(&self) -> RunOptions {
+        RunOptions {
+            model: match self.model {
+                ModelKind::Bhop => stride_sim::experiment::ModelKind::Bhop,
+                ModelKind::Slip => stride_sim::experiment::ModelKind::Slip,
+            },
+            noise: self.noise(),
+            slip_limits: self.slip_limits,
+            seed: self.seed,
+            max_steps: self.max_steps,
+            recovery: self.recovery,
+            compensation: self.compensation,
+            goal_tolerance: self.goal_tolerance,
+        }
+    }
+
     /// Builds the plans and the model.
     pub fn prepare(&self, p: &PlanArgs, path_samples: usize) -> anyhow::Result<Experiment> {
-        let b = self.prepare_world(p, path_samples)?;
-        let ideal = build_on(p, b.truth.clone(), b.slip)?;
-        let plan = if b.noise.ground > 0.0 {
-            build_on(p, b.noise.planner_terrain(&b.truth, self.seed)?, b.slip)?
-        } else {
-            ideal.clone()
-        };
-        Ok(Experiment {
-            ideal,
-            plan,
-            truth: b.truth,
-            geometry: b.geometry,
-            noise: b.noise,
-            config: b.config,
-            model: b.model,
-        })
+        let truth = p.load_terrain()?;
+        Ok(self
+            .options()
+            .prepare(&p.options(), truth, p.goal, path_samples)?)
     }
 
     /// Everything but the plans: the true terrain, the model, the settings.
     pub fn prepare_world(&self, p: &PlanArgs, path_samples: usize) -> anyhow::Result<Base> {
-        let noise = self.noise();
-        noise.validate()?;
         let truth = p.load_terrain()?;
-        let mut slip = (self.model == ModelKind::Slip).then(SlipAdjust::default);
-        if let (Some(s), Some(l)) = (slip.as_mut(), self.slip_limits) {
-            s.limits = l;
-        }
-        let params = stride_core::plan::PlanConfig::default().params;
-        let model: Box<dyn Hopper + Sync> = match self.model {
-            ModelKind::Bhop => Box::new(Bhop { params }),
-            ModelKind::Slip => Box::new(Slip {
-                params,
-                limits: SlipLimits::default(),
-            }),
-        };
-        let config = SimConfig {
-            max_steps: self.max_steps,
-            goal_tolerance: self.goal_tolerance,
-            path_samples,
-            recovery: self.recovery,
-            compensation: self.compensation,
-        };
-        let radius = p.body_radius;
-        let geometry =
-            TerrainGeometry::new(&truth, CollisionParams::default().with_body_radius(radius))?;
-        Ok(Base {
-            truth,
-            geometry,
-            noise,
-            config,
-            model,
-            slip,
-        })
+        Ok(self
+            .options()
+            .prepare_world(&p.options(), truth, path_samples)?)
     }
 
     /// The model's name.

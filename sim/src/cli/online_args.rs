@@ -2,14 +2,14 @@
 
 use super::args::PlanArgs;
 use super::bounds::{coordinate, positive_up_to, within};
-use super::plan_cmd::plan_config;
 use clap::{Args, ValueEnum};
 use stride_core::model::Apex;
 use stride_core::plan::PlanConfig;
 use stride_core::region::SlipAdjust;
 use stride_core::terrain::Terrain;
-use stride_online::sensing::{Sensor, SensorConfig, MAX_RANGE};
-use stride_online::{FrontierMode, OnlineConfig, OnlinePlanner};
+use stride_online::sensing::{Sensor, MAX_RANGE};
+use stride_online::{FrontierMode, OnlinePlanner};
+use stride_sim::experiment::OnlineOptions;
 
 /// `--range`: in `(0, MAX_RANGE]`.
 pub fn sensor_range(s: &str) -> Result<f64, String> {
@@ -93,15 +93,11 @@ pub enum Frontier {
 }
 
 impl OnlineArgs {
-    /// An online planner for `p`'s options.
-    pub fn planner(
-        &self,
-        p: &PlanArgs,
-        slip: Option<SlipAdjust>,
-        goal: Apex,
-    ) -> anyhow::Result<OnlinePlanner> {
-        let cfg = OnlineConfig {
-            plan: online_plan_config(p, slip),
+    /// These options as the library's.
+    pub fn options(&self) -> OnlineOptions {
+        OnlineOptions {
+            range: self.range,
+            sensor_behind: self.sensor_behind,
             keep_behind: self.keep_behind,
             frontier: match self.frontier {
                 Frontier::Viable => FrontierMode::Viable,
@@ -109,22 +105,22 @@ impl OnlineArgs {
             },
             wall_unsensed: self.wall_unsensed,
             robust: self.online_order == OnlineOrder::Robust,
-            ..OnlineConfig::default()
-        };
-        Ok(OnlinePlanner::new(cfg, goal)?)
+        }
+    }
+
+    /// An online planner for `p`'s options.
+    pub fn planner(
+        &self,
+        p: &PlanArgs,
+        slip: Option<SlipAdjust>,
+        goal: Apex,
+    ) -> anyhow::Result<OnlinePlanner> {
+        Ok(self.options().planner(&p.options(), slip, goal)?)
     }
 
     /// The sensor over the true terrain; `height_noise` is the ground-map noise.
     pub fn sensor(&self, truth: &Terrain, height_noise: f64, seed: u64) -> anyhow::Result<Sensor> {
-        Ok(Sensor::new(
-            SensorConfig {
-                range: self.range,
-                behind: self.sensor_behind,
-                height_noise,
-                seed,
-            },
-            truth,
-        )?)
+        Ok(self.options().sensor(truth, height_noise, seed)?)
     }
 }
 
@@ -132,10 +128,7 @@ impl OnlineArgs {
 /// what the planner process plans with and the controller process checks lists
 /// against (their fingerprints must agree).
 pub fn online_plan_config(p: &PlanArgs, slip: Option<SlipAdjust>) -> PlanConfig {
-    PlanConfig {
-        edge_distance_cap: OnlineConfig::default().plan.edge_distance_cap,
-        ..plan_config(p, slip)
-    }
+    p.options().online_config(slip)
 }
 
 /// This process's peak resident memory, MB (Linux `VmHWM`), if known.

@@ -1,11 +1,9 @@
 //! `stride plan`.
 
-use super::args::{PickBestArg, PlanArgs};
+use super::args::PlanArgs;
 use clap::Args;
 use serde::Serialize;
-use stride_core::collision::CollisionParams;
-use stride_core::deploy::PickBest;
-use stride_core::plan::{BroadPhase, Plan, PlanConfig, PlanStats};
+use stride_core::plan::{Plan, PlanStats};
 
 /// Arguments of `stride plan`.
 #[derive(Debug, Args)]
@@ -27,38 +25,13 @@ pub fn build(a: &PlanArgs) -> anyhow::Result<Plan> {
     build_on(a, a.load_terrain()?, None)
 }
 
-/// The planner configuration `a` asks for.
-pub fn plan_config(a: &PlanArgs, slip: Option<stride_core::region::SlipAdjust>) -> PlanConfig {
-    PlanConfig {
-        broad_phase: if a.all_pairs {
-            BroadPhase::AllPairs
-        } else {
-            BroadPhase::Indexed
-        },
-        pick_best: match a.pick_best {
-            PickBestArg::Robust => PickBest::Robust,
-            PickBestArg::Safety => PickBest::Safety,
-            PickBestArg::Depth => PickBest::DepthThenSafety,
-            PickBestArg::Blend => PickBest::SafetyLessDepth(a.depth_weight),
-        },
-        disturbance: a.disturbance,
-        goal_tolerance: a.goal_box,
-        slip,
-        min_goal_margin: a.min_goal_margin,
-        collision: (!a.no_collision_pruning)
-            .then(|| CollisionParams::default().with_body_radius(a.body_radius)),
-        ..PlanConfig::default()
-    }
-}
-
 /// Builds the plan for `a` on `terrain`.
 pub fn build_on(
     a: &PlanArgs,
     terrain: stride_core::terrain::Terrain,
     slip: Option<stride_core::region::SlipAdjust>,
 ) -> anyhow::Result<Plan> {
-    let goal = a.goal_on(&terrain);
-    Ok(Plan::build(plan_config(a, slip), terrain, goal)?)
+    Ok(a.options().build(terrain, a.goal, slip)?)
 }
 
 impl PlanCmd {

@@ -8,11 +8,10 @@ use serde::Serialize;
 use stride_core::model::Apex;
 use stride_core::plan::Plan;
 use stride_core::policy::PolicyId;
+use stride_sim::experiment::run_online;
 use stride_sim::noise::run_rng;
-use stride_sim::online::OnlinePolicies;
 use stride_sim::outcome::RunResult;
-use stride_sim::runner::run_with;
-use stride_sim::runner::{run, Setup};
+use stride_sim::runner::run;
 use stride_sim::svg::{run_svg, ApexBox, BoxKind, RunPicture};
 
 /// Cross sections of the chosen policies' regions at each stride (like Fig. 13):
@@ -103,15 +102,9 @@ impl RunCmd {
             return self.run_online(json);
         }
         let e = self.exp.prepare(&self.plan, 16)?;
-        let setup = Setup {
-            plan: &e.plan,
-            terrain: &e.truth,
-            geometry: &e.geometry,
-            noise: e.noise,
-            config: e.config,
-        };
+        let setup = e.setup();
         let r = run(
-            e.model.as_ref(),
+            e.base.model.as_ref(),
             &setup,
             self.start,
             &mut run_rng(self.exp.seed, self.stream),
@@ -130,7 +123,7 @@ impl RunCmd {
             let failure = r.failure.zip(r.failure_at).map(|(f, at)| (f.as_str(), at));
             let boxes = policy_boxes(&e.plan, &r);
             let pic = RunPicture {
-                terrain: &e.truth,
+                terrain: &e.base.truth,
                 rho0: e.plan.config.params.rho0,
                 path: &r.path,
                 apexes: &r.apexes,
@@ -208,24 +201,15 @@ impl RunCmd {
     fn run_online(self, json: bool) -> anyhow::Result<()> {
         let b = self.exp.prepare_world(&self.plan, 16)?;
         let goal = self.plan.goal_on(&b.truth);
-        let mut pol = OnlinePolicies::new(
-            self.online.planner(&self.plan, b.slip, goal)?,
-            self.online
-                .sensor(&b.truth, self.exp.ground_noise, self.exp.seed)?,
-        );
-        let world = stride_sim::runner::World {
-            terrain: &b.truth,
-            geometry: &b.geometry,
-            noise: b.noise,
-            config: b.config,
-        };
-        let r = run_with(
-            b.model.as_ref(),
-            &mut pol,
-            &world,
+        let (r, pol) = run_online(
+            &self.online.options(),
+            &self.plan.options(),
+            &self.exp.options(),
+            &b,
+            goal,
             self.start,
             &mut run_rng(self.exp.seed, self.stream),
-        );
+        )?;
         let (p50, p99, max) = pol.latency_ms();
         let per_m: Vec<f64> = pol
             .updates

@@ -1,21 +1,17 @@
 //! `stride sweep` and `stride merge`: domain-of-attraction sweeps.
 
-use super::args::{counts, finite, range, ModelKind, PickBestArg, PlanArgs};
+use super::args::{counts, finite, range, PlanArgs};
 use super::bounds::coordinate;
-use super::experiment::{Experiment, ExperimentArgs};
+use super::experiment::ExperimentArgs;
 use super::online_args::{OnlineArgs, PlannerKind};
 use clap::Args;
 use serde::Serialize;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use stride_core::terrain::Terrain;
-use stride_sim::online::OnlinePolicies;
-use stride_sim::runner::Policies;
-use stride_sim::runner::Setup;
+use stride_sim::experiment::{sweep_experiment, sweep_options};
 use stride_sim::svg::{coverage_svg, CellOutcome, CoverageCell, CoveragePicture};
-use stride_sim::sweep::{
-    merge, sweep, sweep_with, terrain_digest, Grid, SweepOptions, SweepReport, SweepSpec,
-};
+use stride_sim::sweep::{merge, terrain_digest, Grid, SweepReport, SweepSpec};
 
 fn shard(s: &str) -> Result<(usize, usize), String> {
     let (k, n) = s
@@ -109,47 +105,6 @@ struct SweepOut<'a> {
 }
 
 impl SweepCmd {
-    /// The options of this sweep that change its outcomes, for its spec.
-    fn options(&self, e: &Experiment) -> SweepOptions {
-        let p = &self.plan;
-        let online = self.online.planner == PlannerKind::Online;
-        let d = p.disturbance;
-        SweepOptions {
-            pick_best: match p.pick_best {
-                PickBestArg::Blend => format!("blend {}", p.depth_weight),
-                other => format!("{other:?}").to_lowercase(),
-            },
-            disturbance: [d.y, d.z, d.ydot],
-            goal_box: p.goal_box,
-            min_goal_margin: p.min_goal_margin,
-            body_radius: p.body_radius,
-            collision_pruning: !p.no_collision_pruning,
-            recovery: e.config.recovery,
-            compensation: e.config.compensation,
-            frontier: if self.online.planner == PlannerKind::Online {
-                format!(
-                    "{:?} {:?}{}",
-                    self.online.frontier,
-                    self.online.online_order,
-                    if self.online.wall_unsensed {
-                        " wall"
-                    } else {
-                        ""
-                    }
-                )
-                .to_lowercase()
-            } else {
-                String::new()
-            },
-            slip_limits: (self.exp.model == ModelKind::Slip).then(|| {
-                let l = e.plan.config.slip.unwrap_or_default().limits;
-                [l.magnitude, l.slope_a, l.slope_b, l.w0]
-            }),
-            sensor_behind: online.then_some(self.online.sensor_behind),
-            keep_behind: online.then_some(self.online.keep_behind),
-        }
-    }
-
     pub fn run(self, json: bool) -> anyhow::Result<()> {
         let t0 = std::time::Instant::now();
         let e = self.exp.prepare(&self.plan, 0)?;
@@ -160,69 +115,30 @@ impl SweepCmd {
                 dz: self.spacing.1,
             },
         };
+        let online = (self.online.planner == PlannerKind::Online).then(|| self.online.options());
+        let plan = self.plan.options();
         let spec = SweepSpec {
             terrain: self.plan.terrain.clone(),
-            terrain_digest: terrain_digest(&e.truth),
+            terrain_digest: terrain_digest(&e.base.truth),
             goal: e.plan.goal.to_array(),
             model: self.exp.model_name().to_string(),
             ydot0: self.ydot0,
             grid,
-            noise: e.noise,
+            noise: e.base.noise,
             seed: self.exp.seed,
-            max_steps: e.config.max_steps,
-            goal_tolerance: e.config.goal_tolerance,
-            online_range: (self.online.planner == PlannerKind::Online).then_some(self.online.range),
-            options: self.options(&e),
-        };
-        let setup = Setup {
-            plan: &e.plan,
-            terrain: &e.truth,
-            geometry: &e.geometry,
-            noise: e.noise,
-            config: e.config,
+            max_steps: e.base.config.max_steps,
+            goal_tolerance: e.base.config.goal_tolerance,
+            online_range: online.map(|o| o.range),
+            options: sweep_options(&plan, &self.exp.options(), online.as_ref(), &e.base),
         };
         let progress = std::io::stderr().is_terminal();
-        let report = match self.online.planner {
-            PlannerKind::Static => sweep(
-                e.model.as_ref(),
-                &e.ideal,
-                &setup,
-                spec,
-                self.shard,
-                progress,
-            )?,
-            PlannerKind::Online => {
-                // Every run starts with a planner that knows nothing, on the truth
-                // seen through the sensor (with the ground noise as height error).
-                let goal = e.plan.goal;
-                let slip = e.plan.config.slip;
-                self.online.planner(&self.plan, slip, goal)?;
-                self.online
-                    .sensor(&e.truth, self.exp.ground_noise, self.exp.seed)?;
-                let make = || -> Box<dyn Policies> {
-                    Box::new(OnlinePolicies::new(
-                        self.online
-                            .planner(&self.plan, slip, goal)
-                            .expect("checked above"),
-                        self.online
-                            .sensor(&e.truth, self.exp.ground_noise, self.exp.seed)
-                            .expect("checked above"),
-                    ))
-                };
-                sweep_with(
-                    e.model.as_ref(),
-                    &e.ideal,
-                    &setup.world(),
-                    spec,
-                    self.shard,
-                    progress,
-                    &make,
-                )?
-            }
-        };
+        let online = online.as_ref().map(|o| (o, &plan));
+        let report = sweep_experiment(
+            &e.ideal, &e.plan, &e.base, spec, self.shard, progress, online,
+        )?;
         let seconds = t0.elapsed().as_secs_f64();
         if let Some(path) = &self.svg {
-            write_map(path, &e.truth, &report)?;
+            write_map(path, &e.base.truth, &report)?;
         }
         if json {
             return super::print_json(&SweepOut {
