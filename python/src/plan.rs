@@ -234,7 +234,7 @@ impl PyPlan {
             }),
         };
         let seg = sel.segment;
-        let foothold = Foothold::on(&seg, self.plan.terrain.flat_extent(seg.center));
+        let foothold = Foothold::on(&seg, self.plan.terrain.flat_extent(seg.center()));
         let u = hopper.control(z, sel.goal, &foothold).or_invalid()?;
         Ok(Some((PyPolicy::from(sel), PyArray1::from_slice(py, &u))))
     }

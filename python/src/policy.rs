@@ -54,8 +54,8 @@ impl From<Selection> for PyPolicy {
             id: s.policy.to_bits(),
             rank: s.rank,
             goal: (s.goal.y, s.goal.z, s.goal.ydot),
-            segment: (s.segment.center, s.segment.height),
-            segment_index: s.segment.index,
+            segment: (s.segment.center(), s.segment.height()),
+            segment_index: s.segment.index(),
             template: s.template,
             is_goal_policy: s.is_goal_policy,
         }
@@ -105,22 +105,34 @@ pub fn table<'py>(
             "u4",
             arrays::column(
                 py,
-                rows.iter().map(|r| r.situated.template as u32).collect(),
+                rows.iter().map(|r| r.situated.template() as u32).collect(),
             )
             .into_any(),
         ),
         (
             "segment_index",
             "i8",
-            arrays::column(py, rows.iter().map(|r| r.situated.segment.index).collect()).into_any(),
+            arrays::column(
+                py,
+                rows.iter().map(|r| r.situated.segment().index()).collect(),
+            )
+            .into_any(),
         ),
-        ("segment_center", "f8", col(&|r| r.situated.segment.center)),
-        ("segment_height", "f8", col(&|r| r.situated.segment.height)),
+        (
+            "segment_center",
+            "f8",
+            col(&|r| r.situated.segment().center()),
+        ),
+        (
+            "segment_height",
+            "f8",
+            col(&|r| r.situated.segment().height()),
+        ),
         (
             "domain_lo",
             "f8",
             b3(&|r| {
-                let d = &r.situated.domain_box;
+                let d = r.situated.domain_box();
                 [d.y.lo, d.z.lo, d.ydot.lo]
             }),
         ),
@@ -128,7 +140,7 @@ pub fn table<'py>(
             "domain_hi",
             "f8",
             b3(&|r| {
-                let d = &r.situated.domain_box;
+                let d = r.situated.domain_box();
                 [d.y.hi, d.z.hi, d.ydot.hi]
             }),
         ),

@@ -84,7 +84,7 @@ impl Foothold {
             .filter(|(a, b)| a <= &seg.left() && &seg.right() <= b)
             .unwrap_or((seg.left(), seg.right()));
         Foothold {
-            height: seg.height,
+            height: seg.height(),
             window,
         }
     }
@@ -269,7 +269,7 @@ pub fn run_with(
         );
         last_goal = Some(sel.goal);
         let seg = sel.segment;
-        let foothold = Foothold::on(&seg, policies.flat_extent(seg.center));
+        let foothold = Foothold::on(&seg, policies.flat_extent(seg.center()));
         let u = match model.control(measured, aim, &foothold) {
             Ok(u) => u,
             Err(e) => {
@@ -379,7 +379,7 @@ fn body_failure(y: f64, z: f64, phase: &str, sel: &Selection) -> StanceFailure {
         at: [y, z],
         detail: format!(
             "the body struck the ground while {phase} segment {}",
-            sel.segment.index
+            sel.segment.index()
         ),
     }
 }
@@ -390,7 +390,7 @@ fn leg_failure(y: f64, z: f64, phase: &str, sel: &Selection) -> StanceFailure {
         at: [y, z],
         detail: format!(
             "the leg struck the ground at {phase} segment {}",
-            sel.segment.index
+            sel.segment.index()
         ),
     }
 }
@@ -411,7 +411,7 @@ fn flight_failure(c: &Contact, offset: (f64, f64), phase: &str, sel: &Selection)
         at: [y - offset.0, z - offset.1],
         detail: format!(
             "{what} while {phase} segment {} (contact at y = {y:.3} m)",
-            sel.segment.index
+            sel.segment.index()
         ),
     }
 }
