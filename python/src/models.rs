@@ -12,8 +12,6 @@ use stride_core::model::Params;
 
 type Out<'py> = PyResult<Bound<'py, PyArray1<f64>>>;
 
-/// bhop_deadbeat(from_apex, to_apex, ground=0.0)
-///
 /// The BHop deadbeat control (25)–(29): the `u = (dy, theta, k)` (m, rad, -)
 /// whose stride from `from_apex` lands exactly on `to_apex` (world apexes
 /// `(y, z, ydot)`), touching down and lifting off on flat ground at height
@@ -38,8 +36,6 @@ pub fn bhop_deadbeat<'py>(
     Ok(PyArray1::from_slice(py, &u.to_array()))
 }
 
-/// bhop_return_map(apex, u, ground=0.0)
-///
 /// The BHop apex return map (22): the next apex `(y, z, ydot)` after one stride
 /// from `apex` with control `u = (dy, theta, k)` on flat ground at `ground` (m).
 ///
@@ -55,8 +51,6 @@ pub fn bhop_return_map<'py>(py: Python<'py>, apex: [f64; 3], u: [f64; 3], ground
     Ok(PyArray1::from_slice(py, &next.to_array()))
 }
 
-/// slip_deadbeat(from_apex, to_apex, ground=0.0)
-///
 /// The SLIP deadbeat control (12)–(16): `u = (theta_td, k_c, k_d)` (rad, N/m,
 /// N/m) towards `to_apex` from `from_apex` on flat ground at `ground` (m): `k_d`
 /// from the energy balance (12), `(theta_td, ln k_c)` solved on the true map. An
@@ -82,8 +76,6 @@ pub fn slip_deadbeat<'py>(
     Ok(PyArray1::from_slice(py, &d.u.to_array()))
 }
 
-/// slip_return_map(apex, u, ground=0.0)
-///
 /// The SLIP apex return map (11): the next apex after one stride from `apex` with
 /// `u = (theta_td, k_c, k_d)` on flat ground at `ground` (m), stance (10)
 /// integrated numerically.

@@ -11,12 +11,6 @@ use stride_online::batch::apply_patches;
 use stride_online::snapshot::PolicyList;
 use stride_online::{OnlinePlanner, TerrainPatch, UpdateReport};
 
-/// OnlinePlanner(goal, *, pick_best="robust", depth_weight=0.02,
-///               disturbance=(0.1, 0.05, 0.15), body_radius=0.1,
-///               collision_pruning=True, min_goal_margin=0.01, goal_box=0.05,
-///               keep_behind=1.0, frontier="viable", wall_unsensed=False,
-///               online_order="robust")
-///
 /// The online planner, as `stride run --planner online` and `stride planner` run
 /// it: it knows only the terrain patches it is given, updates its policies, the
 /// prepares graph, the costs and the deployment in place, and retires what the
@@ -73,6 +67,10 @@ impl PyOnlinePlanner {
 #[pymethods]
 impl PyOnlinePlanner {
     #[new]
+    #[pyo3(text_signature = "(goal, *, pick_best='robust', depth_weight=0.02, \
+        disturbance=(0.1, 0.05, 0.15), body_radius=0.1, collision_pruning=True, \
+        min_goal_margin=0.01, goal_box=0.05, keep_behind=1.0, frontier='viable', \
+        wall_unsensed=False, online_order='robust')")]
     #[pyo3(signature = (
         goal, *, pick_best = "robust", depth_weight = 0.02,
         disturbance = [0.1, 0.05, 0.15], body_radius = 0.1, collision_pruning = true,
@@ -120,8 +118,6 @@ impl PyOnlinePlanner {
         Ok(PyOnlinePlanner { planner, list })
     }
 
-    /// patch(regions, window, stamp)
-    ///
     /// Merges the ground measured over `window` and updates the planner: the
     /// patch is checked alone against the planner's limits (as the `stride
     /// planner` process checks each patch), then merged.
@@ -168,8 +164,6 @@ impl PyOnlinePlanner {
         self.after(py, &r)
     }
 
-    /// apex(state)
-    ///
     /// The robot's (measured) apex `(y, z, ydot)`: focuses the cost repair there
     /// and retires the policies and ground behind it.
     ///
@@ -183,8 +177,6 @@ impl PyOnlinePlanner {
         self.after(py, &r)
     }
 
-    /// set_goal(goal)
-    ///
     /// Changes the global goal; goal policies and costs are recomputed.
     fn set_goal<'py>(&mut self, py: Python<'py>, goal: [f64; 3]) -> PyResult<Bound<'py, PyDict>> {
         let g = options::apex("goal", goal)?;
@@ -193,8 +185,6 @@ impl PyOnlinePlanner {
         self.after(py, &r)
     }
 
-    /// select(apex, recovery=0.0)
-    ///
     /// The stride controller (Fig. 8) on the current list: the first entry whose
     /// domain holds `apex`, else (with `recovery > 0`) the nearest within it.
     ///

@@ -16,10 +16,6 @@ use stride_sim::experiment::{ModelKind, PlanOptions};
 use stride_sim::runner::{Foothold, Hopper};
 use stride_sim::slip::Slip;
 
-/// Plan(terrain, goal=None, *, pick_best="robust", depth_weight=0.02,
-///      disturbance=(0.1, 0.05, 0.15), body_radius=0.1, collision_pruning=True,
-///      min_goal_margin=0.01, goal_box=0.05, all_pairs=False)
-///
 /// The static plan of a whole terrain towards a goal, as `stride plan` builds it:
 /// segments, situated and instantiated policies, the prepares graph (Def. 2) and
 /// the deployment (Fig. 7). Planning releases the GIL.
@@ -57,6 +53,11 @@ pub struct PyPlan {
 #[pymethods]
 impl PyPlan {
     #[new]
+    #[pyo3(
+        text_signature = "(terrain, goal=None, *, pick_best='robust', depth_weight=0.02, \
+        disturbance=(0.1, 0.05, 0.15), body_radius=0.1, collision_pruning=True, \
+        min_goal_margin=0.01, goal_box=0.05, all_pairs=False)"
+    )]
     #[pyo3(signature = (
         terrain, goal = None, *, pick_best = "robust", depth_weight = 0.02,
         disturbance = [0.1, 0.05, 0.15], body_radius = 0.1, collision_pruning = true,
@@ -176,8 +177,6 @@ impl PyPlan {
         Ok(d)
     }
 
-    /// select(apex, recovery=0.0)
-    ///
     /// The stride controller of Fig. 8: the first deployed policy whose domain
     /// holds `apex` (with collision pruning: whose fall from `apex` reaches its
     /// segment first).
@@ -198,8 +197,6 @@ impl PyPlan {
             .map(PyPolicy::from))
     }
 
-    /// control(apex, model="bhop", recovery=0.0)
-    ///
     /// The policy `select(apex)` picks and the model's deadbeat control from `apex`
     /// to its goal, landing on its foothold, as the simulator computes it: BHop
     /// `(dy, theta, k)` of (25)–(29), SLIP `(theta_td, k_c, k_d)` of (12)–(16).

@@ -132,13 +132,6 @@ impl PyRunResult {
     }
 }
 
-/// run(plan_or_terrain="rough-10m", start=(0.3, 1.5, 0.5), *, goal=None,
-///     model="bhop", planner="static", range=3.0, sensor_behind=0.5,
-///     keep_behind=1.0, frontier="viable", wall_unsensed=False,
-///     online_order="robust", wind=0.0, sensor_noise=None, ground_noise=0.0,
-///     slip_limits=None, seed=1, stream=0, max_steps=200, recovery=0.1,
-///     compensation=0.0, goal_tolerance=0.05)
-///
 /// Runs the hopper from `start` under the stride controller, as `stride run`
 /// with the same options (the same result for the same arguments). Releases the
 /// GIL while it runs.
@@ -181,6 +174,13 @@ impl PyRunResult {
 ///     InvalidInput (a ValueError): an argument out of range or unknown, a goal
 ///         no stride can end at; the message is the Rust error's.
 #[pyfunction]
+#[pyo3(
+    text_signature = "(plan_or_terrain='rough-10m', start=(0.3, 1.5, 0.5), *, goal=None, \
+    model='bhop', planner='static', range=3.0, sensor_behind=0.5, keep_behind=1.0, \
+    frontier='viable', wall_unsensed=False, online_order='robust', wind=0.0, sensor_noise=None, \
+    ground_noise=0.0, slip_limits=None, seed=1, stream=0, max_steps=200, recovery=0.1, \
+    compensation=0.0, goal_tolerance=0.05)"
+)]
 #[pyo3(signature = (
     plan_or_terrain = None, start = [0.3, 1.5, 0.5], *, goal = None, model = "bhop",
     planner = "static", range = 3.0, sensor_behind = 0.5, keep_behind = 1.0,

@@ -223,14 +223,6 @@ fn grid(
     }
 }
 
-/// sweep(plan_or_terrain="rough-10m", *, goal=None, model="bhop",
-///       planner="static", range=3.0, sensor_behind=0.5, keep_behind=1.0,
-///       frontier="viable", wall_unsensed=False, online_order="robust", wind=0.0,
-///       sensor_noise=None, ground_noise=0.0, slip_limits=None, seed=1,
-///       max_steps=200, recovery=0.1, compensation=0.0, goal_tolerance=0.05,
-///       ydot0=0.5, spacing=(0.05, 0.05), y=None, z=None, n=None, shard=None,
-///       progress=False)
-///
 /// Runs every start of a grid that lies in the deployed domain, as `stride sweep`
 /// with the same options (the same outcomes for the same arguments and seed):
 /// in parallel on rayon's global pool, with the GIL released.
@@ -257,6 +249,14 @@ fn grid(
 ///     InvalidInput (a ValueError): an argument out of range or unknown, a grid
 ///         too large; the message is the Rust error's.
 #[pyfunction]
+#[pyo3(
+    text_signature = "(plan_or_terrain='rough-10m', *, goal=None, model='bhop', \
+    planner='static', range=3.0, sensor_behind=0.5, keep_behind=1.0, frontier='viable', \
+    wall_unsensed=False, online_order='robust', wind=0.0, sensor_noise=None, ground_noise=0.0, \
+    slip_limits=None, seed=1, max_steps=200, recovery=0.1, compensation=0.0, \
+    goal_tolerance=0.05, ydot0=0.5, spacing=(0.05, 0.05), y=None, z=None, n=None, shard=None, \
+    progress=False)"
+)]
 #[pyo3(signature = (
     plan_or_terrain = None, *, goal = None, model = "bhop", planner = "static",
     range = 3.0, sensor_behind = 0.5, keep_behind = 1.0, frontier = "viable",

@@ -20,8 +20,6 @@ pub struct PyTerrain {
 
 #[pymethods]
 impl PyTerrain {
-    /// Terrain(regions, *, name=None)
-    ///
     /// A terrain from its flat regions.
     ///
     /// Args:
@@ -119,8 +117,6 @@ impl PyTerrain {
     }
 }
 
-/// course(length=100.0, seed=1, difficulty=0.5)
-///
 /// A seeded rough course (platforms, steps, gaps), as `stride course`.
 ///
 /// Args:
