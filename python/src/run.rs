@@ -266,7 +266,11 @@ pub fn run(
             planner_error: pol.error.as_ref().map(|e| e.to_string()),
         });
     }
-    let plan = e.plan.as_deref().expect("prepare made the plans");
+    let Some(plan) = e.plan.as_deref() else {
+        return Err(crate::errors::invalid(
+            "internal: the run's plan was not built",
+        ));
+    };
     let b = &e.base;
     let setup = Setup {
         plan,
