@@ -1,5 +1,5 @@
-//! The deployment respects the prepares order (Fig. 7), and the controller's
-//! indexed lookup agrees with Fig. 8's in-order scan.
+//! The deployment respects the prepares order (Fig. 7), and robust composition
+//! holds for the controller (the lookup itself: `conformance.rs`).
 
 use proptest::prelude::*;
 use stride_core::control::StrideController;
@@ -71,34 +71,6 @@ fn all_pairs_and_indexed_broad_phases_build_the_same_plan() {
         .map(|&i| b.instantiated[i].goal.to_array())
         .collect();
     assert_eq!(ga, gb);
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(1))]
-    #[test]
-    fn indexed_lookup_selects_what_the_scan_selects(seed in any::<u64>()) {
-        use rand::{Rng, SeedableRng};
-        let plan = plan("rough-10m", ROUGH_GOAL);
-        let ctl = StrideController::new(&plan);
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let (y0, y1) = plan.terrain.span();
-        let mut inside = 0;
-        for k in 0..3000 {
-            // Half near deployed goals (where runs go), half anywhere.
-            let z = if k % 2 == 0 {
-                let id = plan.deployment.order[rng.random_range(0..plan.deployment.len())];
-                let g = plan.instantiated[id].goal;
-                Apex::new(g.y + rng.random_range(-0.1..0.1), g.z + rng.random_range(-0.1..0.1), g.ydot + rng.random_range(-0.1..0.1))
-            } else {
-                Apex::new(rng.random_range(y0..y1), rng.random_range(0.5..3.0), rng.random_range(-3.0..3.0))
-            };
-            let a = ctl.select(z).map(|s| s.policy);
-            let b = ctl.select_by_scan(z).map(|s| s.policy);
-            prop_assert_eq!(a, b, "at {:?}", z);
-            inside += usize::from(a.is_some());
-        }
-        prop_assert!(inside > 500, "too few states inside any domain ({inside}) for the test to mean much");
-    }
 }
 
 proptest! {
@@ -183,12 +155,4 @@ fn the_robust_order_covers_far_more_goal_boxes_than_the_papers() {
     );
     // Every policy the deployment counts as fully covered passes the sampled test.
     assert!(r >= robust.deployment.fully_covered() - robust.goal_policies.len());
-}
-
-#[test]
-fn non_finite_apex_selects_nothing() {
-    let plan = plan("rough-10m", ROUGH_GOAL);
-    let ctl = StrideController::new(&plan);
-    assert!(ctl.select(Apex::new(f64::NAN, 1.5, 0.5)).is_none());
-    assert!(ctl.select(Apex::new(0.5, f64::INFINITY, 0.5)).is_none());
 }

@@ -6,6 +6,7 @@
 
 use proptest::prelude::*;
 use std::collections::{BTreeMap, BTreeSet, HashMap, VecDeque};
+use stride_core::control::StrideController;
 use stride_core::model::Apex;
 use stride_core::plan::Plan;
 use stride_core::policy::{PolicyId, SituatedId};
@@ -223,7 +224,7 @@ proptest! {
         let mut selected = 0;
         for i in 0..400 {
             let z = Apex::new(0.1 + 3.8 * (i as f64 * 0.618).fract(), 1.1 + 0.5 * (i as f64 * 0.377).fract(), -0.2 + 1.2 * (i as f64 * 0.131).fract());
-            let (x, y) = (sa.select(z), sb.select(z));
+            let (x, y) = (StrideController::new(&sa).select(z), StrideController::new(&sb).select(z));
             prop_assert_eq!(x.map(|s| key_a[&s.policy]), y.map(|s| key_b[&s.policy]));
             selected += usize::from(x.is_some());
         }

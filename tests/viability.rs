@@ -5,6 +5,7 @@
 
 use proptest::prelude::*;
 use stride_core::collision::{CollisionParams, TerrainGeometry};
+use stride_core::control::StrideController;
 use stride_core::model::Apex;
 use stride_core::plan::{Plan, PlanConfig};
 use stride_core::terrain::generate::CourseSpec;
@@ -207,10 +208,11 @@ proptest! {
         o.settle_all();
         let list = o.snapshot();
         prop_assert!(!list.is_empty());
+        let ctl = StrideController::new(&list);
         for (_, a) in o.deployed() {
             let inst = &o.instantiated()[a];
             if inst.target.is_some() {
-                prop_assert!(list.select(inst.goal).is_some(), "{inst:?}");
+                prop_assert!(ctl.select(inst.goal).is_some(), "{inst:?}");
             }
         }
     }
@@ -226,11 +228,12 @@ fn the_optimistic_frontier_deploys_goals_outside_every_deployed_domain() {
     o.update(&[patch_of(&t, -1.0, 3.3, 1)]).unwrap();
     o.settle_all();
     let list = o.snapshot();
+    let ctl = StrideController::new(&list);
     let stranded = o
         .deployed()
         .filter(|&(_, a)| {
             let inst = &o.instantiated()[a];
-            inst.target.is_some() && list.select(inst.goal).is_none()
+            inst.target.is_some() && ctl.select(inst.goal).is_none()
         })
         .count();
     assert!(stranded > 0);

@@ -502,10 +502,7 @@ impl Plan {
     /// the analytic domain (41), and with collision pruning also a fall that reaches
     /// the segment first.
     pub fn domain_holds(&self, s: &SituatedPolicy, z: Apex) -> bool {
-        let r = &self.regions[s.template];
-        match self.geometry {
-            Some(_) => s.domain_contains_on(r, &self.terrain, z),
-            None => s.domain_contains(r, z),
-        }
+        use crate::control::DeployedList;
+        s.domain_holds(&self.regions[s.template], self.descent_ground(), z)
     }
 }

@@ -77,6 +77,21 @@ impl SituatedPolicy {
         self.domain_contains(r, z) && self.descent_is_clear(&r.params, terrain, z)
     }
 
+    /// The controller's domain test: (41), and over `descent_ground` (the ground
+    /// of collision-aware planning) also the fall reaching this segment first
+    /// ([`Self::domain_contains_on`]).
+    pub fn domain_holds(
+        &self,
+        r: &TemplateRegions,
+        descent_ground: Option<&Terrain>,
+        z: Apex,
+    ) -> bool {
+        match descent_ground {
+            Some(t) => self.domain_contains_on(r, t, z),
+            None => self.domain_contains(r, z),
+        }
+    }
+
     /// Whether the fall from apex `z` touches down on this segment first.
     pub fn descent_is_clear(&self, p: &Params, terrain: &Terrain, z: Apex) -> bool {
         self.descent_touchdown(p, terrain, z)

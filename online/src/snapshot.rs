@@ -1,5 +1,5 @@
-//! Versioned, immutable snapshots of the deployed policy list, and the stride
-//! controller (Fig. 8) over one.
+//! Versioned, immutable snapshots of the deployed policy list, as the stride
+//! controller (Fig. 8, `stride_core::control::StrideController`) reads them.
 //!
 //! A snapshot is what the runtime publishes to its subscribers (and what the IPC
 //! layer lays out in shared memory): entries in deployed order (each deployed
@@ -8,12 +8,11 @@
 //! policy's segment, as the static controller does).
 
 use std::sync::Arc;
-use stride_core::control::Selection;
+use stride_core::control::DeployedList;
 use stride_core::index::BoxIndex;
 use stride_core::model::{Apex, Params};
 use stride_core::policy::{PolicyId, SituatedId, SituatedPolicy};
 use stride_core::region::{Box3, TemplateRegions};
-use stride_core::template::Interval;
 use stride_core::terrain::Terrain;
 
 /// One deployed policy.
@@ -92,80 +91,57 @@ impl PolicyList {
     pub fn is_empty(&self) -> bool {
         self.entries.is_empty()
     }
+}
 
-    fn holds(&self, e: &ListEntry, z: Apex) -> bool {
-        let r = &self.regions[e.situated.template];
-        match (&self.terrain, self.check_descent) {
-            (Some(t), true) => e.situated.domain_contains_on(r, t, z),
-            _ => e.situated.domain_contains(r, z),
-        }
+/// Candidates are ranks: an entry's position in the list.
+impl DeployedList for PolicyList {
+    type Candidate = u32;
+
+    fn params(&self) -> &Params {
+        &self.params
     }
 
-    fn selection(&self, rank: u32) -> Selection {
-        let e = &self.entries[rank as usize];
-        Selection {
-            policy: e.policy,
-            rank,
-            goal: e.goal,
-            segment: e.situated.segment,
-            template: e.situated.template,
-            is_goal_policy: e.is_goal_policy,
-        }
+    fn regions(&self) -> &[TemplateRegions] {
+        &self.regions
     }
 
-    /// The first entry whose domain holds `z` (Fig. 8), via the domain index.
-    pub fn select(&self, z: Apex) -> Option<Selection> {
-        z.check_finite().ok()?;
-        let mut best: Option<u32> = None;
-        self.index.for_each_containing(z, |i, _| {
-            if best.is_some_and(|b| b <= i) {
-                return;
-            }
-            if self.holds(&self.entries[i as usize], z) {
-                best = Some(i);
-            }
-        });
-        best.map(|i| self.selection(i))
+    fn descent_ground(&self) -> Option<&Terrain> {
+        self.terrain.as_deref().filter(|_| self.check_descent)
     }
 
-    /// Fig. 8 as written: the first entry in order whose domain holds `z`.
-    pub fn select_by_scan(&self, z: Apex) -> Option<Selection> {
-        z.check_finite().ok()?;
-        (0..self.entries.len() as u32)
-            .find(|&i| self.holds(&self.entries[i as usize], z))
-            .map(|i| self.selection(i))
+    fn known_ground(&self) -> Option<&Terrain> {
+        self.terrain.as_deref()
     }
 
-    /// [`PolicyList::select`], else the entry whose domain `z` is nearest to
-    /// within `eps` whose ground the fall from `z` reaches, as
-    /// `stride_core::control::StrideController::select_with_recovery`.
-    pub fn select_with_recovery(&self, z: Apex, eps: f64) -> Option<Selection> {
-        if let Some(s) = self.select(z) {
-            return Some(s);
-        }
-        if eps.is_nan() || eps <= 0.0 {
-            return None;
-        }
-        let q = Box3 {
-            y: Interval::new(z.y - eps, z.y + eps),
-            z: Interval::new(z.z - eps, z.z + eps),
-            ydot: Interval::new(z.ydot - eps, z.ydot + eps),
-        };
-        let mut best: Option<(f64, u32)> = None;
-        self.index.for_each_intersecting(&q, |i, _| {
-            let e = &self.entries[i as usize];
-            let m = e
-                .situated
-                .domain_margin(&self.regions[e.situated.template], z);
-            let better = best.is_none_or(|(bm, bi)| m > bm || (m == bm && i < bi));
-            let lands = self
-                .terrain
-                .as_ref()
-                .is_some_and(|t| e.situated.descent_reaches_its_ground(&self.params, t, z));
-            if m > -eps && better && lands {
-                best = Some((m, i));
-            }
-        });
-        best.map(|(_, i)| self.selection(i))
+    fn for_each_containing(&self, z: Apex, mut f: impl FnMut(u32)) {
+        self.index.for_each_containing(z, |i, _| f(i));
+    }
+
+    fn for_each_meeting(&self, q: &Box3, mut f: impl FnMut(u32)) {
+        self.index.for_each_intersecting(q, |i, _| f(i));
+    }
+
+    fn in_order(&self) -> impl Iterator<Item = u32> + '_ {
+        0..self.entries.len() as u32
+    }
+
+    fn rank(&self, i: u32) -> u32 {
+        i
+    }
+
+    fn situated(&self, i: u32) -> SituatedPolicy {
+        self.entries[i as usize].situated
+    }
+
+    fn policy(&self, i: u32) -> PolicyId {
+        self.entries[i as usize].policy
+    }
+
+    fn goal(&self, i: u32) -> Apex {
+        self.entries[i as usize].goal
+    }
+
+    fn is_goal_policy(&self, i: u32) -> bool {
+        self.entries[i as usize].is_goal_policy
     }
 }

@@ -2,6 +2,7 @@
 //! beside it, patches outside the limits are refused with their reason, and an
 //! apex the robot cannot have reached (a glitch) never costs known ground.
 
+use stride_core::control::StrideController;
 use stride_core::model::Apex;
 use stride_core::terrain::{Region, Terrain};
 use stride_online::batch::{apply_patches, PatchRefusal};
@@ -45,7 +46,7 @@ fn malformed() -> TerrainPatch {
 
 /// Whether the deployed list has a policy for `z` (Fig. 8's selection).
 fn answers(p: &OnlinePlanner, z: Apex) -> bool {
-    p.snapshot().select(z).is_some()
+    StrideController::new(&p.snapshot()).select(z).is_some()
 }
 
 #[test]

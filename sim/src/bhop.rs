@@ -4,7 +4,8 @@
 
 use crate::outcome::Failure;
 use crate::runner::{Foothold, Hopper, StanceFailure};
-use stride_core::model::bhop::{deadbeat, stance, BhopControl};
+use stride_core::control::{bhop_toward, ControlError};
+use stride_core::model::bhop::{stance, BhopControl};
 use stride_core::model::{Apex, FlightState, Params};
 
 /// The ball-hopper of Section IV-B.
@@ -19,10 +20,8 @@ impl Hopper for Bhop {
         &self.params
     }
 
-    fn control(&self, from: Apex, to: Apex, foothold: &Foothold) -> Result<[f64; 3], String> {
-        deadbeat(&self.params, from, to, foothold.height)
-            .map(|u| u.to_array())
-            .map_err(|e| e.to_string())
+    fn control(&self, from: Apex, to: Apex, foothold: &Foothold) -> Result<[f64; 3], ControlError> {
+        bhop_toward(&self.params, from, to, foothold).map(|u| u.to_array())
     }
 
     fn touchdown_offset(&self, _u: &[f64; 3]) -> (f64, f64) {

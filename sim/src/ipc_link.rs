@@ -12,7 +12,7 @@ use serde::Serialize;
 use std::cell::RefCell;
 use std::collections::BTreeSet;
 use std::time::{Duration, Instant};
-use stride_core::control::Selection;
+use stride_core::control::{Foothold, Selection};
 use stride_core::model::Apex;
 use stride_core::terrain::Terrain;
 use stride_ipc::service::{now_ns, ApexMsg, PlannerLink, PolicySubscriber, TerrainPatchMsg};
@@ -286,8 +286,8 @@ impl Policies for IpcPolicies {
         sel
     }
 
-    fn flat_extent(&self, y: f64) -> Option<(f64, f64)> {
-        self.truth.flat_extent(y)
+    fn foothold(&self, sel: &Selection) -> Foothold {
+        Foothold::on(&sel.segment, self.truth.flat_extent(sel.segment.center))
     }
 }
 

@@ -11,7 +11,7 @@
 use crate::runner::Policies;
 use serde::Serialize;
 use std::time::Instant;
-use stride_core::control::Selection;
+use stride_core::control::{Foothold, Selection, StrideController};
 use stride_core::model::Apex;
 use stride_online::sensing::Sensor;
 use stride_online::snapshot::PolicyList;
@@ -97,10 +97,10 @@ impl Policies for OnlinePolicies {
     }
 
     fn select(&self, z: Apex, recovery: f64) -> Option<Selection> {
-        self.list.select_with_recovery(z, recovery)
+        StrideController::new(&self.list).select_with_recovery(z, recovery)
     }
 
-    fn flat_extent(&self, y: f64) -> Option<(f64, f64)> {
-        self.list.terrain()?.flat_extent(y)
+    fn foothold(&self, sel: &Selection) -> Foothold {
+        StrideController::new(&self.list).foothold(sel)
     }
 }

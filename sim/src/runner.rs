@@ -10,7 +10,8 @@ use crate::noise::Noise;
 use crate::outcome::{Failure, RunResult};
 use rand_chacha::ChaCha8Rng;
 use stride_core::collision::TerrainGeometry;
-use stride_core::control::{Selection, StrideController};
+use stride_core::control::{ControlError, Selection, StrideController};
+pub use stride_core::control::{Foothold, FOOTHOLD_MARGIN};
 use stride_core::flight::{first_contact, BallisticArc, Contact};
 use stride_core::model::{Apex, FlightState, Params};
 use stride_core::plan::Plan;
@@ -61,26 +62,13 @@ pub struct StanceFailure {
     pub detail: String,
 }
 
-/// Where the planner means the foot to land: the selected policy's ground.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Foothold {
-    /// Ground height as the planner sees it, m.
-    pub height: f64,
-    /// Where on that ground the foot may land, `(y_lo, y_hi)`, m: the flat stretch
-    /// holding the policy's segment, 5 cm in from its edges.
-    pub window: (f64, f64),
-}
-
-/// Margin kept from the edges of the flat ground a foot is meant to land on, m.
-pub const FOOTHOLD_MARGIN: f64 = 0.05;
-
 /// What the closed loop needs of a running model.
 pub trait Hopper {
     /// Model parameters.
     fn params(&self) -> &Params;
     /// The control for the stride from (measured) apex `from` to the policy's goal `to`,
     /// landing on the planned foothold.
-    fn control(&self, from: Apex, to: Apex, foothold: &Foothold) -> Result<[f64; 3], String>;
+    fn control(&self, from: Apex, to: Apex, foothold: &Foothold) -> Result<[f64; 3], ControlError>;
     /// Offset `(dy, dz)` of the contact point from the body while descending with `u`.
     fn touchdown_offset(&self, u: &[f64; 3]) -> (f64, f64);
     /// The stance phase from touchdown of the body (`td`) with its contact point on
@@ -120,8 +108,10 @@ pub trait Policies {
     /// The policy for measured apex `z` (Fig. 8), with nearest-domain recovery
     /// within `recovery`.
     fn select(&self, z: Apex, recovery: f64) -> Option<Selection>;
-    /// The flat extent of ground around `y` as the planner knows it.
-    fn flat_extent(&self, y: f64) -> Option<(f64, f64)>;
+    /// Where the selected policy's foot is meant to land: its segment on the
+    /// flat ground around it as the planner knows it
+    /// ([`StrideController::foothold`]).
+    fn foothold(&self, sel: &Selection) -> Foothold;
 }
 
 /// A static plan's stride controller.
@@ -135,8 +125,8 @@ impl Policies for StaticPolicies<'_> {
     fn select(&self, z: Apex, recovery: f64) -> Option<Selection> {
         StrideController::new(self.0).select_with_recovery(z, recovery)
     }
-    fn flat_extent(&self, y: f64) -> Option<(f64, f64)> {
-        self.0.terrain.flat_extent(y)
+    fn foothold(&self, sel: &Selection) -> Foothold {
+        StrideController::new(self.0).foothold(sel)
     }
 }
 
@@ -252,16 +242,7 @@ pub fn run_with(
             sel.goal.ydot + bias[2],
         );
         last_goal = Some(sel.goal);
-        let seg = sel.segment;
-        let window = policies
-            .flat_extent(seg.center)
-            .map(|(a, b)| (a + FOOTHOLD_MARGIN, b - FOOTHOLD_MARGIN))
-            .filter(|(a, b)| a <= &seg.left() && &seg.right() <= b)
-            .unwrap_or((seg.left(), seg.right()));
-        let foothold = Foothold {
-            height: seg.height,
-            window,
-        };
+        let foothold = policies.foothold(&sel);
         let u = match model.control(measured, aim, &foothold) {
             Ok(u) => u,
             Err(e) => {

@@ -1,13 +1,13 @@
 //! The SLIP model in the closed loop (Section VII): the position-aware deadbeat
-//! controller (12)–(16) towards the BHop plan's goals, the toe touching down at
+//! controller (12)–(16) towards the BHop plan's goals
+//! (`stride_core::control::slip_toward`), the toe touching down at
 //! `θ_td` on whatever ground lies under it, and the stance dynamics (10) integrated
 //! on the true ground.
 
 use crate::outcome::Failure;
 use crate::runner::{Foothold, Hopper, StanceFailure};
-use stride_core::model::slip::{
-    deadbeat, stance, theta_range_for_toe, SlipControl, SlipError, SlipLimits,
-};
+use stride_core::control::{slip_toward, ControlError};
+use stride_core::model::slip::{stance, SlipControl, SlipError, SlipLimits};
 use stride_core::model::{Apex, FlightState, Params};
 
 /// The spring-loaded inverted pendulum of Section IV-A.
@@ -24,19 +24,8 @@ impl Hopper for Slip {
         &self.params
     }
 
-    fn control(&self, from: Apex, to: Apex, foothold: &Foothold) -> Result<[f64; 3], String> {
-        // Only leg angles that put the toe on the planned ground.
-        let h = foothold.height;
-        let theta =
-            theta_range_for_toe(&self.params, from, h, foothold.window, self.limits.theta_td)
-                .ok_or_else(|| "no leg angle puts the toe on the planned foothold".to_string())?;
-        let limits = SlipLimits {
-            theta_td: theta,
-            ..self.limits
-        };
-        deadbeat(&self.params, from, to, h, &limits)
-            .map(|d| d.u.to_array())
-            .map_err(|e| e.to_string())
+    fn control(&self, from: Apex, to: Apex, foothold: &Foothold) -> Result<[f64; 3], ControlError> {
+        slip_toward(&self.params, &self.limits, from, to, foothold).map(|u| u.to_array())
     }
 
     fn touchdown_offset(&self, u: &[f64; 3]) -> (f64, f64) {

@@ -16,6 +16,15 @@ pub struct Box3 {
 }
 
 impl Box3 {
+    /// The cube of half-width `r` around apex `z` (max-norm ball).
+    pub fn around(z: Apex, r: f64) -> Box3 {
+        Box3 {
+            y: Interval::new(z.y - r, z.y + r),
+            z: Interval::new(z.z - r, z.z + r),
+            ydot: Interval::new(z.ydot - r, z.ydot + r),
+        }
+    }
+
     /// Whether the box contains the apex.
     pub fn contains(&self, a: Apex) -> bool {
         self.y.contains(a.y) && self.z.contains(a.z) && self.ydot.contains(a.ydot)

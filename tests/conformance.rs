@@ -1,0 +1,197 @@
+//! One conformance suite for every deployed list the stride controller (Fig. 8)
+//! runs on: a static `Plan`, the online planner's `PolicyList` snapshot, and the
+//! list as the controller process reads it from shared memory. The controller is
+//! written once (`StrideController<L: DeployedList>`); what each list must get
+//! right is its part of the contract: candidates, ranks, domains, ground.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use stride_core::control::{DeployedList, Selection, StrideController};
+use stride_core::model::Apex;
+use stride_core::plan::{Plan, PlanConfig};
+use stride_core::region::Box3;
+use stride_core::template::Interval;
+use stride_core::terrain::Terrain;
+use stride_online::sensing::patch_of;
+use stride_online::{OnlineConfig, OnlinePlanner};
+use stride_tests::{plan, ROUGH_GOAL};
+
+/// Recovery distance of the suite (the CLI's default).
+const EPS: f64 = 0.1;
+
+/// What the suite saw, for the caller's own expectations.
+#[derive(Debug, Default)]
+struct Seen {
+    samples: usize,
+    selected: usize,
+    recovered: usize,
+}
+
+/// Apexes: half inside random deployed domain boxes, a quarter within `EPS` of
+/// one (where recovery acts), a quarter anywhere over their hull. Seeded.
+fn samples<L: DeployedList>(list: &L, n: usize, seed: u64) -> Vec<Apex> {
+    let boxes: Vec<Box3> = list
+        .in_order()
+        .map(|c| list.situated(c).domain_box)
+        .collect();
+    assert!(!boxes.is_empty(), "the suite needs a non-empty list");
+    let join = |a: Interval, b: Interval| Interval::new(a.lo.min(b.lo), a.hi.max(b.hi));
+    let hull = boxes.iter().skip(1).fold(boxes[0], |h, b| Box3 {
+        y: join(h.y, b.y),
+        z: join(h.z, b.z),
+        ydot: join(h.ydot, b.ydot),
+    });
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let pick = |b: &Box3, w: f64, rng: &mut ChaCha8Rng| {
+        Apex::new(
+            rng.random_range(b.y.lo - w..=b.y.hi + w),
+            rng.random_range(b.z.lo - w..=b.z.hi + w),
+            rng.random_range(b.ydot.lo - w..=b.ydot.hi + w),
+        )
+    };
+    (0..n)
+        .map(|i| match i % 4 {
+            0 | 1 => pick(&boxes[rng.random_range(0..boxes.len())], 0.0, &mut rng),
+            2 => pick(&boxes[rng.random_range(0..boxes.len())], EPS, &mut rng),
+            _ => pick(&hull, 0.0, &mut rng),
+        })
+        .collect()
+}
+
+/// The candidate of a selection, found by walking the whole list.
+fn candidate_of<L: DeployedList>(list: &L, s: &Selection) -> L::Candidate {
+    list.in_order()
+        .find(|&c| list.policy(c) == s.policy)
+        .expect("a selection names a listed policy")
+}
+
+/// What recovery must pick for `z` outside every domain, by brute force over the
+/// whole list: among the policies whose box meets the `EPS` box, whose margin
+/// exceeds `−EPS` and whose fall from `z` lands on their flat ground, the largest
+/// margin, then the lowest rank.
+fn nearest_recoverable<L: DeployedList>(list: &L, z: Apex) -> Option<(f64, u32, L::Candidate)> {
+    let ground = list.known_ground()?;
+    let q = Box3::around(z, EPS);
+    list.in_order()
+        .filter_map(|c| {
+            let sp = list.situated(c);
+            if !sp.domain_box.intersects(&q) {
+                return None;
+            }
+            let m = sp.domain_margin(list.regions().get(sp.template)?, z);
+            let lands = sp.descent_reaches_its_ground(list.params(), ground, z);
+            (m > -EPS && lands).then_some((m, list.rank(c), c))
+        })
+        .reduce(|a, b| {
+            if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
+                b
+            } else {
+                a
+            }
+        })
+}
+
+/// The suite: run on `n` seeded samples of `list`.
+fn conformance<L: DeployedList>(list: &L, n: usize, seed: u64) -> Seen {
+    let ctl = StrideController::new(list);
+    let mut seen = Seen::default();
+    for z in samples(list, n, seed) {
+        seen.samples += 1;
+        let sel = ctl.select(z);
+        // The index lookup selects what Fig. 8's scan selects.
+        assert_eq!(sel, ctl.select_by_scan(z), "index and scan differ at {z:?}");
+        if let Some(s) = sel {
+            seen.selected += 1;
+            let c = candidate_of(list, &s);
+            assert_eq!(list.rank(c), s.rank);
+            let sp = list.situated(c);
+            let r = &list.regions()[sp.template];
+            assert!(
+                sp.domain_box.contains(z) && r.domain_contains(sp.to_local(z)),
+                "{s:?} selected at {z:?} outside its domain (41)"
+            );
+            let clear = |t| sp.descent_is_clear(list.params(), t, z);
+            assert!(
+                list.descent_ground().is_none_or(clear),
+                "{s:?}: the fall from {z:?} misses"
+            );
+        }
+        // Recovery: the selection where there is one, else the nearest domain.
+        let rec = ctl.select_with_recovery(z, EPS);
+        match sel {
+            Some(_) => assert_eq!(rec, sel, "recovery changed a selection at {z:?}"),
+            None => {
+                let want = nearest_recoverable(list, z).map(|(_, _, c)| list.policy(c));
+                assert_eq!(rec.map(|s| s.policy), want, "recovery at {z:?}");
+                seen.recovered += usize::from(rec.is_some());
+            }
+        }
+        for eps in [0.0, -1.0, f64::NAN] {
+            assert_eq!(ctl.select_with_recovery(z, eps), sel, "eps {eps} at {z:?}");
+        }
+    }
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for z in [
+            Apex::new(bad, 1.5, 0.5),
+            Apex::new(0.5, bad, 0.5),
+            Apex::new(0.5, 1.5, bad),
+        ] {
+            assert_eq!(ctl.select(z), None);
+            assert_eq!(ctl.select_by_scan(z), None);
+            assert_eq!(ctl.select_with_recovery(z, EPS), None);
+            assert!(ctl.bhop_control(z).is_none());
+        }
+    }
+    eprintln!("{seen:?}");
+    assert!(
+        seen.selected > seen.samples / 4,
+        "only {} of {} samples selected a policy: the suite would mean little",
+        seen.selected,
+        seen.samples
+    );
+    seen
+}
+
+fn plan_without_collision() -> Plan {
+    let config = PlanConfig {
+        collision: None,
+        ..PlanConfig::default()
+    };
+    Plan::build(config, Terrain::builtin("rough-10m").unwrap(), ROUGH_GOAL).unwrap()
+}
+
+/// The online planner's list on `rough-10m`, sensed up to `edge`.
+fn online_list(edge: f64) -> stride_online::snapshot::PolicyList {
+    let t = Terrain::builtin("rough-10m").unwrap();
+    let mut o = OnlinePlanner::new(OnlineConfig::default(), ROUGH_GOAL).unwrap();
+    o.update(&[patch_of(&t, t.span().0 - 0.5, edge, 1)])
+        .unwrap();
+    o.settle_all();
+    o.snapshot()
+}
+
+#[test]
+fn a_plan_conforms() {
+    let seen = conformance(&plan("rough-10m", ROUGH_GOAL), 3000, 1);
+    assert!(seen.recovered > 0, "{seen:?}");
+}
+
+#[test]
+fn a_plan_without_collision_pruning_conforms() {
+    let p = plan_without_collision();
+    assert!(p.descent_ground().is_none());
+    let seen = conformance(&p, 3000, 2);
+    assert!(seen.recovered > 0, "{seen:?}");
+}
+
+#[test]
+fn the_online_snapshot_conforms() {
+    let seen = conformance(&online_list(11.0), 3000, 3);
+    assert!(seen.recovered > 0, "{seen:?}");
+}
+
+#[test]
+fn a_partly_sensed_online_snapshot_conforms() {
+    let seen = conformance(&online_list(4.0), 2000, 4);
+    assert!(seen.recovered > 0, "{seen:?}");
+}
