@@ -32,7 +32,7 @@ struct Seen {
 fn samples<L: DeployedList>(list: &L, n: usize, seed: u64) -> Vec<Apex> {
     let boxes: Vec<Box3> = list
         .in_order()
-        .map(|c| list.situated(c).domain_box)
+        .map(|c| list.situated(c).domain_box())
         .collect();
     assert!(!boxes.is_empty(), "the suite needs a non-empty list");
     let join = |a: Interval, b: Interval| Interval::new(a.lo.min(b.lo), a.hi.max(b.hi));
@@ -75,10 +75,10 @@ fn nearest_recoverable<L: DeployedList>(list: &L, z: Apex) -> Option<(f64, u32, 
     list.in_order()
         .filter_map(|c| {
             let sp = list.situated(c);
-            if !sp.domain_box.intersects(&q) {
+            if !sp.domain_box().intersects(&q) {
                 return None;
             }
-            let m = sp.domain_margin(list.regions().get(sp.template)?, z);
+            let m = sp.domain_margin(list.regions().get(sp.template())?, z);
             let lands = sp.descent_reaches_its_ground(list.params(), ground, z);
             (m > -EPS && lands).then_some((m, list.rank(c), c))
         })
@@ -105,9 +105,9 @@ fn conformance<L: DeployedList>(list: &L, n: usize, seed: u64) -> Seen {
             let c = candidate_of(list, &s);
             assert_eq!(list.rank(c), s.rank);
             let sp = list.situated(c);
-            let r = &list.regions()[sp.template];
+            let r = &list.regions()[sp.template()];
             assert!(
-                sp.domain_box.contains(z) && r.domain_contains(sp.to_local(z)),
+                sp.domain_box().contains(z) && r.domain_contains(sp.to_local(z)),
                 "{s:?} selected at {z:?} outside its domain (41)"
             );
             let clear = |t| sp.descent_is_clear(list.params(), t, z);

@@ -63,7 +63,7 @@ impl PolicyList {
     ) -> Self {
         let mut index = BoxIndex::default();
         for (i, e) in entries.iter().enumerate() {
-            index.insert(i as u32, e.situated.domain_box);
+            index.insert(i as u32, e.situated.domain_box());
         }
         PolicyList {
             version,

@@ -352,7 +352,7 @@ fn body_failure(y: f64, z: f64, phase: &str, sel: &Selection) -> StanceFailure {
         at: [y, z],
         detail: format!(
             "the body struck the ground while {phase} segment {}",
-            sel.segment.index
+            sel.segment.index()
         ),
     }
 }
@@ -363,7 +363,7 @@ fn leg_failure(y: f64, z: f64, phase: &str, sel: &Selection) -> StanceFailure {
         at: [y, z],
         detail: format!(
             "the leg struck the ground at {phase} segment {}",
-            sel.segment.index
+            sel.segment.index()
         ),
     }
 }
@@ -384,7 +384,7 @@ fn flight_failure(c: &Contact, offset: (f64, f64), phase: &str, sel: &Selection)
         at: [y - offset.0, z - offset.1],
         detail: format!(
             "{what} while {phase} segment {} (contact at y = {y:.3} m)",
-            sel.segment.index
+            sel.segment.index()
         ),
     }
 }

@@ -33,7 +33,7 @@ impl Foothold {
             .filter(|&(a, b)| a <= left && right <= b)
             .unwrap_or((left, right));
         Foothold {
-            height: segment.height,
+            height: segment.height(),
             window,
         }
     }

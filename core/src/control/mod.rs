@@ -72,7 +72,7 @@ impl<'a, L: DeployedList> StrideController<'a, L> {
         let sp = self.list.situated(c);
         self.list
             .regions()
-            .get(sp.template)
+            .get(sp.template())
             .is_some_and(|r| sp.domain_holds(r, self.list.descent_ground(), z))
     }
 
@@ -83,8 +83,8 @@ impl<'a, L: DeployedList> StrideController<'a, L> {
             policy: l.policy(c),
             rank: l.rank(c),
             goal: l.goal(c),
-            segment: sp.segment,
-            template: sp.template,
+            segment: sp.segment(),
+            template: sp.template(),
             is_goal_policy: l.is_goal_policy(c),
         }
     }
@@ -132,14 +132,14 @@ impl<'a, L: DeployedList> StrideController<'a, L> {
         let mut best: Option<(f64, u32, L::Candidate)> = None;
         l.for_each_meeting(&q, |c| {
             let sp = l.situated(c);
-            let Some(r) = l.regions().get(sp.template) else {
+            let Some(r) = l.regions().get(sp.template()) else {
                 return;
             };
             let (m, rank) = (sp.domain_margin(r, z), l.rank(c));
             let better = best.is_none_or(|(bm, br, _)| m > bm || (m == bm && rank < br));
             if m > -eps
                 && better
-                && sp.domain_box.intersects(&q)
+                && sp.domain_box().intersects(&q)
                 && sp.descent_reaches_its_ground(l.params(), ground, z)
             {
                 best = Some((m, rank, c));
@@ -166,7 +166,7 @@ impl<'a, L: DeployedList> StrideController<'a, L> {
         let flat = self
             .list
             .known_ground()
-            .and_then(|t| t.flat_extent(sel.segment.center));
+            .and_then(|t| t.flat_extent(sel.segment.center()));
         Foothold::on(&sel.segment, flat)
     }
 
@@ -174,7 +174,7 @@ impl<'a, L: DeployedList> StrideController<'a, L> {
     /// (25)–(29) to its goal on its segment's ground.
     pub fn bhop_control(&self, z: Apex) -> Option<Result<(Selection, BhopControl), ModelError>> {
         let sel = self.select(z)?;
-        let u = crate::model::bhop::deadbeat(self.list.params(), z, sel.goal, sel.segment.height);
+        let u = crate::model::bhop::deadbeat(self.list.params(), z, sel.goal, sel.segment.height());
         Some(u.map(|u| (sel, u)))
     }
 
