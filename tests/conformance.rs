@@ -12,6 +12,7 @@ use stride_core::plan::{Plan, PlanConfig};
 use stride_core::region::Box3;
 use stride_core::template::Interval;
 use stride_core::terrain::Terrain;
+use stride_ipc::wire::{build_list, ListController};
 use stride_online::sensing::patch_of;
 use stride_online::{OnlineConfig, OnlinePlanner};
 use stride_tests::{plan, ROUGH_GOAL};
@@ -168,6 +169,55 @@ fn online_list(edge: f64) -> stride_online::snapshot::PolicyList {
         .unwrap();
     o.settle_all();
     o.snapshot()
+}
+
+/// Lists `a` and `b` made from one plan select, recover and steer alike.
+fn same_selections<A: DeployedList, B: DeployedList>(a: &A, b: &B, n: usize, seed: u64) {
+    let (ca, cb) = (StrideController::new(a), StrideController::new(b));
+    let key = |s: Selection| {
+        let seg = s.segment;
+        (
+            s.policy,
+            s.rank,
+            s.goal,
+            seg.index(),
+            s.template,
+            s.is_goal_policy,
+        )
+    };
+    let mut hits = 0;
+    for z in samples(a, n, seed) {
+        let sa = ca.select_with_recovery(z, EPS).map(key);
+        assert_eq!(sa, cb.select_with_recovery(z, EPS).map(key), "at {z:?}");
+        if let (Some(Ok((_, ua))), Some(Ok((_, ub)))) = (ca.bhop_control(z), cb.bhop_control(z)) {
+            assert_eq!(ua, ub, "control at {z:?}");
+            hits += 1;
+        }
+    }
+    assert!(hits > n / 4, "only {hits} of {n} samples steered");
+}
+
+/// The plan's list as `build_list` lays it out for shared memory.
+fn wire_list(plan: &Plan) -> (ListController, stride_ipc::wire::PolicyList) {
+    let mut controller = ListController::new(&plan.config).expect("regions");
+    if plan.descent_ground().is_some() {
+        controller = controller.with_terrain(plan.terrain.clone());
+    }
+    (controller, build_list(plan).expect("list"))
+}
+
+#[test]
+fn the_shared_memory_list_conforms_and_selects_as_its_plan() {
+    for p in [plan("rough-10m", ROUGH_GOAL), plan_without_collision()] {
+        let (controller, list) = wire_list(&p);
+        let view = controller.view(&list.header, &list.entries).expect("view");
+        let shared = controller.on(view).with_known_ground(Some(&p.terrain));
+        let seen = conformance(&shared, 3000, 5);
+        assert!(seen.recovered > 0, "{seen:?}");
+        same_selections(&p, &shared, 3000, 6);
+        // Without the planner's ground the list recovers nothing.
+        assert_eq!(conformance(&controller.on(view), 500, 7).recovered, 0);
+    }
 }
 
 #[test]

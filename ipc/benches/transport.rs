@@ -495,6 +495,8 @@ fn select(c: &mut Criterion) {
         .expect("regions")
         .with_terrain(plan.terrain.clone());
     let view = controller.view(&list.header, &list.entries).expect("view");
+    let shared = controller.on(view);
+    let on_slice = StrideController::new(&shared);
     let reference = StrideController::new(&plan);
     let mut rng = ChaCha8Rng::seed_from_u64(6);
     let apexes: Vec<Apex> = (0..1024)
@@ -512,7 +514,7 @@ fn select(c: &mut Criterion) {
     g.bench_function(BenchmarkId::new("slice", &name), |b| {
         b.iter(|| {
             i = (i + 1) % apexes.len();
-            black_box(controller.select(&view, apexes[i]))
+            black_box(on_slice.select(apexes[i]))
         })
     });
     g.bench_function(BenchmarkId::new("plan", &name), |b| {

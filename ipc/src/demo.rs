@@ -15,6 +15,7 @@ use crate::service::{
     quiet_logs, Ipc, IpcError, IpcOptions, PlannerInbox, PolicyPublisher, PolicySubscriber,
 };
 use crate::wire::{config_fingerprint, synthetic_list, ListController};
+use stride_core::control::StrideController;
 
 struct PublisherArgs {
     prefix: String,
@@ -211,9 +212,10 @@ fn run_controller(
                 let n = sub.latest().map_or(0, |(_, e)| e.len());
                 writeln!(out, "list {v} {n}")?;
                 if let (Some(c), Some(view)) = (&controller, sub.view()) {
-                    let sel = c.select(&view, Apex::new(1.0, 1.6, 0.5));
+                    let list = c.on(view);
+                    let sel = StrideController::new(&list).select(Apex::new(1.0, 1.6, 0.5));
                     match sel {
-                        Some(e) => writeln!(out, "selected {}", e.policy_id)?,
+                        Some(s) => writeln!(out, "selected {}", s.policy.to_bits())?,
                         None => writeln!(out, "selected none")?,
                     }
                 }

@@ -153,6 +153,8 @@ fn several_instances_of_a_situated_policy_lay_out_selectable_first_and_only_the_
     // Selection: never a non-selectable entry, and what the plan's controller
     // selects (the other instances share the domain but rank after it).
     let reference = StrideController::new(&plan);
+    let shared = controller.on(view);
+    let on_slice = StrideController::new(&shared);
     let mut rng = ChaCha8Rng::seed_from_u64(15);
     let mut hits = 0;
     for i in 0..10_000 {
@@ -170,16 +172,17 @@ fn several_instances_of_a_situated_policy_lay_out_selectable_first_and_only_the_
                 rng.random_range(-2.6..2.6),
             )
         };
-        let got = controller.select(&view, z);
-        if let Some(e) = got {
+        let got = on_slice.select(z);
+        if let Some(s) = got {
+            let e = view.entries().iter().find(|e| e.policy() == s.policy);
             assert!(
-                e.is_selectable(),
+                e.is_some_and(PolicyEntry::is_selectable),
                 "apex {z:?} selected a non-selectable entry"
             );
             hits += 1;
         }
         assert_eq!(
-            got.map(PolicyEntry::policy),
+            got.map(|s| s.policy),
             reference.select(z).map(|s| s.policy),
             "apex {z:?}"
         );

@@ -179,9 +179,11 @@ fn the_python_controller_validates_lists_and_selects_what_the_rust_controller_se
     assert_eq!(l, format!("list {version} {}", list.entries.len()));
 
     let view = controller.view(&list.header, &list.entries).expect("view");
+    let shared = controller.on(view);
+    let ctl = stride_core::control::StrideController::new(&shared);
     let mut selected = 0;
     for (i, z) in zs.iter().enumerate() {
-        let want = controller.select(&view, *z).map_or(0, |e| e.policy_id);
+        let want = ctl.select(*z).map_or(0, |s| s.policy.to_bits());
         let got = py.line();
         assert_eq!(got, format!("select {i} {want}"), "apex {i}: {z:?}");
         selected += usize::from(want != 0);

@@ -1,5 +1,5 @@
-//! The controller's selection on the borrowed wire slice equals
-//! `StrideController::select` on the plan it was built from.
+//! The wire list's layout and its refusals. (That selection on it conforms, and
+//! selects what the plan it was built from selects: `tests/conformance.rs`.)
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -16,83 +16,6 @@ fn plan(collision: bool) -> Plan {
     }
     let terrain = Terrain::builtin("rough-10m").expect("builtin course");
     Plan::build(config, terrain, Apex::new(9.5, 1.3, 0.0)).expect("plan")
-}
-
-/// Apexes: half inside random deployed domain boxes, half uniform over the course.
-fn samples(plan: &Plan, n: usize) -> Vec<Apex> {
-    let mut rng = ChaCha8Rng::seed_from_u64(6);
-    let order = &plan.deployment.order;
-    (0..n)
-        .map(|i| {
-            if i % 2 == 0 {
-                let id = order[rng.random_range(0..order.len())];
-                let b = plan.situated[plan.instantiated[id].situated].domain_box();
-                Apex::new(
-                    rng.random_range(b.y.lo..=b.y.hi),
-                    rng.random_range(b.z.lo..=b.z.hi),
-                    rng.random_range(b.ydot.lo..=b.ydot.hi),
-                )
-            } else {
-                Apex::new(
-                    rng.random_range(-1.0..10.5),
-                    rng.random_range(0.9..2.6),
-                    rng.random_range(-2.6..2.6),
-                )
-            }
-        })
-        .collect()
-}
-
-fn check_equal(plan: &Plan, controller: &ListController) {
-    let list = build_list(plan).expect("list");
-    assert_eq!(list.entries.len(), plan.deployment.len());
-    let view = controller.view(&list.header, &list.entries).expect("view");
-    let reference = StrideController::new(plan);
-    let (mut hits, mut n) = (0, 0);
-    for z in samples(plan, 20_000) {
-        let want = reference.select(z);
-        let got = controller.select(&view, z);
-        assert_eq!(
-            got.map(|e| e.policy()),
-            want.map(|s| s.policy),
-            "apex {z:?}"
-        );
-        if let (Some(e), Some(s)) = (got, want) {
-            assert_eq!(e.rank, s.rank);
-            assert_eq!(e.goal(), s.goal);
-            assert_eq!(e.segment_index, s.segment.index());
-            assert_eq!(e.template as usize, s.template);
-            assert_eq!(e.is_goal_policy(), s.is_goal_policy);
-            let u = controller
-                .bhop_control(&view, z)
-                .expect("selected")
-                .expect("control");
-            let r = reference
-                .bhop_control(z)
-                .expect("selected")
-                .expect("control");
-            assert_eq!(u.1, r.1);
-            hits += 1;
-        }
-        n += 1;
-    }
-    assert!(hits > n / 4, "only {hits} of {n} samples selected a policy");
-}
-
-#[test]
-fn selection_on_the_slice_equals_the_plans_without_collision_pruning() {
-    let plan = plan(false);
-    let controller = ListController::new(&plan.config).expect("regions");
-    check_equal(&plan, &controller);
-}
-
-#[test]
-fn selection_on_the_slice_equals_the_plans_with_collision_pruning() {
-    let plan = plan(true);
-    let controller = ListController::new(&plan.config)
-        .expect("regions")
-        .with_terrain(plan.terrain.clone());
-    check_equal(&plan, &controller);
 }
 
 #[test]
@@ -202,7 +125,9 @@ fn corrupted_headers_are_refused_or_select_without_panicking() {
                         rng.random_range(0.0..3.0),
                         rng.random_range(-3.0..3.0),
                     );
-                    let _ = controller.select(&view, z);
+                    let shared = controller.on(view);
+                    let ctl = StrideController::new(&shared);
+                    let _ = (ctl.select(z), ctl.select_with_recovery(z, 0.1));
                 }
             }
         }

@@ -169,6 +169,8 @@ fn the_controller_selects_on_the_shared_memory_slice_as_on_the_plan() {
     let view = sub.view().expect("view");
     assert_eq!(view.entries().len(), plan.deployment.len());
     let reference = StrideController::new(&plan);
+    let shared = controller.on(view);
+    let on_slice = StrideController::new(&shared);
     let mut hits = 0;
     for i in 0..2_000 {
         let z = Apex::new(
@@ -176,7 +178,7 @@ fn the_controller_selects_on_the_shared_memory_slice_as_on_the_plan() {
             1.1 + f64::from(i / 100) * 0.04,
             0.5,
         );
-        let got = controller.select(&view, z).map(|e| e.policy());
+        let got = on_slice.select(z).map(|s| s.policy);
         assert_eq!(got, reference.select(z).map(|s| s.policy), "{z:?}");
         hits += usize::from(got.is_some());
     }
@@ -196,7 +198,10 @@ fn an_empty_list_goes_through() {
     let view = sub.view().expect("view");
     assert!(view.entries().is_empty());
     let controller = stride_ipc::wire::ListController::new(&config).expect("regions");
-    assert!(controller.select(&view, Apex::new(1.0, 1.5, 0.5)).is_none());
+    let shared = controller.on(view);
+    let ctl = stride_core::control::StrideController::new(&shared);
+    assert!(ctl.select(Apex::new(1.0, 1.5, 0.5)).is_none());
+    assert!(ctl.select_by_scan(Apex::new(1.0, 1.5, 0.5)).is_none());
 }
 
 /// A burst longer than the terrain buffer is held back, not dropped: the

@@ -12,12 +12,13 @@ use serde::Serialize;
 use std::cell::RefCell;
 use std::collections::BTreeSet;
 use std::time::{Duration, Instant};
-use stride_core::control::{Foothold, Selection};
+use stride_core::control::{Foothold, Selection, StrideController};
 use stride_core::model::Apex;
 use stride_core::terrain::Terrain;
 use stride_ipc::service::{now_ns, ApexMsg, PlannerLink, PolicySubscriber, TerrainPatchMsg};
 use stride_ipc::service::{IpcError, PATCH_REGIONS};
 use stride_ipc::wire::ListController;
+use stride_online::known::KnownTerrain;
 use stride_online::limits::MAX_PATCH_LENGTH;
 use stride_online::sensing::Sensor;
 use stride_online::TerrainPatch;
@@ -51,7 +52,11 @@ pub struct IpcPolicies {
     link: PlannerLink,
     sensor: Sensor,
     controller: ListController,
-    truth: Terrain,
+    /// The ground the planner was sent (what it knows, but for patches it
+    /// refused or never got): the list does not carry it. Recovery and footholds
+    /// read it, as the in-process online run reads the planner's.
+    known: KnownTerrain,
+    known_ground: Option<Terrain>,
     goal: Apex,
     deadline: Duration,
     versions: BTreeSet<u64>,
@@ -60,6 +65,10 @@ pub struct IpcPolicies {
     report_errors: RefCell<Vec<String>>,
     /// Print each apex on stderr (`controller: apex y,z,ydot`), for supervisors.
     pub progress: bool,
+    /// Recovery distance while waiting for a list that answers an apex
+    /// ([`StrideController::select_with_recovery`]); 0: off. Set it to the
+    /// runner's `SimConfig::recovery`, which the selection itself uses.
+    pub recovery: f64,
     /// Counters.
     pub stats: LinkStats,
 }
@@ -71,7 +80,6 @@ impl IpcPolicies {
         link: PlannerLink,
         sensor: Sensor,
         controller: ListController,
-        truth: Terrain,
         goal: Apex,
         deadline: Duration,
     ) -> Self {
@@ -80,13 +88,15 @@ impl IpcPolicies {
             link,
             sensor,
             controller,
-            truth,
+            known: KnownTerrain::new(),
+            known_ground: None,
             goal,
             deadline,
             versions: BTreeSet::new(),
             decisions: RefCell::new(Vec::new()),
             report_errors: RefCell::new(Vec::new()),
             progress: false,
+            recovery: 0.0,
             stats: LinkStats::default(),
         }
     }
@@ -128,20 +138,15 @@ impl IpcPolicies {
         }
     }
 
-    /// Fig. 8 on the borrowed shared-memory slice.
-    fn select_on_slice(&self, z: Apex) -> Option<Selection> {
+    /// Fig. 8 on the borrowed shared-memory slice, with recovery within `eps`
+    /// over the ground the planner was sent.
+    fn select_on_slice(&self, z: Apex, eps: f64) -> Option<Selection> {
         let view = self.sub.view()?;
-        let e = self.controller.select(&view, z)?;
-        // A selected entry's segment passed the domain test, so it is a segment.
-        let segment = e.segment(0).ok()?;
-        Some(Selection {
-            policy: e.policy(),
-            rank: e.rank,
-            goal: e.goal(),
-            segment,
-            template: e.template as usize,
-            is_goal_policy: e.is_goal_policy(),
-        })
+        let list = self
+            .controller
+            .on(view)
+            .with_known_ground(self.known_ground.as_ref());
+        StrideController::new(&list).select_with_recovery(z, eps)
     }
 
     /// Whether the held list is stale (nothing heard for the deadline).
@@ -156,6 +161,7 @@ impl IpcPolicies {
     fn report(&mut self, truth: Apex, measured: Apex) {
         if let Some(p) = self.sensor.window(truth.y) {
             self.send_patch(&p);
+            self.learn(&p);
         }
         let m = ApexMsg {
             stamp_ns: now_ns(),
@@ -183,6 +189,20 @@ impl IpcPolicies {
         };
         if let Err(e) = self.link.send_apex(&m) {
             self.report_errors.borrow_mut().push(e.to_string());
+        }
+    }
+
+    /// Merges a window sent to the planner into the ground it knows, as the
+    /// planner does.
+    fn learn(&mut self, p: &TerrainPatch) {
+        match self.known.merge(p) {
+            Ok(m) if m.changed.is_empty() && !m.span_changed => {}
+            Ok(_) => match self.known.terrain() {
+                Some(Ok(t)) => self.known_ground = Some(t),
+                Some(Err(e)) => self.stats.errors.push(e.to_string()),
+                None => self.known_ground = None,
+            },
+            Err(e) => self.stats.errors.push(e.to_string()),
         }
     }
 
@@ -283,7 +303,7 @@ impl Policies for IpcPolicies {
                 late = true;
                 self.stats.stale_waits += 1;
             }
-            if late && (self.select_on_slice(measured).is_some() || now >= give_up) {
+            if late && (self.select_on_slice(measured, self.recovery).is_some() || now >= give_up) {
                 break;
             }
             let until = if late { give_up } else { end };
@@ -291,7 +311,7 @@ impl Policies for IpcPolicies {
             // which is sent again after every silent slice.
             let left = until.saturating_duration_since(now).min(RESEND);
             if self.wait_for_newer(before, left) {
-                if self.select_on_slice(measured).is_some() {
+                if self.select_on_slice(measured, self.recovery).is_some() {
                     break;
                 }
                 before = self.sub.version();
@@ -302,9 +322,9 @@ impl Policies for IpcPolicies {
         self.stats.wait_ms.push(t.elapsed().as_secs_f64() * 1e3);
     }
 
-    fn select(&self, z: Apex, _recovery: f64) -> Option<Selection> {
+    fn select(&self, z: Apex, recovery: f64) -> Option<Selection> {
         let t = Instant::now();
-        let sel = self.select_on_slice(z);
+        let sel = self.select_on_slice(z, recovery);
         self.decisions
             .borrow_mut()
             .push(t.elapsed().as_secs_f64() * 1e6);
@@ -315,7 +335,7 @@ impl Policies for IpcPolicies {
     }
 
     fn foothold(&self, sel: &Selection) -> Foothold {
-        Foothold::on(&sel.segment, self.truth.flat_extent(sel.segment.center()))
+        Foothold::on_ground(&sel.segment, self.known_ground.as_ref())
     }
 }
 

@@ -5,7 +5,7 @@
 use crate::model::bhop::{self, BhopControl};
 use crate::model::slip::{self, theta_range_for_toe, SlipControl, SlipError, SlipLimits};
 use crate::model::{Apex, ModelError, Params};
-use crate::terrain::Segment;
+use crate::terrain::{Segment, Terrain};
 use thiserror::Error;
 
 /// Margin kept from the edges of the flat ground a foot is meant to land on, m.
@@ -36,6 +36,15 @@ impl Foothold {
             height: segment.height(),
             window,
         }
+    }
+
+    /// [`Foothold::on`] with the flat ground read from `ground`, the terrain as
+    /// the planner knows it (`None`: unknown).
+    pub fn on_ground(segment: &Segment, ground: Option<&Terrain>) -> Foothold {
+        Foothold::on(
+            segment,
+            ground.and_then(|t| t.flat_extent(segment.center())),
+        )
     }
 }
 

@@ -163,11 +163,7 @@ impl<'a, L: DeployedList> StrideController<'a, L> {
     /// The foothold of a selected policy: its segment, on the flat ground around
     /// it as the list knows it ([`Foothold::on`]).
     pub fn foothold(&self, sel: &Selection) -> Foothold {
-        let flat = self
-            .list
-            .known_ground()
-            .and_then(|t| t.flat_extent(sel.segment.center()));
-        Foothold::on(&sel.segment, flat)
+        Foothold::on_ground(&sel.segment, self.list.known_ground())
     }
 
     /// The BHop control for apex `z`: the selected policy and the deadbeat control

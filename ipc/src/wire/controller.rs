@@ -1,9 +1,16 @@
-//! [`ListController`]: Fig. 8 and the BHop deadbeat on the borrowed list.
+//! [`ListController`]: the controller's side of the borrowed list, and
+//! [`SharedList`], the list as core's [`DeployedList`], so Fig. 8, its scan and
+//! recovery on shared memory are core's [`StrideController`]'s.
 
 use super::{config_fingerprint, ListView, PolicyEntry, PolicyListHeader, WireError};
+use stride_core::control::DeployedList;
+#[cfg(doc)]
+use stride_core::control::StrideController;
 use stride_core::model::{Apex, Params};
 use stride_core::plan::PlanConfig;
-use stride_core::region::TemplateRegions;
+use stride_core::policy::{PolicyId, SituatedPolicy};
+use stride_core::region::{Box3, TemplateRegions};
+use stride_core::terrain::Terrain;
 
 /// The controller's side of the list: the template regions built from the same
 /// [`PlanConfig`] as the planner's, and optionally the terrain for the
@@ -13,7 +20,7 @@ pub struct ListController {
     params: Params,
     regions: Vec<TemplateRegions>,
     fingerprint: u64,
-    terrain: Option<stride_core::terrain::Terrain>,
+    terrain: Option<Terrain>,
 }
 
 impl ListController {
@@ -44,7 +51,7 @@ impl ListController {
     /// Also require that the fall from the apex reaches the entry's segment
     /// before any other ground, as [`Plan::domain_holds`](stride_core::plan::Plan::domain_holds) does with collision
     /// pruning on.
-    pub fn with_terrain(mut self, terrain: stride_core::terrain::Terrain) -> Self {
+    pub fn with_terrain(mut self, terrain: Terrain) -> Self {
         self.terrain = Some(terrain);
         self
     }
@@ -68,67 +75,122 @@ impl ListController {
         ListView::new(header, entries, Some(self.fingerprint))
     }
 
-    /// Whether the domain of `e` contains `z`: the domain box, then (41) on the
-    /// local apex through the entry's template regions, and with a terrain also
-    /// the fall to the segment. An entry naming an unknown template contains
-    /// nothing.
-    pub fn domain_holds(&self, e: &PolicyEntry, z: Apex) -> bool {
-        let Some(r) = self.regions.get(e.template as usize) else {
-            return false;
-        };
-        match &self.terrain {
-            None => {
-                e.domain_box().contains(z)
-                    && e.situated(r, 0).is_some_and(|s| s.domain_contains(r, z))
-            }
-            Some(t) => {
-                e.domain_box().contains(z) && {
-                    let region = t.region_index_at(e.segment_center).unwrap_or(0);
-                    e.situated(r, region)
-                        .is_some_and(|s| s.domain_contains_on(r, t, z))
-                }
-            }
+    /// The borrowed list as core's stride controller reads it
+    /// ([`StrideController`]), with this controller's regions and, for the
+    /// domain test, its terrain. No ground the planner knew: without
+    /// [`SharedList::with_known_ground`] recovery selects nothing.
+    pub fn on<'a>(&'a self, view: ListView<'a>) -> SharedList<'a> {
+        SharedList {
+            controller: self,
+            view,
+            known: None,
         }
     }
+}
 
-    /// Fig. 8 on the borrowed list: among the selectable entries of segments
-    /// near `z.y` whose domain contains `z`, the lowest rank. `None` for
-    /// non-finite apexes or when no domain contains `z`.
-    ///
-    /// # Complexity
+/// A list in shared memory as a [`DeployedList`]: candidates are the entries
+/// (with their situated policy), only selectable ones near an apex, all of them
+/// in rank order for the scan. An entry whose segment is not one, or which names
+/// an unknown template, has an empty domain and is never a candidate.
+#[derive(Debug, Clone, Copy)]
+pub struct SharedList<'a> {
+    controller: &'a ListController,
+    view: ListView<'a>,
+    known: Option<&'a Terrain>,
+}
+
+impl<'a> SharedList<'a> {
+    /// With the ground the planner knew (the list does not carry it): where
+    /// recovery checks a fall's landing and footholds are read.
+    pub fn with_known_ground(self, known: Option<&'a Terrain>) -> Self {
+        SharedList { known, ..self }
+    }
+
+    /// The view.
+    pub fn view(&self) -> &ListView<'a> {
+        &self.view
+    }
+
+    /// The candidate of entry `e`, if its domain can hold anything.
+    fn candidate(&self, e: &'a PolicyEntry) -> Option<(&'a PolicyEntry, SituatedPolicy)> {
+        let r = self.controller.regions.get(e.template as usize)?;
+        let region = self
+            .controller
+            .terrain
+            .as_ref()
+            .and_then(|t| t.region_index_at(e.segment_center))
+            .unwrap_or(0);
+        Some((e, e.situated(r, region)?))
+    }
+}
+
+impl<'a> DeployedList for SharedList<'a> {
+    type Candidate = (&'a PolicyEntry, SituatedPolicy);
+
+    fn params(&self) -> &Params {
+        &self.controller.params
+    }
+
+    fn regions(&self) -> &[TemplateRegions] {
+        &self.controller.regions
+    }
+
+    fn descent_ground(&self) -> Option<&Terrain> {
+        self.controller.terrain.as_ref()
+    }
+
+    fn known_ground(&self) -> Option<&Terrain> {
+        self.known
+    }
+
     /// The selectable entries of the segments within the header's reach of
-    /// `z.y`: at most (templates × segments in reach), independent of the list's
-    /// length.
-    pub fn select<'a>(&self, list: &ListView<'a>, z: Apex) -> Option<&'a PolicyEntry> {
-        z.check_finite().ok()?;
-        let mut best: Option<&'a PolicyEntry> = None;
-        for e in list.selectable_near(z.y) {
-            if best.is_some_and(|b| b.rank <= e.rank) {
-                continue;
-            }
-            if self.domain_holds(e, z) {
-                best = Some(e);
-            }
-        }
-        best
+    /// `z.y` whose wire domain box contains `z`: at most (templates × segments in
+    /// reach), independent of the list's length.
+    fn for_each_containing(&self, z: Apex, mut f: impl FnMut(Self::Candidate)) {
+        self.view
+            .selectable_near(z.y)
+            .filter(|e| e.domain_box().contains(z))
+            .filter_map(|e| self.candidate(e))
+            .for_each(&mut f);
     }
 
-    /// The selected entry and the BHop deadbeat control (25)–(29) from `z` to its
-    /// goal on its segment's ground.
-    pub fn bhop_control<'a>(
-        &self,
-        list: &ListView<'a>,
-        z: Apex,
-    ) -> Option<
-        Result<
-            (&'a PolicyEntry, stride_core::model::bhop::BhopControl),
-            stride_core::model::ModelError,
-        >,
-    > {
-        let e = self.select(list, z)?;
-        Some(
-            stride_core::model::bhop::deadbeat(&self.params, z, e.goal(), e.segment_height)
-                .map(|u| (e, u)),
-        )
+    fn for_each_meeting(&self, q: &Box3, mut f: impl FnMut(Self::Candidate)) {
+        self.view
+            .selectable_within(q.y.lo, q.y.hi)
+            .filter(|e| e.domain_box().intersects(q))
+            .filter_map(|e| self.candidate(e))
+            .for_each(&mut f);
+    }
+
+    /// Entries are laid out by segment; the scan sorts them by rank first.
+    fn in_order(&self) -> impl Iterator<Item = Self::Candidate> + '_ {
+        let mut all: Vec<_> = self
+            .view
+            .entries()
+            .iter()
+            .filter_map(|e| self.candidate(e))
+            .collect();
+        all.sort_by_key(|(e, _)| e.rank);
+        all.into_iter()
+    }
+
+    fn rank(&self, (e, _): Self::Candidate) -> u32 {
+        e.rank
+    }
+
+    fn situated(&self, (_, s): Self::Candidate) -> SituatedPolicy {
+        s
+    }
+
+    fn policy(&self, (e, _): Self::Candidate) -> PolicyId {
+        e.policy()
+    }
+
+    fn goal(&self, (e, _): Self::Candidate) -> Apex {
+        e.goal()
+    }
+
+    fn is_goal_policy(&self, (e, _): Self::Candidate) -> bool {
+        e.is_goal_policy()
     }
 }

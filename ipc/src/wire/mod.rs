@@ -19,7 +19,8 @@
 //!   [`build_list`], [`index_entries`]);
 //! - [`synthetic`] — [`synthetic_list`], the transport's test fixture;
 //! - [`view`] — [`ListView`], [`check_header`];
-//! - [`controller`] — [`ListController`], Fig. 8 on the borrowed slice;
+//! - [`controller`] — [`ListController`] and [`SharedList`]: the borrowed slice as
+//!   core's `DeployedList`, so Fig. 8 and recovery run on it unchanged;
 //! - [`error`] — [`WireError`].
 
 pub mod build;
@@ -32,7 +33,7 @@ pub mod synthetic;
 pub mod view;
 
 pub use build::{build_list, index_entries, prepare_list, ListSource, PreparedList, SourceEntry};
-pub use controller::ListController;
+pub use controller::{ListController, SharedList};
 pub use error::{TableFault, WireError};
 pub use fingerprint::{config_fingerprint, header_fingerprint};
 pub use layout::{

@@ -143,14 +143,20 @@ impl<'a> ListView<'a> {
     /// The slots `jl..=jh` of the segments whose domains can reach world
     /// position `y` (by the header's reach), if any.
     fn slots_near(&self, y: f64) -> Option<(usize, usize)> {
+        self.slots_within(y, y)
+    }
+
+    /// The slots `jl..=jh` of the segments whose domains can reach some world
+    /// position in `[y_lo, y_hi]` (by the header's reach), if any.
+    fn slots_within(&self, y_lo: f64, y_hi: f64) -> Option<(usize, usize)> {
         let h = self.header;
-        if h.segment_slots == 0 || !y.is_finite() {
+        if h.segment_slots == 0 || !y_lo.is_finite() || !y_hi.is_finite() {
             return None;
         }
         let two_l = 2.0 * h.half_length;
         // Segment k is centred at (k + ½)·2l; its domains span centre + [reach_lo, reach_hi].
-        let lo = ((y - h.reach_hi) / two_l - 0.5).floor() - 1.0;
-        let hi = ((y - h.reach_lo) / two_l - 0.5).ceil() + 1.0;
+        let lo = ((y_lo - h.reach_hi) / two_l - 0.5).floor() - 1.0;
+        let hi = ((y_hi - h.reach_lo) / two_l - 0.5).ceil() + 1.0;
         let last = h.k0 as f64 + f64::from(h.segment_slots) - 1.0;
         let lo = lo.max(h.k0 as f64);
         let hi = hi.min(last);
@@ -175,9 +181,19 @@ impl<'a> ListView<'a> {
     /// The selectable entries ([`FLAG_SELECTABLE`](super::FLAG_SELECTABLE)) of [`Self::near`]: what the
     /// controller tests for an apex at `y`.
     pub fn selectable_near(&self, y: f64) -> impl Iterator<Item = &'a PolicyEntry> + 'a {
+        self.selectable_within(y, y)
+    }
+
+    /// The selectable entries of the segments whose domains can reach some
+    /// world position in `[y_lo, y_hi]`: what recovery tests for a box.
+    pub fn selectable_within(
+        &self,
+        y_lo: f64,
+        y_hi: f64,
+    ) -> impl Iterator<Item = &'a PolicyEntry> + 'a {
         let h = self.header;
         let entries = self.entries;
-        self.slots_near(y)
+        self.slots_within(y_lo, y_hi)
             .into_iter()
             .flat_map(|(jl, jh)| jl..=jh)
             .flat_map(move |j| {

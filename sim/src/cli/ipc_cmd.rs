@@ -1,8 +1,8 @@
 //! `stride planner`, `stride controller` and `stride demo`: the online planner and
 //! the stride controller as separate processes over iceoryx2 shared memory.
 
-use super::args::{apex, PlanArgs};
-use super::bounds::{steps, unit, within};
+use super::args::{apex, ModelKind, PlanArgs};
+use super::bounds::{steps, tolerance, unit, within};
 use super::online_args::{online_plan_config, sensor_range, OnlineArgs};
 use anyhow::Context;
 use clap::Args;
@@ -10,7 +10,9 @@ use serde::Serialize;
 use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
+use stride_core::model::slip::SlipLimits;
 use stride_core::model::Apex;
+use stride_core::region::SlipAdjust;
 use stride_core::terrain::generate::CourseSpec;
 use stride_ipc::service::{
     quiet_logs, IpcOptions, PlannerInbox, PlannerLink, PolicyPublisher, PolicySubscriber,
@@ -20,7 +22,13 @@ use stride_online::TerrainPatch;
 use stride_sim::bhop::Bhop;
 use stride_sim::ipc_link::IpcPolicies;
 use stride_sim::noise::{run_rng, Noise};
-use stride_sim::runner::{run_with, SimConfig, World};
+use stride_sim::runner::{run_with, Hopper, SimConfig, World};
+use stride_sim::slip::Slip;
+
+/// The plans' SLIP adjustments (Section VII-A) for `model`, as `stride run` makes them.
+fn slip_adjust(model: ModelKind) -> Option<SlipAdjust> {
+    (model == ModelKind::Slip).then(SlipAdjust::default)
+}
 
 fn stderr_line(msg: std::fmt::Arguments) {
     use std::io::Write as _;
@@ -46,6 +54,10 @@ pub struct PlannerCmd {
     plan: PlanArgs,
     #[command(flatten)]
     online: OnlineArgs,
+    /// The model the controller runs: `slip` plans with the SLIP adjustments of
+    /// Section VII-A (the controller must say the same, or it refuses the lists).
+    #[arg(long, value_enum, default_value = "bhop")]
+    model: ModelKind,
     /// Service-name prefix, so several robots can share a machine.
     #[arg(long, default_value = "stride")]
     prefix: String,
@@ -71,7 +83,9 @@ impl PlannerCmd {
             .plan
             .goal
             .context("the planner needs --goal: it knows no terrain to put a default on")?;
-        let mut planner = self.online.planner(&self.plan, None, goal)?;
+        let mut planner = self
+            .online
+            .planner(&self.plan, slip_adjust(self.model), goal)?;
         let o = IpcOptions {
             max_readers: self.max_readers,
             ..IpcOptions::with_prefix(self.prefix.clone())
@@ -184,6 +198,15 @@ pub struct ControllerCmd {
     plan: PlanArgs,
     #[command(flatten)]
     online: OnlineArgs,
+    /// The running model (as the planner's `--model`).
+    #[arg(long, value_enum, default_value = "bhop")]
+    model: ModelKind,
+    /// Steer a measured apex outside every domain by less than this (by the
+    /// domain margin of (34)) with the nearest domain's policy whose ground the
+    /// fall reaches, on the ground the planner was sent; 0 stops there (as
+    /// `stride run --recovery`).
+    #[arg(long, allow_hyphen_values = true, value_parser = tolerance, default_value = "0.1")]
+    recovery: f64,
     /// Service-name prefix (as the planner's).
     #[arg(long, default_value = "stride")]
     prefix: String,
@@ -233,7 +256,7 @@ impl ControllerCmd {
         quiet_logs();
         let truth = self.plan.load_terrain()?;
         let goal = self.plan.goal_on(&truth);
-        let config = online_plan_config(&self.plan, None);
+        let config = online_plan_config(&self.plan, slip_adjust(self.model));
         let o = IpcOptions::with_prefix(self.prefix.clone());
         let deadline = Duration::from_millis(self.deadline_ms);
         let sub = PolicySubscriber::new(&o, Some(config_fingerprint(&config)), deadline)?;
@@ -248,11 +271,11 @@ impl ControllerCmd {
             link,
             self.online.sensor(&truth, 0.0, 0)?,
             controller,
-            truth.clone(),
             goal,
             deadline,
         );
         pol.progress = self.progress;
+        pol.recovery = self.recovery;
         stderr_line(format_args!(
             "controller: waiting for the planner on prefix '{}'",
             self.prefix
@@ -277,13 +300,20 @@ impl ControllerCmd {
             config: SimConfig {
                 max_steps: self.max_steps,
                 path_samples: 0,
+                recovery: self.recovery,
                 ..SimConfig::default()
             },
         };
-        let model = Bhop {
-            params: config.params,
+        let model: Box<dyn Hopper> = match self.model {
+            ModelKind::Bhop => Box::new(Bhop {
+                params: config.params,
+            }),
+            ModelKind::Slip => Box::new(Slip {
+                params: config.params,
+                limits: SlipLimits::default(),
+            }),
         };
-        let r = run_with(&model, &mut pol, &world, self.start, &mut run_rng(0, 0));
+        let r = run_with(&*model, &mut pol, &world, self.start, &mut run_rng(0, 0));
         let s = pol.finish();
         let out = ControllerOut {
             reached_goal: r.reached_goal,
@@ -347,6 +377,9 @@ pub struct DemoCmd {
     /// Sensor range, m (as `stride run --range`).
     #[arg(long, default_value = "3", allow_hyphen_values = true, value_parser = sensor_range)]
     range: f64,
+    /// The running model, given to both processes.
+    #[arg(long, value_enum, default_value = "bhop")]
+    model: ModelKind,
     /// Service-name prefix (default: one of this process's own).
     #[arg(long)]
     prefix: Option<String>,
@@ -386,6 +419,10 @@ impl DemoCmd {
         let g = c.goal;
         let goal = format!("{},{},{}", g.y, g.z, g.ydot);
         let range = self.range.to_string();
+        let model = match self.model {
+            ModelKind::Bhop => "bhop",
+            ModelKind::Slip => "slip",
+        };
         if !json {
             outln!(
                 "demo: a {} m course (seed {}), planner and controller in two processes on prefix '{prefix}'",
@@ -397,6 +434,7 @@ impl DemoCmd {
             .args([
                 "planner", "--goal", &goal, "--range", &range, "--prefix", &prefix,
             ])
+            .args(["--model", model])
             .args(["--max-idle-s", "2"])
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
@@ -417,7 +455,7 @@ impl DemoCmd {
             .args(["--json", "controller", "--terrain"])
             .arg(&course)
             .args(["--goal", &goal, "--range", &range, "--prefix", &prefix])
-            .args(["--deadline-ms", "1000"])
+            .args(["--deadline-ms", "1000", "--model", model])
             .stderr(if json {
                 Stdio::null()
             } else {
