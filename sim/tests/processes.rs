@@ -159,6 +159,26 @@ fn the_demo_runs_a_course_across_two_processes() {
 }
 
 #[test]
+fn the_slip_demo_reaches_the_goal_on_the_shared_list() {
+    // The planner plans with the SLIP adjustments, the controller process runs
+    // the SLIP with its foothold-aware deadbeat: a controller without the
+    // adjustments would refuse the lists (another fingerprint) and never start.
+    let out = Command::new(exe())
+        .args(["--json", "demo", "--length", "20", "--model", "slip"])
+        .args(["--prefix", &prefix("demo-slip")])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["reached_goal"], true, "{v}");
+    assert!(v["steps"].as_u64().unwrap() > 5, "{v}");
+}
+
+#[test]
 fn a_controller_started_before_the_planner_waits_then_runs() {
     let p = prefix("early");
     let (course, goal) = course("early", 20);
