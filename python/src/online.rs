@@ -6,6 +6,7 @@ use crate::options::{self, OnlineKw, PlanKw};
 use crate::policy::{self, PyPolicy, Row};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use stride_core::control::StrideController;
 use stride_core::terrain::Region;
 use stride_online::batch::apply_patches;
 use stride_online::snapshot::PolicyList;
@@ -194,7 +195,9 @@ impl PyOnlinePlanner {
     fn select(&self, apex: [f64; 3], recovery: f64) -> PyResult<Option<PyPolicy>> {
         let z = options::apex("apex", apex)?;
         let eps = options::within("recovery", recovery, 0.0, stride_sim::limits::MAX_TOLERANCE)?;
-        Ok(self.list.select_with_recovery(z, eps).map(PyPolicy::from))
+        Ok(StrideController::new(&self.list)
+            .select_with_recovery(z, eps)
+            .map(PyPolicy::from))
     }
 
     /// The current deployed list, as a numpy structured array: the fields of

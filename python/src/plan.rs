@@ -192,7 +192,7 @@ impl PyPlan {
     fn select(&self, apex: [f64; 3], recovery: f64) -> PyResult<Option<PyPolicy>> {
         let z = options::apex("apex", apex)?;
         let eps = options::within("recovery", recovery, 0.0, stride_sim::limits::MAX_TOLERANCE)?;
-        Ok(StrideController::new(&self.plan)
+        Ok(StrideController::new(self.plan.as_ref())
             .select_with_recovery(z, eps)
             .map(PyPolicy::from))
     }
@@ -219,7 +219,8 @@ impl PyPlan {
         let kind = options::model(model)?;
         let z = options::apex("apex", apex)?;
         let eps = options::within("recovery", recovery, 0.0, stride_sim::limits::MAX_TOLERANCE)?;
-        let Some(sel) = StrideController::new(&self.plan).select_with_recovery(z, eps) else {
+        let Some(sel) = StrideController::new(self.plan.as_ref()).select_with_recovery(z, eps)
+        else {
             return Ok(None);
         };
         let params = self.plan.config.params;
