@@ -9,8 +9,8 @@ expected, the segment table), and for every apex given selects by Fig. 8 of
 Arslan & Saranli (2012): among the selectable entries of the segments near the
 apex whose domain (41) contains it, the lowest rank.
 
-    controller.py --prefix P --apexes FILE [--fingerprint HEX] [--lists N]
-                  [--timeout S]
+    controller.py --prefix P --apexes FILE [--terrain FILE] [--fingerprint HEX]
+                  [--lists N] [--timeout S]
 
 FILE holds one apex ``y z ydot`` a line (m, m, m/s; world frame). Prints
 ``ready`` once subscribed, ``refused <why>`` for a refused list, and for each
@@ -18,16 +18,19 @@ accepted list ``list <version> <entries>`` then ``select <i> <policy_id>`` per
 apex (0: none). Exits after N accepted lists (default 1), or with status 1
 after S seconds without one (default 30).
 
-Only the analytic domain test (41) is implemented: for a list planned with
-collision pruning (``collision_enabled``), the Rust controller also checks
-that the fall from the apex reaches the segment first, which needs the
-terrain; this example prints a warning and tests (41) alone. SLIP lists
-(``slip_enabled``) are refused: the toe offset of (36)-(37) is not
-implemented here.
+For a list planned with collision pruning (``collision_enabled``) the domain
+test is (41) and the fall check of docs/IPC.md: the virtual foot falling from
+the apex (still air) must touch down first on the entry's segment. That needs
+the terrain the planner was given, ``--terrain FILE`` (the terrain JSON of
+``stride``: ``{"regions": [{"from", "to", "height"}, ...]}``); without it this
+example warns and tests (41) alone. SLIP lists (``slip_enabled``) are refused:
+the toe offset of (36)-(37) is not implemented here.
 """
 
 import argparse
+import bisect
 import ctypes
+import json
 import math
 import struct
 import sys
@@ -214,7 +217,96 @@ def in_domain(h: PolicyListHeader, e: PolicyEntry, y: float, z: float, ydot: flo
     return -h.half_length <= y_td <= h.half_length
 
 
-def select(h: PolicyListHeader, entries, y: float, z: float, ydot: float):
+def load_terrain(path: str):
+    """The regions ``(from, to, height)`` of a terrain JSON file, checked (finite,
+    non-empty, in order, not overlapping) and with touching regions of one
+    height merged, as core's ``Terrain::new`` does."""
+    with open(path, encoding="utf-8") as f:
+        raw = json.load(f)["regions"]
+    out = []
+    for i, r in enumerate(raw):
+        a, b, height = float(r["from"]), float(r["to"]), float(r["height"])
+        if not (math.isfinite(a) and math.isfinite(b) and math.isfinite(height) and a < b):
+            raise ValueError(f"terrain region {i}: [{a}, {b}) at {height}")
+        if out and a < out[-1][1]:
+            raise ValueError(f"terrain region {i} starts at {a}, before the previous one ends")
+        if out and out[-1][1] == a and out[-1][2] == height:
+            out[-1][1] = b
+        else:
+            out.append([a, b, height])
+    return [tuple(r) for r in out]
+
+
+def height_at(regions, y: float):
+    """Ground height at ``y`` (regions ``[from, to)``, the last ``[from, to]``), or None."""
+    i = bisect.bisect_right([r[0] for r in regions], y) - 1
+    if i < 0:
+        return None
+    a, b, height = regions[i]
+    return height if y < b or (i + 1 == len(regions) and y <= b) else None
+
+
+HEIGHT_TOL = 1e-9
+
+
+def fall_touchdown(regions, g: float, y0: float, z0: float, vy: float):
+    """docs/IPC.md, "The fall check": the first contact of the foot falling from
+    ``(y0, z0)`` with horizontal speed ``vy`` (no wind). ``(y, height)`` for a
+    touchdown from above, None for a riser, a hole's wall or no ground ahead.
+    Exact: z(t) is concave and y(t) monotone, so a region is met either at its
+    near edge (a wall, if the foot is below its top there) or from above."""
+
+    def z_at(t):
+        return z0 + 0.0 * t - 0.5 * g * t * t
+
+    def touchdown(height, ta, tb):
+        disc = 0.0 * 0.0 + 2.0 * g * (z0 - height)
+        if disc < 0.0:
+            return None
+        t = (0.0 + math.sqrt(disc)) / g
+        slack = 1e-12 * (1.0 + abs(t))
+        if ta + slack < t <= tb + slack:
+            return (y0 + vy * t, height)
+        return None
+
+    if vy == 0.0:
+        height = height_at(regions, y0)
+        return None if height is None else touchdown(height, 0.0, math.inf)
+    forward = vy > 0.0
+    if forward:
+        k = sum(1 for r in regions if r[1] <= y0)
+    else:
+        k = sum(1 for r in regions if r[0] < y0) - 1
+    while 0 <= k < len(regions):
+        a, b, height = regions[k]
+        near, far = (a, b) if forward else (b, a)
+        if (forward and near <= y0) or (not forward and near >= y0):
+            t_in = 0.0
+        else:
+            t_in = (near - y0) / vy
+        t_out = (far - y0) / vy
+        t_in = max(t_in, 0.0)
+        if t_out >= t_in:
+            if t_in > 0.0 and z_at(t_in) < height - HEIGHT_TOL:
+                return None  # a riser or a hole's far wall
+            c = touchdown(height, t_in, t_out)
+            if c is not None:
+                return c
+        k += 1 if forward else -1
+    return None
+
+
+def fall_is_clear(h: PolicyListHeader, e: PolicyEntry, regions, y: float, z: float, ydot: float) -> bool:
+    """The fall of the virtual foot (the apex ``rho0`` lower) lands first on ground
+    of the entry's height (to 1e-12 m), within its segment."""
+    c = fall_touchdown(regions, h.g, y + 0.0, z + -h.rho0, ydot)
+    if c is None:
+        return False
+    y_td, height = c
+    return abs(height - e.segment_height) < 1e-12 and abs(y_td - e.segment_center) <= e.segment_half_length
+
+
+def select(h: PolicyListHeader, entries, y: float, z: float, ydot: float, terrain=None):
     """Fig. 8: "Reading" step 3. The selected entry, or None."""
     s = h.segment_slots
     if s == 0 or not all(math.isfinite(v) for v in (y, z, ydot)):
@@ -228,7 +320,9 @@ def select(h: PolicyListHeader, entries, y: float, z: float, ydot: float):
             e = entries[i]
             if best is not None and best.rank <= e.rank:
                 continue
-            if in_domain(h, e, y, z, ydot):
+            if in_domain(h, e, y, z, ydot) and (
+                terrain is None or fall_is_clear(h, e, terrain, y, z, ydot)
+            ):
                 best = e
     return best
 
@@ -237,12 +331,14 @@ def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--prefix", default="stride")
     p.add_argument("--apexes", required=True)
+    p.add_argument("--terrain", help="terrain JSON file, for the fall check")
     p.add_argument("--fingerprint", type=lambda s: int(s, 16))
     p.add_argument("--lists", type=int, default=1)
     p.add_argument("--timeout", type=float, default=30.0)
     a = p.parse_args()
     with open(a.apexes, encoding="ascii") as f:
         apexes = [tuple(float(x) for x in line.split()) for line in f if line.strip()]
+    terrain = load_terrain(a.terrain) if a.terrain else None
 
     iox2.set_log_level_from_env_or(iox2.LogLevel.Error)
     node = (
@@ -283,13 +379,14 @@ def main() -> int:
             if last_version is not None and h.list_version <= last_version:
                 continue
             last_version = h.list_version
-            if h.collision_enabled:
-                print("warning: collision pruning not implemented, testing (41) alone", file=sys.stderr)
+            fall_ground = terrain if h.collision_enabled else None
+            if h.collision_enabled and terrain is None:
+                print("warning: collision pruning without --terrain, testing (41) alone", file=sys.stderr)
             # Zero copy: an array over the sample's shared memory.
             entries = (PolicyEntry * n).from_address(payload.as_ptr()) if n else []
             print(f"list {h.list_version} {n}", flush=True)
             for i, (y, z, ydot) in enumerate(apexes):
-                e = select(h, entries, y, z, ydot)
+                e = select(h, entries, y, z, ydot, fall_ground)
                 print(f"select {i} {e.policy_id if e is not None else 0}")
             sys.stdout.flush()
             accepted += 1
