@@ -1,8 +1,9 @@
 //! The Python controller of `examples/ipc/controller.py`, written from
 //! `docs/IPC.md` alone, against a real list publisher: it refuses a list whose
 //! model block does not match its fingerprint, accepts the real one, and
-//! selects exactly what `ListController` selects on the same list for the same
-//! apexes. Skipped (with a printed reason) when `python3 -c "import iceoryx2"`
+//! selects exactly what core's `StrideController` selects over the same shared
+//! list for the same apexes, with collision pruning off ((41) alone) and on
+//! ((41) and the fall check over the terrain). Skipped (with a printed reason) when `python3 -c "import iceoryx2"`
 //! fails; CI installs the binding (`.ci/run`).
 
 use std::io::{BufRead, BufReader, Write};
@@ -117,25 +118,30 @@ fn apexes(list: &PolicyList, n: usize) -> Vec<Apex> {
         .collect()
 }
 
-#[test]
-fn the_python_controller_validates_lists_and_selects_what_the_rust_controller_selects() {
-    if let Err(why) = python_binding() {
-        println!("skipped: {why}");
-        return;
-    }
-    quiet_logs();
-    // Without collision pruning: the example implements the analytic test (41).
-    let config = PlanConfig {
-        collision: None,
-        ..PlanConfig::default()
-    };
+/// What one comparison saw: apexes compared, and how many had a selection.
+struct Agreement {
+    apexes: usize,
+    selected: usize,
+    /// Apexes where (41) alone would have selected otherwise: the fall check's work.
+    fall_decided: usize,
+}
+
+/// Plans `rough-10m` with `config`, publishes the list (after a forged one the
+/// Python controller must refuse), and asserts that for 1 000 apexes it selects
+/// exactly what core's `StrideController` selects over the shared list — with
+/// the terrain for the fall check when `config` prunes collisions.
+fn compare(config: PlanConfig, tag: &str) -> Agreement {
     let terrain = Terrain::builtin("rough-10m").expect("course");
-    let plan = Plan::build(config.clone(), terrain, Apex::new(9.5, 1.3, 0.0)).expect("plan");
+    let plan =
+        Plan::build(config.clone(), terrain.clone(), Apex::new(9.5, 1.3, 0.0)).expect("plan");
     let list = build_list(&plan).expect("list");
-    let controller = ListController::new(&config).expect("controller");
+    let mut controller = ListController::new(&config).expect("controller");
+    if config.collision.is_some() {
+        controller = controller.with_terrain(terrain.clone());
+    }
     let zs = apexes(&list, 1_000);
 
-    let dir = std::env::temp_dir().join(format!("stride-python-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("stride-python-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let file = dir.join("apexes.txt");
     let mut f = std::fs::File::create(&file).expect("apex file");
@@ -143,8 +149,11 @@ fn the_python_controller_validates_lists_and_selects_what_the_rust_controller_se
         writeln!(f, "{} {} {}", z.y, z.z, z.ydot).expect("write");
     }
     drop(f);
+    // The same terrain the Rust controller holds, as the terrain JSON format.
+    let terrain_file = dir.join("terrain.json");
+    std::fs::write(&terrain_file, terrain.to_json_string()).expect("terrain file");
 
-    let o = IpcOptions::with_prefix(format!("py{}", std::process::id()));
+    let o = IpcOptions::with_prefix(format!("py{tag}{}", std::process::id()));
     let inbox = PlannerInbox::new(&o).expect("inbox");
     let mut publisher = PolicyPublisher::new(&o).expect("publisher");
     let fingerprint = format!("{:x}", controller.fingerprint());
@@ -153,6 +162,8 @@ fn the_python_controller_validates_lists_and_selects_what_the_rust_controller_se
         &o.prefix,
         "--apexes",
         file.to_str().expect("utf-8 path"),
+        "--terrain",
+        terrain_file.to_str().expect("utf-8 path"),
         "--fingerprint",
         &fingerprint,
     ]);
@@ -181,13 +192,72 @@ fn the_python_controller_validates_lists_and_selects_what_the_rust_controller_se
     let view = controller.view(&list.header, &list.entries).expect("view");
     let shared = controller.on(view);
     let ctl = stride_core::control::StrideController::new(&shared);
-    let mut selected = 0;
+    let analytic = ListController::new(&config).expect("controller");
+    let analytic_list = analytic.on(analytic.view(&list.header, &list.entries).expect("view"));
+    let analytic_ctl = stride_core::control::StrideController::new(&analytic_list);
+    let (mut selected, mut fall_decided) = (0, 0);
     for (i, z) in zs.iter().enumerate() {
         let want = ctl.select(*z).map_or(0, |s| s.policy.to_bits());
         let got = py.line();
         assert_eq!(got, format!("select {i} {want}"), "apex {i}: {z:?}");
         selected += usize::from(want != 0);
+        let by_41 = analytic_ctl.select(*z).map_or(0, |s| s.policy.to_bits());
+        fall_decided += usize::from(by_41 != want);
     }
-    assert!(selected > zs.len() / 4, "only {selected} apexes selected");
     std::fs::remove_dir_all(&dir).ok();
+    Agreement {
+        apexes: zs.len(),
+        selected,
+        fall_decided,
+    }
+}
+
+#[test]
+fn the_python_controller_validates_lists_and_selects_what_the_rust_controller_selects() {
+    if let Err(why) = python_binding() {
+        println!("skipped: {why}");
+        return;
+    }
+    quiet_logs();
+    // Without collision pruning: the domain test is (41) alone (the terrain
+    // given to the Python controller is not used for such a list).
+    let config = PlanConfig {
+        collision: None,
+        ..PlanConfig::default()
+    };
+    let a = compare(config, "analytic");
+    println!(
+        "analytic: {} of {} apexes selected, all agree",
+        a.selected, a.apexes
+    );
+    assert!(
+        a.selected > a.apexes / 4,
+        "only {} apexes selected",
+        a.selected
+    );
+    assert_eq!(a.fall_decided, 0, "no terrain, no fall check");
+}
+
+#[test]
+fn with_collision_pruning_the_python_fall_check_selects_what_the_rust_controller_selects() {
+    if let Err(why) = python_binding() {
+        println!("skipped: {why}");
+        return;
+    }
+    quiet_logs();
+    // The default configuration prunes collisions: (41) and the fall check.
+    let config = PlanConfig::default();
+    assert!(config.collision.is_some(), "the default prunes collisions");
+    let a = compare(config, "fall");
+    println!(
+        "fall check: {} of {} apexes selected, all agree; the fall check decided {}",
+        a.selected, a.apexes, a.fall_decided
+    );
+    assert!(
+        a.selected > a.apexes / 4,
+        "only {} apexes selected",
+        a.selected
+    );
+    // The comparison must exercise the fall check, not (41) alone.
+    assert!(a.fall_decided > 0, "no apex where the fall check mattered");
 }
