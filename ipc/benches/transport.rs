@@ -184,21 +184,6 @@ fn put_f64(b: &mut Vec<u8>, v: f64) {
 }
 
 /// Manual serialisation, field by field, little-endian.
-fn template_numbers(t: &TemplateRanges) -> [f64; 10] {
-    [
-        t.energy_lo,
-        t.energy_hi,
-        t.velocity_lo,
-        t.velocity_hi,
-        t.dy_lo,
-        t.dy_hi,
-        t.theta_lo,
-        t.theta_hi,
-        t.k_lo,
-        t.k_hi,
-    ]
-}
-
 fn serialise(h: &PolicyListHeader, entries: &[PolicyEntry], b: &mut Vec<u8>) {
     b.clear();
     put_u64(b, 0); // length, patched below
@@ -232,7 +217,7 @@ fn serialise(h: &PolicyListHeader, entries: &[PolicyEntry], b: &mut Vec<u8>) {
         put_f64(b, v);
     }
     for t in &h.templates[..h.template_count as usize] {
-        for v in template_numbers(t) {
+        for v in t.numbers() {
             put_f64(b, v);
         }
     }

@@ -96,18 +96,7 @@ pub fn header_fingerprint(h: &PolicyListHeader) -> u64 {
     let n = (h.template_count as usize).min(h.templates.len());
     f.u(u64::from(h.template_count));
     for t in &h.templates[..n] {
-        for v in [
-            t.energy_lo,
-            t.energy_hi,
-            t.velocity_lo,
-            t.velocity_hi,
-            t.dy_lo,
-            t.dy_hi,
-            t.theta_lo,
-            t.theta_hi,
-            t.k_lo,
-            t.k_hi,
-        ] {
+        for v in t.numbers() {
             f.f(v);
         }
     }

@@ -134,6 +134,25 @@ pub struct TemplateRanges {
     pub k_hi: f64,
 }
 
+impl TemplateRanges {
+    /// The ten ranges in their field order, the order the fingerprint hashes them
+    /// in (`docs/IPC.md`).
+    pub fn numbers(&self) -> [f64; 10] {
+        [
+            self.energy_lo,
+            self.energy_hi,
+            self.velocity_lo,
+            self.velocity_hi,
+            self.dy_lo,
+            self.dy_hi,
+            self.theta_lo,
+            self.theta_hi,
+            self.k_lo,
+            self.k_hi,
+        ]
+    }
+}
+
 impl Default for PolicyListHeader {
     /// The header of an empty list with no model and fingerprint 0 (not
     /// one [`check_header`](super::check_header) accepts: write a model with
