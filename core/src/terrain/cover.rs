@@ -18,6 +18,9 @@ pub enum SegmentError {
     /// The half length is not positive and finite.
     #[error("segment half length {0} m is not positive and finite")]
     HalfLength(f64),
+    /// The slot index is the last `i64`: the slot has no right end.
+    #[error("segment index {0} has no next grid slot")]
+    Index(i64),
     /// The ground height is not finite.
     #[error("segment height {0} m is not finite")]
     Height(f64),
@@ -51,7 +54,8 @@ pub struct Segment {
 impl Segment {
     /// A segment in grid slot `index` (`[index * 2l, (index + 1) * 2l]`, centre
     /// computed as the cover computes it), for lists that carry segments outside
-    /// a terrain, such as the shared-memory list. Refuses a non-positive or
+    /// a terrain, such as the shared-memory list. Refuses the last `i64` index
+    /// (its slot has no right end), a non-positive or
     /// non-finite `half_length`, a non-finite height, and an edge distance `d_e`
     /// that is NaN or negative (it may be below `half_length` where the planner
     /// caps it, [`crate::plan::PlanConfig::edge_distance_cap`]).
@@ -71,9 +75,10 @@ impl Segment {
         if edge_distance.is_nan() || edge_distance < 0.0 {
             return Err(SegmentError::EdgeDistance(edge_distance));
         }
+        let next = index.checked_add(1).ok_or(SegmentError::Index(index))?;
         let (left, right) = (
             grid_point(index, half_length),
-            grid_point(index + 1, half_length),
+            grid_point(next, half_length),
         );
         Ok(Segment {
             index,
@@ -432,6 +437,8 @@ mod tests {
                 Err(SegmentError::EdgeDistance(_))
             ));
         }
+        let last = Segment::new(i64::MAX, 0.075, 0.0, 1.0, 0);
+        assert_eq!(last, Err(SegmentError::Index(i64::MAX)));
         // A capped d_e below l is a segment's (the online planner caps d_e).
         assert!(Segment::new(3, 0.075, 0.0, 0.05, 0).is_ok());
     }
