@@ -150,10 +150,8 @@ fn pruning(c: &mut Criterion) {
         ),
         ("without", None),
     ] {
-        let cfg = PlanConfig {
-            collision,
-            ..PlanConfig::default()
-        };
+        let mut cfg = PlanConfig::default();
+        cfg.policy.collision = collision;
         g.bench_function(BenchmarkId::new(name, "rough-10m"), |b| {
             b.iter(|| Plan::build(cfg.clone(), terrain.clone(), goal()).expect("plan"))
         });

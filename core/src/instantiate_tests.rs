@@ -47,7 +47,7 @@ impl Course {
         let regions = config.template_regions().unwrap();
         let geometry = TerrainGeometry::new(&terrain, CollisionParams::default()).unwrap();
         let mut situated = Vec::new();
-        for seg in terrain.segments(config.half_length) {
+        for seg in terrain.segments(config.policy.half_length) {
             let seg = config.capped(seg);
             for r in &regions {
                 situated.push(SituatedPolicy::new(r, seg));

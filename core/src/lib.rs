@@ -44,8 +44,8 @@
 //!
 //! let start = Apex::new(0.3, 1.5, 0.5);
 //! let choice = controller.select(start).expect("the start lies in the deployed domain");
-//! let u = bhop::deadbeat(&plan.config.params, start, choice.goal, choice.segment.height())?;
-//! let next = bhop::apex_return_map(&plan.config.params, start, u, choice.segment.height())?;
+//! let u = bhop::deadbeat(&plan.config.policy.params, start, choice.goal, choice.segment.height())?;
+//! let next = bhop::apex_return_map(&plan.config.policy.params, start, u, choice.segment.height())?;
 //! assert!(next.max_abs_diff(choice.goal) < 1e-9);
 //! # Ok(())
 //! # }

@@ -8,7 +8,7 @@
 //! (`core` ← `online`, `core` ← `ipc`).
 
 use crate::model::Apex;
-use crate::plan::{Plan, PlanConfig};
+use crate::plan::{Plan, PolicyDefinition};
 use crate::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use crate::region::TemplateRegions;
 
@@ -32,8 +32,9 @@ pub struct SourceEntry<'a> {
 /// What a policy list is built from: a static [`Plan`], or the
 /// online planner (`stride_online::OnlinePlanner`).
 pub trait ListSource {
-    /// The configuration planned with (what a list's configuration fingerprint covers).
-    fn config(&self) -> &PlanConfig;
+    /// The policies planned with: what a list's configuration fingerprint
+    /// covers, and all a controller needs of the planner's configuration.
+    fn policy_definition(&self) -> &PolicyDefinition;
     /// Regions of each template, indexed by `SituatedPolicy::template`.
     fn regions(&self) -> &[TemplateRegions];
     /// The global goal.
@@ -43,8 +44,8 @@ pub trait ListSource {
 }
 
 impl ListSource for Plan {
-    fn config(&self) -> &PlanConfig {
-        &self.config
+    fn policy_definition(&self) -> &PolicyDefinition {
+        &self.config.policy
     }
     fn regions(&self) -> &[TemplateRegions] {
         &self.regions

@@ -73,7 +73,7 @@ impl DeployedList for Plan {
     type Candidate = (PolicyId, SituatedId);
 
     fn params(&self) -> &Params {
-        &self.config.params
+        &self.config.policy.params
     }
 
     fn regions(&self) -> &[TemplateRegions] {

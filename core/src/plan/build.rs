@@ -69,7 +69,8 @@ impl Context<'_> {
         let mut goal_policies = Vec::new();
         for (sid, s) in &p.situated {
             let r = &self.regions[s.template];
-            let Some(g) = goal_in_box(s, r, &c.params, ground, goal, c.goal_tolerance) else {
+            let Some(g) = goal_in_box(s, r, &c.policy.params, ground, goal, c.goal_tolerance)
+            else {
                 if ground.is_some() && s.goal_contains(r, goal) {
                     stats.pruned.goal_policies += 1;
                 }
@@ -177,7 +178,7 @@ impl Context<'_> {
                     return;
                 }
                 if self.geometry.is_none()
-                    || sp.descent_is_clear(&self.config.params, self.terrain, inst.goal)
+                    || sp.descent_is_clear(&self.config.policy.params, self.terrain, inst.goal)
                 {
                     p.graph.add_prepares(a, s);
                 } else {

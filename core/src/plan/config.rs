@@ -1,14 +1,11 @@
-//! What the planner is built from ([`PlanConfig`]), and why a configuration is
-//! refused ([`ConfigError`]).
+//! What the planner is built from ([`PlanConfig`]: a [`PolicyDefinition`] and
+//! the planner's knobs), and why a configuration is refused ([`ConfigError`]).
 
-use super::PlanError;
-use crate::collision::CollisionParams;
+use super::{PlanError, PolicyDefinition, PolicyDefinitionError};
 use crate::deploy::PickBest;
-use crate::model::{ModelError, Params};
-use crate::region::{SlipAdjust, TemplateRegions};
+use crate::region::TemplateRegions;
 use crate::robust::Disturbance;
 use crate::safety::SafetyWeights;
-use crate::template::{paper_templates, PolicyTemplate};
 use crate::terrain::Segment;
 use thiserror::Error;
 
@@ -18,23 +15,19 @@ use thiserror::Error;
 /// against 1.6 s at the default `δ`; a bound that large already covers the course.
 pub const MAX_DISTURBANCE: f64 = 10.0;
 
-/// What the planner is built from.
+/// What the planner is built from: the policies ([`PolicyDefinition`], all a
+/// controller needs) and the knobs that decide which of them the plan deploys
+/// and in what order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanConfig {
-    /// The hopper.
-    pub params: Params,
-    /// Half segment length `l` (the paper's `2l = 0.15 m`).
-    pub half_length: f64,
-    /// The templates (4); default the paper's twenty (33).
-    pub templates: Vec<PolicyTemplate>,
+    /// The hopper, the segment length, the templates and their adjustments.
+    pub policy: PolicyDefinition,
     /// Weights of the safety measure (34).
     pub weights: SafetyWeights,
     /// How candidate pairs of regions are found.
     pub broad_phase: BroadPhase,
     /// How the deployment orders policies.
     pub pick_best: PickBest,
-    /// Plan BHop policies for a SLIP runner, with the adjustments of Section VII-A.
-    pub slip: Option<SlipAdjust>,
     /// Pairs whose best intermediate goal lies closer than this to the prepared
     /// domain's boundary (`d_g` of (34)) are not instantiated: such a goal is missed
     /// by any disturbance. 0 keeps every pair, as the paper; the default, 1 cm,
@@ -42,11 +35,6 @@ pub struct PlanConfig {
     /// global-domain starts, and on `well-14m` lifts BHop success under sensor
     /// noise from 5 % to 98 %.
     pub min_goal_margin: f64,
-    /// Body–ground collision pruning (issue 4): the nominal flight of every
-    /// intermediate goal, and the fall from any apex the controller accepts, must
-    /// clear the terrain with the body of this radius and the leg. `None` plans for
-    /// the paper's point hopper that passes through walls.
-    pub collision: Option<CollisionParams>,
     /// Saturate `d_e` of (34) at this distance, m. `None` (the default) is the
     /// paper's measure. The online planner needs a cap: without one, revealing the
     /// far end of a long platform changes `d_e`, hence the safety, of every policy
@@ -77,15 +65,11 @@ pub enum BroadPhase {
 impl Default for PlanConfig {
     fn default() -> Self {
         PlanConfig {
-            params: Params::default(),
-            half_length: 0.075,
-            templates: paper_templates(),
+            policy: PolicyDefinition::default(),
             weights: SafetyWeights::default(),
             broad_phase: BroadPhase::default(),
             pick_best: PickBest::default(),
-            slip: None,
             min_goal_margin: 0.01,
-            collision: Some(CollisionParams::default()),
             edge_distance_cap: None,
             disturbance: Disturbance::default(),
             goal_tolerance: 0.05,
@@ -102,12 +86,13 @@ impl PlanConfig {
         segment
     }
 
-    /// Refuses a configuration the planner cannot plan with: parameters that are
-    /// not positive, NaN or negative margins, weights, tolerances and bounds (a NaN
-    /// margin would silently drop every pair). [`Plan::build`] and the online
-    /// planner call it, through [`PlanConfig::template_regions`].
+    /// Refuses a configuration the planner cannot plan with: a policy definition
+    /// [`PolicyDefinition::validate`] refuses, NaN or negative margins, weights,
+    /// tolerances and bounds (a NaN margin would silently drop every pair).
+    /// [`Plan::build`] and the online planner call it, through
+    /// [`PlanConfig::template_regions`].
     pub fn validate(&self) -> Result<(), ConfigError> {
-        self.params.validate().map_err(ConfigError::Params)?;
+        self.policy.validate()?;
         let nonneg = |what: &'static str, value: f64| {
             if value.is_finite() && value >= 0.0 {
                 Ok(())
@@ -122,12 +107,6 @@ impl PlanConfig {
             if !w.is_finite() {
                 return Err(ConfigError::DepthWeight(w));
             }
-        }
-        if self.templates.is_empty() {
-            return Err(ConfigError::NoTemplates);
-        }
-        if !(self.half_length > 0.0 && self.half_length.is_finite()) {
-            return Err(ConfigError::HalfLength(self.half_length));
         }
         let d = self.disturbance;
         if !(d.is_valid() && [d.y, d.z, d.ydot].iter().all(|v| *v <= MAX_DISTURBANCE)) {
@@ -144,17 +123,23 @@ impl PlanConfig {
         Ok(())
     }
 
-    /// Builds the regions of every template, in order, after [`PlanConfig::validate`].
+    /// The regions of every template ([`PolicyDefinition::template_regions`]),
+    /// after the whole configuration passed [`PlanConfig::validate`].
     pub fn template_regions(&self) -> Result<Vec<TemplateRegions>, PlanError> {
         self.validate()?;
-        Ok(self
-            .templates
-            .iter()
-            .enumerate()
-            .map(|(i, t)| {
-                TemplateRegions::with_adjustment(i, *t, self.params, self.half_length, self.slip)
-            })
-            .collect::<Result<Vec<_>, _>>()?)
+        Ok(self.policy.template_regions()?)
+    }
+}
+
+/// A refused policy definition as [`Plan::build`] reports it: a template whose
+/// regions are empty stays [`PlanError::Region`], a refused value is bad
+/// configuration ([`ConfigError::Policy`]).
+impl From<PolicyDefinitionError> for PlanError {
+    fn from(e: PolicyDefinitionError) -> Self {
+        match e {
+            PolicyDefinitionError::Region(r) => PlanError::Region(r),
+            e => PlanError::Config(ConfigError::Policy(e)),
+        }
     }
 }
 
@@ -163,9 +148,11 @@ impl PlanConfig {
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum ConfigError {
-    /// Bad hopper parameters.
-    #[error("invalid hopper parameters: {0}")]
-    Params(#[source] ModelError),
+    /// A refused policy definition (hopper parameters, templates, segment
+    /// length; never [`PolicyDefinitionError::Region`], which
+    /// [`PlanConfig::validate`] does not build).
+    #[error(transparent)]
+    Policy(#[from] PolicyDefinitionError),
     /// A margin or weight that must be a finite number ≥ 0.
     #[error("invalid planner configuration: {what} must be a finite number ≥ 0, got {value}")]
     NotFiniteNonNegative {
@@ -185,12 +172,6 @@ pub enum ConfigError {
     /// The depth weight of [`PickBest::SafetyLessDepth`] is not finite.
     #[error("invalid planner configuration: the depth weight must be a finite number, got {0}")]
     DepthWeight(f64),
-    /// The template list is empty.
-    #[error("invalid planner configuration: no policy templates")]
-    NoTemplates,
-    /// The half segment length is not positive and finite.
-    #[error("invalid planner configuration: half segment length must be positive, got {0}")]
-    HalfLength(f64),
     /// The disturbance bound is not finite, non-negative and at most [`MAX_DISTURBANCE`].
     #[error(
         "invalid planner configuration: the disturbance bound must be finite, non-negative and at most {MAX_DISTURBANCE}, got {0:?}"

@@ -4,9 +4,11 @@
 
 mod build;
 mod config;
+mod policy_definition;
 
 pub use crate::plan_limits::{MAX_STATIC_REGIONS, MAX_STATIC_SPAN};
 pub use config::{BroadPhase, ConfigError, PlanConfig, MAX_DISTURBANCE};
+pub use policy_definition::{PolicyDefinition, PolicyDefinitionError};
 
 use crate::collision::{CollisionError, TerrainGeometry};
 use crate::deploy::{Deployment, Robustness};
@@ -161,13 +163,13 @@ impl Plan {
         goal.check_finite()?;
         crate::plan_limits::check_size(&terrain)?;
         let regions = config.template_regions()?;
-        let geometry = match config.collision {
+        let geometry = match config.policy.collision {
             Some(c) => Some(TerrainGeometry::new(&terrain, c)?),
             None => None,
         };
-        let segments = terrain.segments(config.half_length);
+        let segments = terrain.segments(config.policy.half_length);
         if segments.is_empty() {
-            return Err(PlanError::NoSegments(2.0 * config.half_length));
+            return Err(PlanError::NoSegments(2.0 * config.policy.half_length));
         }
         let mut stats = PlanStats {
             segments: segments.len(),
