@@ -154,10 +154,8 @@ fn conformance<L: DeployedList>(list: &L, n: usize, seed: u64) -> Seen {
 }
 
 fn plan_without_collision() -> Plan {
-    let config = PlanConfig {
-        collision: None,
-        ..PlanConfig::default()
-    };
+    let mut config = PlanConfig::default();
+    config.policy.collision = None;
     Plan::build(config, Terrain::builtin("rough-10m").unwrap(), ROUGH_GOAL).unwrap()
 }
 
@@ -199,7 +197,7 @@ fn same_selections<A: DeployedList, B: DeployedList>(a: &A, b: &B, n: usize, see
 
 /// The plan's list as `build_list` lays it out for shared memory.
 fn wire_list(plan: &Plan) -> (ListController, stride_ipc::wire::PolicyList) {
-    let mut controller = ListController::new(&plan.config).expect("regions");
+    let mut controller = ListController::new(&plan.config.policy).expect("regions");
     if plan.descent_ground().is_some() {
         controller = controller.with_terrain(plan.terrain.clone());
     }

@@ -34,7 +34,7 @@ pub fn run_bhop(plan: &Plan, start: Apex) -> RunResult {
     };
     run(
         &Bhop {
-            params: plan.config.params,
+            params: plan.config.policy.params,
         },
         &setup,
         start,

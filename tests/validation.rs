@@ -1,11 +1,11 @@
 //! The library refuses bad values at its entry points with the right error,
 //! instead of planning on NaN or returning nothing (issue 14).
 
-use std::mem::discriminant;
+use std::mem::{discriminant, Discriminant};
 use stride_core::model::bhop::{self, BhopControl};
 use stride_core::model::slip::{self, SlipError, SlipLimits};
 use stride_core::model::{Apex, ModelError, Params, MAX_APEX_COMPONENT};
-use stride_core::plan::{ConfigError, Plan, PlanConfig, PlanError};
+use stride_core::plan::{ConfigError, Plan, PlanConfig, PlanError, PolicyDefinitionError};
 use stride_core::terrain::Terrain;
 use stride_online::sensing::{Sensor, SensorConfig, SensorError};
 use stride_online::{OnlineConfig, OnlineError, OnlinePlanner};
@@ -18,6 +18,20 @@ const GOAL: Apex = Apex::new(9.5, 1.3, 0.0);
 
 /// A named change to a configuration, and the refusal it must meet.
 type Change = (&'static str, fn(&mut PlanConfig), ConfigError);
+
+/// The refusal's variant and, for a refused policy definition, its variant there.
+fn kind(
+    e: &ConfigError,
+) -> (
+    Discriminant<ConfigError>,
+    Option<Discriminant<PolicyDefinitionError>>,
+) {
+    let inner = match e {
+        ConfigError::Policy(p) => Some(discriminant(p)),
+        _ => None,
+    };
+    (discriminant(e), inner)
+}
 
 #[test]
 fn a_nan_or_negative_plan_setting_is_refused_before_planning() {
@@ -41,8 +55,8 @@ fn a_nan_or_negative_plan_setting_is_refused_before_planning() {
         ("w_g inf", |c| c.weights.goal = f64::INFINITY, margin(0.0)),
         (
             "no templates",
-            |c| c.templates.clear(),
-            ConfigError::NoTemplates,
+            |c| c.policy.templates.clear(),
+            ConfigError::Policy(PolicyDefinitionError::NoTemplates),
         ),
         (
             "depth weight NaN",
@@ -51,8 +65,8 @@ fn a_nan_or_negative_plan_setting_is_refused_before_planning() {
         ),
         (
             "half length 0",
-            |c| c.half_length = 0.0,
-            ConfigError::HalfLength(0.0),
+            |c| c.policy.half_length = 0.0,
+            ConfigError::Policy(PolicyDefinitionError::HalfLength(0.0)),
         ),
         (
             "cap 0",
@@ -65,8 +79,7 @@ fn a_nan_or_negative_plan_setting_is_refused_before_planning() {
         change(&mut c);
         let got = c.validate();
         assert!(
-            got.as_ref()
-                .is_err_and(|e| discriminant(e) == discriminant(&expected)),
+            got.as_ref().is_err_and(|e| kind(e) == kind(&expected)),
             "{what}: {got:?}, expected {expected:?}"
         );
         assert!(got
@@ -89,14 +102,12 @@ fn hopper_parameters_that_are_not_positive_are_refused() {
             params.validate(),
             Err(ModelError::InvalidParams { .. })
         ));
-        let c = PlanConfig {
-            params,
-            ..PlanConfig::default()
-        };
+        let mut c = PlanConfig::default();
+        c.policy.params = params;
         assert!(matches!(
             Plan::build(c.clone(), rough(), GOAL),
-            Err(PlanError::Config(ConfigError::Params(
-                ModelError::InvalidParams { .. }
+            Err(PlanError::Config(ConfigError::Policy(
+                PolicyDefinitionError::Params(ModelError::InvalidParams { .. })
             )))
         ));
         assert!(matches!(
@@ -107,7 +118,9 @@ fn hopper_parameters_that_are_not_positive_are_refused() {
                 },
                 GOAL
             ),
-            Err(OnlineError::Plan(PlanError::Config(ConfigError::Params(_))))
+            Err(OnlineError::Plan(PlanError::Config(ConfigError::Policy(
+                PolicyDefinitionError::Params(_)
+            ))))
         ));
         let from = Apex::new(0.0, 1.3, 0.5);
         assert!(bhop::deadbeat(&params, from, Apex::new(0.5, 1.3, 0.5), 0.0).is_err());

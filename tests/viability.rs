@@ -7,7 +7,7 @@ use proptest::prelude::*;
 use stride_core::collision::{CollisionParams, TerrainGeometry};
 use stride_core::control::StrideController;
 use stride_core::model::Apex;
-use stride_core::plan::{Plan, PlanConfig};
+use stride_core::plan::{Plan, PlanConfig, PolicyDefinition};
 use stride_core::terrain::generate::CourseSpec;
 use stride_core::terrain::hazards::HazardSpec;
 use stride_core::terrain::Terrain;
@@ -75,7 +75,7 @@ fn run_with_config(
         noise: Noise::default(),
         config: sim_config(),
     };
-    let params = PlanConfig::default().params;
+    let params = PolicyDefinition::default().params;
     run_with(
         &Bhop { params },
         &mut pol,

@@ -32,7 +32,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use stride_core::control::StrideController;
 use stride_core::model::Apex;
-use stride_core::plan::{Plan, PlanConfig};
+use stride_core::plan::{Plan, PlanConfig, PolicyDefinition};
 use stride_core::terrain::Terrain;
 use stride_ipc::service::{now_ns, IpcOptions, PolicyPublisher, PolicySubscriber};
 use stride_ipc::wire::{
@@ -439,7 +439,7 @@ fn child(role: &str) {
 }
 
 fn latency_report() {
-    let config = PlanConfig::default();
+    let config = PolicyDefinition::default();
     println!(
         "latency: publish -> subscriber-visible, {ROUNDS} lists each after {WARMUP} warm-up (µs)"
     );
@@ -476,7 +476,7 @@ fn select(c: &mut Criterion) {
     let terrain = Terrain::builtin("rough-10m").expect("built-in course");
     let plan = Plan::build(PlanConfig::default(), terrain, Apex::new(9.5, 1.3, 0.0)).expect("plan");
     let list = build_list(&plan).expect("list");
-    let controller = ListController::new(&plan.config)
+    let controller = ListController::new(&plan.config.policy)
         .expect("regions")
         .with_terrain(plan.terrain.clone());
     let view = controller.view(&list.header, &list.entries).expect("view");

@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use iceoryx2::prelude::{CallbackProgression, WaitSetBuilder};
 use iceoryx2::waitset::WaitSetRunResult;
 use stride_core::model::Apex;
-use stride_core::plan::PlanConfig;
+use stride_core::plan::PolicyDefinition;
 
 use crate::service::{
     quiet_logs, Ipc, IpcError, IpcOptions, PlannerInbox, PolicyPublisher, PolicySubscriber,
@@ -90,7 +90,7 @@ fn parse_publisher(args: &[String]) -> Result<PublisherArgs, ArgError> {
 fn run_publisher(a: PublisherArgs, out: &mut dyn Write) -> Result<(), Box<dyn std::error::Error>> {
     quiet_logs();
     let o = IpcOptions::with_prefix(a.prefix);
-    let mut list = synthetic_list(a.entries, &PlanConfig::default())?;
+    let mut list = synthetic_list(a.entries, &PolicyDefinition::default())?;
     if let Some(v) = a.format_version {
         list.header.format_version = v;
     }
@@ -183,14 +183,14 @@ fn run_controller(
     out: &mut dyn Write,
 ) -> Result<(), Box<dyn std::error::Error>> {
     quiet_logs();
-    let config = PlanConfig::default();
+    let policy = PolicyDefinition::default();
     let controller = if a.select {
-        Some(ListController::new(&config)?)
+        Some(ListController::new(&policy)?)
     } else {
         None
     };
     let o = IpcOptions::with_prefix(a.prefix);
-    let mut sub = PolicySubscriber::new(&o, Some(config_fingerprint(&config)), a.stale)?;
+    let mut sub = PolicySubscriber::new(&o, Some(config_fingerprint(&policy)), a.stale)?;
     let ws = WaitSetBuilder::new().create::<Ipc>()?;
     let listener = sub.listener();
     let _list_guard = ws.attach_notification(&*listener)?;

@@ -13,7 +13,7 @@ use rand_chacha::ChaCha8Rng;
 use stride_core::control::StrideController;
 use stride_core::list_source::{ListSource, SourceEntry};
 use stride_core::model::Apex;
-use stride_core::plan::{Plan, PlanConfig};
+use stride_core::plan::{Plan, PlanConfig, PolicyDefinition};
 use stride_core::policy::SituatedId;
 use stride_core::region::TemplateRegions;
 use stride_core::terrain::Terrain;
@@ -66,8 +66,8 @@ impl<'a> WithDuplicates<'a> {
 }
 
 impl ListSource for WithDuplicates<'_> {
-    fn config(&self) -> &PlanConfig {
-        &self.plan.config
+    fn policy_definition(&self) -> &PolicyDefinition {
+        &self.plan.config.policy
     }
     fn regions(&self) -> &[TemplateRegions] {
         &self.plan.regions
@@ -92,7 +92,7 @@ fn several_instances_of_a_situated_policy_lay_out_selectable_first_and_only_the_
     let plan = plan();
     let src = WithDuplicates::new(&plan);
     let list = build_list(&src).expect("list");
-    let controller = ListController::new(&plan.config)
+    let controller = ListController::new(&plan.config.policy)
         .expect("controller")
         .with_terrain(plan.terrain.clone());
     let view = controller.view(&list.header, &list.entries).expect("view");

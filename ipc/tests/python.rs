@@ -135,8 +135,8 @@ fn compare(config: PlanConfig, tag: &str) -> Agreement {
     let plan =
         Plan::build(config.clone(), terrain.clone(), Apex::new(9.5, 1.3, 0.0)).expect("plan");
     let list = build_list(&plan).expect("list");
-    let mut controller = ListController::new(&config).expect("controller");
-    if config.collision.is_some() {
+    let mut controller = ListController::new(&config.policy).expect("controller");
+    if config.policy.collision.is_some() {
         controller = controller.with_terrain(terrain.clone());
     }
     let zs = apexes(&list, 1_000);
@@ -192,7 +192,7 @@ fn compare(config: PlanConfig, tag: &str) -> Agreement {
     let view = controller.view(&list.header, &list.entries).expect("view");
     let shared = controller.on(view);
     let ctl = stride_core::control::StrideController::new(&shared);
-    let analytic = ListController::new(&config).expect("controller");
+    let analytic = ListController::new(&config.policy).expect("controller");
     let analytic_list = analytic.on(analytic.view(&list.header, &list.entries).expect("view"));
     let analytic_ctl = stride_core::control::StrideController::new(&analytic_list);
     let (mut selected, mut fall_decided) = (0, 0);
@@ -221,10 +221,8 @@ fn the_python_controller_validates_lists_and_selects_what_the_rust_controller_se
     quiet_logs();
     // Without collision pruning: the domain test is (41) alone (the terrain
     // given to the Python controller is not used for such a list).
-    let config = PlanConfig {
-        collision: None,
-        ..PlanConfig::default()
-    };
+    let mut config = PlanConfig::default();
+    config.policy.collision = None;
     let a = compare(config, "analytic");
     println!(
         "analytic: {} of {} apexes selected, all agree",
@@ -247,7 +245,10 @@ fn with_collision_pruning_the_python_fall_check_selects_what_the_rust_controller
     quiet_logs();
     // The default configuration prunes collisions: (41) and the fall check.
     let config = PlanConfig::default();
-    assert!(config.collision.is_some(), "the default prunes collisions");
+    assert!(
+        config.policy.collision.is_some(),
+        "the default prunes collisions"
+    );
     let a = compare(config, "fall");
     println!(
         "fall check: {} of {} apexes selected, all agree; the fall check decided {}",

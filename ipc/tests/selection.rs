@@ -5,14 +5,14 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use stride_core::control::StrideController;
 use stride_core::model::Apex;
-use stride_core::plan::{Plan, PlanConfig};
+use stride_core::plan::{Plan, PlanConfig, PolicyDefinition};
 use stride_core::terrain::Terrain;
 use stride_ipc::wire::{build_list, ListController, ListView, WireError, FORMAT_VERSION};
 
 fn plan(collision: bool) -> Plan {
     let mut config = PlanConfig::default();
     if !collision {
-        config.collision = None;
+        config.policy.collision = None;
     }
     let terrain = Terrain::builtin("rough-10m").expect("builtin course");
     Plan::build(config, terrain, Apex::new(9.5, 1.3, 0.0)).expect("plan")
@@ -55,13 +55,13 @@ fn entries_are_sorted_and_the_segment_table_finds_them() {
 fn a_list_from_other_templates_or_format_is_refused() {
     let plan = plan(false);
     let list = build_list(&plan).expect("list");
-    let mut other = plan.config.clone();
+    let mut other = plan.config.policy.clone();
     other.templates.truncate(19);
     let controller = ListController::new(&other).expect("regions");
     let err = controller.view(&list.header, &list.entries).unwrap_err();
     assert!(matches!(err, WireError::Fingerprint { .. }), "{err}");
 
-    let controller = ListController::new(&plan.config).expect("regions");
+    let controller = ListController::new(&plan.config.policy).expect("regions");
     let mut h = list.header;
     h.format_version = FORMAT_VERSION + 1;
     let err = controller.view(&h, &list.entries).unwrap_err();
@@ -87,7 +87,7 @@ fn a_list_from_other_templates_or_format_is_refused() {
 
 #[test]
 fn corrupted_headers_are_refused_or_select_without_panicking() {
-    let config = PlanConfig::default();
+    let config = PolicyDefinition::default();
     let list = stride_ipc::wire::synthetic_list(5_000, &config).expect("list");
     let controller = ListController::new(&config).expect("regions");
     let mut rng = ChaCha8Rng::seed_from_u64(7);

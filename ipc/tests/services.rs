@@ -4,7 +4,7 @@
 use std::time::Duration;
 
 use stride_core::model::Apex;
-use stride_core::plan::PlanConfig;
+use stride_core::plan::{PlanConfig, PolicyDefinition};
 use stride_core::terrain::Region;
 use stride_ipc::service::{
     now_ns, ApexMsg, IpcError, IpcOptions, PlannerInbox, PlannerLink, PolicyPublisher,
@@ -30,7 +30,7 @@ fn wait_for_list(sub: &mut PolicySubscriber) -> Result<u64, IpcError> {
 #[test]
 fn a_list_planned_with_other_templates_is_refused_and_the_held_list_kept() {
     let o = options("fingerprint");
-    let config = PlanConfig::default();
+    let config = PolicyDefinition::default();
     let mut other = config.clone();
     other.templates.pop();
     let mut publisher = PolicyPublisher::new(&o).expect("publisher");
@@ -65,7 +65,7 @@ fn a_list_planned_with_other_templates_is_refused_and_the_held_list_kept() {
 #[test]
 fn versions_increase_and_a_late_subscriber_gets_the_history_after_update_connections() {
     let o = options("history");
-    let config = PlanConfig::default();
+    let config = PolicyDefinition::default();
     let mut publisher = PolicyPublisher::new(&o).expect("publisher");
     let list = synthetic_list(40_000, &config).expect("list");
     let mut last = 0;
@@ -158,7 +158,7 @@ fn the_controller_selects_on_the_shared_memory_slice_as_on_the_plan() {
     let plan = Plan::build(PlanConfig::default(), terrain, Apex::new(9.5, 1.3, 0.0)).expect("plan");
     let o = options("e2e");
     let mut publisher = PolicyPublisher::new(&o).expect("publisher");
-    let controller = ListController::new(&plan.config)
+    let controller = ListController::new(&plan.config.policy)
         .expect("regions")
         .with_terrain(plan.terrain.clone());
     let mut sub = PolicySubscriber::new(&o, Some(controller.fingerprint()), WAIT).expect("sub");
@@ -188,7 +188,7 @@ fn the_controller_selects_on_the_shared_memory_slice_as_on_the_plan() {
 #[test]
 fn an_empty_list_goes_through() {
     let o = options("empty");
-    let config = PlanConfig::default();
+    let config = PolicyDefinition::default();
     let mut publisher = PolicyPublisher::new(&o).expect("publisher");
     let mut sub =
         PolicySubscriber::new(&o, Some(config_fingerprint(&config)), WAIT).expect("subscriber");

@@ -4,13 +4,13 @@
 use crate::OnlinePlanner;
 use stride_core::list_source::{ListSource, SourceEntry};
 use stride_core::model::Apex;
-use stride_core::plan::PlanConfig;
+use stride_core::plan::PolicyDefinition;
 use stride_core::region::TemplateRegions;
 
 /// The online planner's deployment: its order and costs-to-goal.
 impl ListSource for OnlinePlanner {
-    fn config(&self) -> &PlanConfig {
-        &self.config().plan
+    fn policy_definition(&self) -> &PolicyDefinition {
+        &self.config().plan.policy
     }
     fn regions(&self) -> &[TemplateRegions] {
         self.regions()

@@ -223,7 +223,7 @@ impl PyPlan {
         else {
             return Ok(None);
         };
-        let params = self.plan.config.params;
+        let params = self.plan.config.policy.params;
         let hopper: Box<dyn Hopper> = match kind {
             ModelKind::Bhop => Box::new(Bhop { params }),
             ModelKind::Slip => Box::new(Slip {

@@ -16,7 +16,7 @@ use stride_core::collision::{CollisionError, CollisionParams, TerrainGeometry};
 use stride_core::deploy::PickBest;
 use stride_core::model::slip::SlipLimits;
 use stride_core::model::Apex;
-use stride_core::plan::{BroadPhase, Plan, PlanConfig, PlanError};
+use stride_core::plan::{BroadPhase, Plan, PlanConfig, PlanError, PolicyDefinition};
 use stride_core::region::{ShiftLimits, SlipAdjust};
 use stride_core::robust::Disturbance;
 use stride_core::terrain::Terrain;
@@ -81,17 +81,27 @@ impl PlanOptions {
             pick_best: self.pick_best,
             disturbance: self.disturbance,
             goal_tolerance: self.goal_box,
-            slip,
             min_goal_margin: self.min_goal_margin,
-            collision: self
-                .collision_pruning
-                .then(|| CollisionParams::default().with_body_radius(self.body_radius)),
+            policy: self.policy(slip),
             ..PlanConfig::default()
         }
     }
 
+    /// The policy definition of [`PlanOptions::config`]: what a controller
+    /// checks lists against and builds its regions from.
+    pub fn policy(&self, slip: Option<SlipAdjust>) -> PolicyDefinition {
+        PolicyDefinition {
+            slip,
+            collision: self
+                .collision_pruning
+                .then(|| CollisionParams::default().with_body_radius(self.body_radius)),
+            ..PolicyDefinition::default()
+        }
+    }
+
     /// [`PlanOptions::config`] with the online planner's `d_e` cap: what the
-    /// planner process plans with and the controller process checks lists against.
+    /// planner process plans with. Its policy definition is
+    /// [`PlanOptions::policy`], what the controller process checks lists against.
     pub fn online_config(&self, slip: Option<SlipAdjust>) -> PlanConfig {
         PlanConfig {
             edge_distance_cap: OnlineConfig::default().plan.edge_distance_cap,
@@ -265,7 +275,7 @@ impl RunOptions {
         if let (Some(s), Some(l)) = (slip.as_mut(), self.slip_limits) {
             s.limits = l;
         }
-        let params = PlanConfig::default().params;
+        let params = PolicyDefinition::default().params;
         let model: Box<dyn Hopper + Sync> = match self.model {
             ModelKind::Bhop => Box::new(Bhop { params }),
             ModelKind::Slip => Box::new(Slip {

@@ -55,7 +55,7 @@ fn small_sweep(noise: Noise, seed: u64, shard: Option<(usize, usize)>) -> SweepR
     };
     sweep(
         &Bhop {
-            params: plan.config.params,
+            params: plan.config.policy.params,
         },
         &plan,
         &setup,
@@ -240,7 +240,7 @@ fn oversized_grids_and_bad_shards_are_refused() {
     };
     let spec = small_sweep(Noise::default(), 1, None).spec;
     let bhop = Bhop {
-        params: plan.config.params,
+        params: plan.config.policy.params,
     };
     let r = sweep(&bhop, &plan, &setup, spec, Some((2, 2)), false);
     assert_eq!(r, Err(SweepError::Shard { k: 2, n: 2 }));

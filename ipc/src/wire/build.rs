@@ -124,14 +124,14 @@ pub fn prepare_list<'a>(src: &'a dyn ListSource) -> Result<PreparedList<'a>, Wir
         (e.situated.segment().index(), !sel, e.rank)
     });
     let goal = src.goal();
-    let config = src.config();
+    let policy = src.policy_definition();
     let mut header = PolicyListHeader {
         goal_y: goal.y,
         goal_z: goal.z,
         goal_ydot: goal.ydot,
         ..PolicyListHeader::default()
     };
-    write_model(&mut header, config)?;
+    write_model(&mut header, policy)?;
     fill_table(&mut header, order.len(), |i| {
         let (k, sel) = order[i];
         let s = items[k as usize].situated;

@@ -7,13 +7,13 @@ use stride_core::control::DeployedList;
 #[cfg(doc)]
 use stride_core::control::StrideController;
 use stride_core::model::{Apex, Params};
-use stride_core::plan::PlanConfig;
+use stride_core::plan::{PolicyDefinition, PolicyDefinitionError};
 use stride_core::policy::{PolicyId, SituatedPolicy};
 use stride_core::region::{Box3, TemplateRegions};
 use stride_core::terrain::Terrain;
 
 /// The controller's side of the list: the template regions built from the same
-/// [`PlanConfig`] as the planner's, and optionally the terrain for the
+/// [`PolicyDefinition`] as the planner's, and optionally the terrain for the
 /// collision-aware domain test ([`SituatedPolicy::domain_contains_on`](stride_core::policy::SituatedPolicy::domain_contains_on)).
 #[derive(Debug, Clone)]
 pub struct ListController {
@@ -24,26 +24,13 @@ pub struct ListController {
 }
 
 impl ListController {
-    /// Builds the template regions of `config` exactly as [`Plan::build`](stride_core::plan::Plan::build) does.
-    pub fn new(config: &PlanConfig) -> Result<Self, stride_core::region::RegionError> {
-        let regions = config
-            .templates
-            .iter()
-            .enumerate()
-            .map(|(i, t)| {
-                TemplateRegions::with_adjustment(
-                    i,
-                    *t,
-                    config.params,
-                    config.half_length,
-                    config.slip,
-                )
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+    /// Builds the template regions of `policy` exactly as [`Plan::build`](stride_core::plan::Plan::build)
+    /// does ([`PolicyDefinition::template_regions`], validation included).
+    pub fn new(policy: &PolicyDefinition) -> Result<Self, PolicyDefinitionError> {
         Ok(ListController {
-            params: config.params,
-            regions,
-            fingerprint: config_fingerprint(config),
+            params: policy.params,
+            regions: policy.template_regions()?,
+            fingerprint: config_fingerprint(policy),
             terrain: None,
         })
     }

@@ -3,7 +3,9 @@
 
 use super::PolicyListHeader;
 use stride_core::model::Params;
+#[cfg(doc)]
 use stride_core::plan::PlanConfig;
+use stride_core::plan::PolicyDefinition;
 use stride_core::template::Interval;
 
 /// 64-bit FNV-1a, byte-exact and the same in every language.
@@ -32,12 +34,14 @@ impl Fnv {
     }
 }
 
-/// The fingerprint of what the controller's domain test depends on: the hopper's
-/// parameters, the half segment length, every template (ranges and control
-/// limits), the SLIP adjustments, and whether (and with which body radius)
-/// collision pruning is on. FNV-1a 64 over the little-endian bytes of these
-/// numbers, in this order (`docs/IPC.md`).
-pub fn config_fingerprint(c: &PlanConfig) -> u64 {
+/// The fingerprint of what the controller's domain test depends on, the policy
+/// definition: the hopper's parameters, the half segment length, every template
+/// (ranges and control limits), the SLIP adjustments, and whether (and with
+/// which body radius) collision pruning is on. FNV-1a 64 over the little-endian
+/// bytes of these numbers, in this order (`docs/IPC.md`). The planner's other
+/// settings ([`PlanConfig`]'s weights, orders, margins) do not enter: they
+/// choose which policies a list holds, not how a controller tests them.
+pub fn config_fingerprint(c: &PolicyDefinition) -> u64 {
     let mut h = Fnv::new();
     h.bytes(b"stride-config-v1");
     params_into(&mut h, &c.params);

@@ -3,13 +3,13 @@
 //! copy of the planner's configuration ([`write_model`]).
 
 use super::{PolicyListHeader, TemplateRanges, WireError, MAX_TEMPLATES};
-use stride_core::plan::PlanConfig;
+use stride_core::plan::PolicyDefinition;
 
 /// Writes `c`'s parameters, half length, SLIP adjustments, collision radius and
 /// template ranges into the header's model block, and its
 /// [`config_fingerprint`](super::config_fingerprint). Fails if `c` has more
 /// than [`MAX_TEMPLATES`] templates.
-pub fn write_model(h: &mut PolicyListHeader, c: &PlanConfig) -> Result<(), WireError> {
+pub fn write_model(h: &mut PolicyListHeader, c: &PolicyDefinition) -> Result<(), WireError> {
     if c.templates.len() > MAX_TEMPLATES {
         return Err(WireError::TooManyTemplates {
             count: c.templates.len(),
@@ -70,14 +70,14 @@ mod tests {
     /// with and without collision pruning; and every covered number moves it.
     #[test]
     fn the_model_block_hashes_to_the_configurations_fingerprint() {
-        let bhop = PlanConfig::default();
-        let slip = PlanConfig {
+        let bhop = PolicyDefinition::default();
+        let slip = PolicyDefinition {
             slip: Some(SlipAdjust::default()),
-            ..PlanConfig::default()
+            ..PolicyDefinition::default()
         };
-        let no_collision = PlanConfig {
+        let no_collision = PolicyDefinition {
             collision: None,
-            ..PlanConfig::default()
+            ..PolicyDefinition::default()
         };
         let mut prints = Vec::new();
         for c in [bhop, slip, no_collision] {
@@ -90,7 +90,7 @@ mod tests {
         }
         prints.dedup();
         assert_eq!(prints.len(), 3, "three configurations, three fingerprints");
-        let mut many = PlanConfig::default();
+        let mut many = PolicyDefinition::default();
         many.templates = vec![many.templates[0]; MAX_TEMPLATES + 1];
         assert!(matches!(
             write_model(&mut PolicyListHeader::default(), &many),

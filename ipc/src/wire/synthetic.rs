@@ -4,22 +4,22 @@
 use super::{
     index_entries, write_model, PolicyEntry, PolicyList, PolicyListHeader, WireError, SEGMENT_SLOTS,
 };
-use stride_core::plan::PlanConfig;
+use stride_core::plan::PolicyDefinition;
 
 /// A list of `n` made-up entries for tests and benchmarks of the transport: 50
 /// entries a segment (at most [`SEGMENT_SLOTS`] segments), templates cycling
-/// through `config`'s, stamped with `config`'s model and fingerprint. Their domain boxes
+/// through `policy`'s, stamped with `policy`'s model and fingerprint. Their domain boxes
 /// are not those of real policies.
-pub fn synthetic_list(n: usize, config: &PlanConfig) -> Result<PolicyList, WireError> {
+pub fn synthetic_list(n: usize, policy: &PolicyDefinition) -> Result<PolicyList, WireError> {
     let per = n.div_ceil(SEGMENT_SLOTS).max(50);
-    let l = config.half_length;
-    let nt = config.templates.len().max(1);
+    let l = policy.half_length;
+    let nt = policy.templates.len().max(1);
     let mut entries: Vec<PolicyEntry> = (0..n)
         .map(|i| {
             let k = (i / per) as i64;
             let c = (k as f64 + 0.5) * 2.0 * l;
             let t = i % nt;
-            let (e, v) = config
+            let (e, v) = policy
                 .templates
                 .get(t)
                 .map_or(((0.0, 0.0), (0.0, 0.0)), |t| {
@@ -59,7 +59,7 @@ pub fn synthetic_list(n: usize, config: &PlanConfig) -> Result<PolicyList, WireE
         goal_z: 1.3,
         ..PolicyListHeader::default()
     };
-    write_model(&mut header, config)?;
+    write_model(&mut header, policy)?;
     index_entries(&mut header, &mut entries)?;
     Ok(PolicyList { header, entries })
 }

@@ -340,7 +340,7 @@ impl OnlinePlanner {
         let (open_lo, open_hi) = self.goal_window();
         let (lo, hi) = self.known.span()?;
         let s = &self.situated[id];
-        let l = self.config.plan.half_length;
+        let l = self.config.plan.policy.half_length;
         let r = &self.reach;
         let c = s.segment().center();
         let y = self.goal.y;
@@ -395,7 +395,7 @@ impl OnlinePlanner {
             return;
         };
         let r = self.reach;
-        let l = self.config.plan.half_length;
+        let l = self.config.plan.policy.half_length;
         let mut ss = Vec::new();
         let right = (
             b.1.min(a.1) + l + r.dom_lo - r.goal_hi - 0.1,

@@ -52,7 +52,7 @@ use stride_core::collision::{CollisionError, TerrainGeometry};
 use stride_core::index::{BandIndex, BoxIndex, FastMap, DEFAULT_BUCKET, POINT_YDOT_BUCKET};
 use stride_core::instantiate::ChoiceTable;
 use stride_core::model::{Apex, ModelError};
-use stride_core::plan::{ConfigError, PlanConfig, PlanError};
+use stride_core::plan::{ConfigError, PlanConfig, PlanError, PolicyDefinition};
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use stride_core::prepares::PreparesGraph;
 use stride_core::region::TemplateRegions;
@@ -271,9 +271,9 @@ struct Reach {
 }
 
 impl Reach {
-    /// The reach of `regions`' boxes, for segments of `plan`'s length.
-    fn of(regions: &[TemplateRegions], plan: &PlanConfig) -> Reach {
-        let l = plan.half_length;
+    /// The reach of `regions`' boxes, for segments of `policy`'s length.
+    fn of(regions: &[TemplateRegions], policy: &PolicyDefinition) -> Reach {
+        let l = policy.half_length;
         let fold = |f: &dyn Fn(&TemplateRegions) -> f64, min: bool| {
             regions.iter().map(f).fold(
                 if min {
@@ -290,7 +290,7 @@ impl Reach {
         let goal_hi = fold(&|r| r.goal_box.y.hi, false);
         let stride = fold(&|r| r.goal_box.y.hi - r.domain_box.y.lo, false)
             .max(fold(&|r| r.domain_box.y.hi - r.goal_box.y.lo, false));
-        let body = plan.collision.map_or(0.0, |c| c.body_radius);
+        let body = policy.collision.map_or(0.0, |c| c.body_radius);
         // A pair's flights run from liftoff near segment i to touchdown on a segment
         // j whose domain meets i's goal box; half a metre covers the stance shift.
         let pair = (goal_hi - dom_lo).max(dom_hi - goal_lo) + 2.0 * l + body + 0.5;
@@ -396,11 +396,11 @@ impl OnlinePlanner {
                 return Err(PlanError::Config(ConfigError::Negative { what, value: v }).into());
             }
         }
-        if let Some(c) = &config.plan.collision {
+        if let Some(c) = &config.plan.policy.collision {
             c.validate()?;
         }
         let regions = config.plan.template_regions()?;
-        let reach = Reach::of(&regions, &config.plan);
+        let reach = Reach::of(&regions, &config.plan.policy);
         let (bands, template_band) = velocity_bands(&regions);
         Ok(OnlinePlanner {
             domain_points: BandIndex::new(DEFAULT_BUCKET, bands),
@@ -527,7 +527,7 @@ impl OnlinePlanner {
             Some(t) => Some(Arc::new(t?)),
             None => None,
         };
-        self.geometry = match (&self.terrain, self.config.plan.collision) {
+        self.geometry = match (&self.terrain, self.config.plan.policy.collision) {
             (Some(t), Some(c)) if self.walls == viable::Walls::default() => {
                 Some(TerrainGeometry::new(t, c)?)
             }
@@ -540,7 +540,7 @@ impl OnlinePlanner {
     /// The slot of the global grid holding `y`, clamped so that its neighbours'
     /// indices stay in range (an infinite `y` gives the first or last slot).
     fn slot_of(&self, y: f64) -> i64 {
-        let w = 2.0 * self.config.plan.half_length;
+        let w = 2.0 * self.config.plan.policy.half_length;
         (y / w)
             .floor()
             .clamp(i64::MIN as f64 / 2.0, i64::MAX as f64 / 2.0) as i64
@@ -703,7 +703,7 @@ impl OnlinePlanner {
             entries,
             self.terrain.clone(),
             self.regions.clone(),
-            self.config.plan.params,
+            self.config.plan.policy.params,
             self.geometry.is_some(),
         )
     }

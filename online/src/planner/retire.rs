@@ -86,7 +86,7 @@ impl OnlinePlanner {
         // Keep the ground any live policy may read.
         let margin = self.reach.pair
             + self.config.plan.edge_distance_cap.unwrap_or(0.0)
-            + 2.0 * self.config.plan.half_length;
+            + 2.0 * self.config.plan.policy.half_length;
         let floor = self
             .slots
             .values()

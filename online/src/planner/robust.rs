@@ -71,7 +71,7 @@ impl OnlinePlanner {
     pub(super) fn cell_reach(&self) -> f64 {
         let r = &self.reach;
         r.dom_hi.max(-r.dom_lo)
-            + 2.0 * self.config.plan.half_length
+            + 2.0 * self.config.plan.policy.half_length
             + self.config.plan.disturbance.y
     }
 
@@ -132,7 +132,7 @@ impl OnlinePlanner {
     /// The situated policies the robust costs are solved over: those ahead of the
     /// robot (towards the goal), less what it keeps behind; all without a robot.
     fn robust_window(&self) -> Vec<SituatedId> {
-        let w = 2.0 * self.config.plan.half_length;
+        let w = 2.0 * self.config.plan.policy.half_length;
         let back = self.config.keep_behind + w;
         let Some(z) = self.robot else {
             return self.situated.keys().collect();
@@ -266,7 +266,7 @@ impl OnlinePlanner {
         let span = self.known.span();
         let d = self.config.frontier_depth
             + self.config.plan.disturbance.y
-            + 2.0 * self.config.plan.half_length;
+            + 2.0 * self.config.plan.policy.half_length;
         move |c: f64| match span {
             Some((lo, hi)) => (open_hi && c >= hi - d) || (open_lo && c <= lo + d),
             None => false,

@@ -98,7 +98,7 @@ impl OnlinePlanner {
     /// Step 1: the segment slots whose existence, height or capped `d_e` a change may
     /// have moved.
     fn slots_to_recheck(&self, changed: &[(f64, f64)]) -> BTreeSet<i64> {
-        let l = self.config.plan.half_length;
+        let l = self.config.plan.policy.half_length;
         let w = 2.0 * l;
         let cap = self.config.plan.edge_distance_cap.unwrap_or(f64::INFINITY);
         let mut ks: BTreeSet<i64> = BTreeSet::new();
@@ -141,7 +141,7 @@ impl OnlinePlanner {
         ks: BTreeSet<i64>,
         report: &mut UpdateReport,
     ) -> (Fresh, Vec<i64>) {
-        let l = self.config.plan.half_length;
+        let l = self.config.plan.policy.half_length;
         let w = 2.0 * l;
         let mut fresh_situated: Vec<SituatedId> = Vec::new();
         let mut edge_changed: Vec<i64> = Vec::new();
@@ -334,7 +334,7 @@ impl OnlinePlanner {
         }
         fresh_instances.sort();
         let mut recheck = self.facts_into_fresh(fresh, &fresh_instances);
-        if self.config.plan.collision.is_some() {
+        if self.config.plan.policy.collision.is_some() {
             for &(a, b) in changed {
                 recheck.extend(self.facts_reading(a, b, fresh, &fresh_instances));
             }
@@ -674,7 +674,9 @@ impl OnlinePlanner {
         let r = &self.regions[sp.template()];
         r.domain_contains(sp.to_local(inst.goal))
             && match (&self.geometry, &self.terrain) {
-                (Some(_), Some(t)) => sp.descent_is_clear(&self.config.plan.params, t, inst.goal),
+                (Some(_), Some(t)) => {
+                    sp.descent_is_clear(&self.config.plan.policy.params, t, inst.goal)
+                }
                 (Some(_), None) => false,
                 (None, _) => true,
             }
@@ -702,7 +704,7 @@ impl OnlinePlanner {
     /// reaching back to `b`; a domain holds goals at most `dom_lo`/`dom_hi` from
     /// its segment's centre.
     fn fall_band(&self, a: f64, b: f64, fresh: &[SituatedId]) -> (f64, f64) {
-        let w = 2.0 * self.config.plan.half_length;
+        let w = 2.0 * self.config.plan.policy.half_length;
         let survives = |slot: &&Slot| {
             slot.situated
                 .first()
@@ -752,7 +754,7 @@ impl OnlinePlanner {
             (None, _) => Some(None),
         };
         let tol = self.config.plan.goal_tolerance;
-        let params = &self.config.plan.params;
+        let params = &self.config.plan.policy.params;
         let holds = ground.and_then(|t| goal_in_box(&sp, r, params, t, self.goal, tol));
         let old = self.goal_instance.get(s).copied();
         if let Some(a) = old {

@@ -182,7 +182,7 @@ impl OnlinePlanner {
         let Some((lo, hi)) = self.known.span() else {
             return (f64::NEG_INFINITY, f64::INFINITY);
         };
-        let back = self.config.keep_behind + 2.0 * self.config.plan.half_length;
+        let back = self.config.keep_behind + 2.0 * self.config.plan.policy.half_length;
         match (open_lo, open_hi, self.robot) {
             (false, true, r) => (
                 r.map_or(hi - VIABLE_DEPTH, |r| (r.y - back).min(hi - VIABLE_DEPTH)),
@@ -259,7 +259,7 @@ impl OnlinePlanner {
             return (true, true);
         };
         let r = &self.reach;
-        let l = self.config.plan.half_length;
+        let l = self.config.plan.policy.half_length;
         let tol = self.config.plan.goal_tolerance;
         let y = self.goal.y;
         // Candidates' centres lie in [y − tol − goal_hi, y + tol − goal_lo]; a slot

@@ -3,7 +3,7 @@
 
 use super::args::{apex, ModelKind, PlanArgs};
 use super::bounds::{steps, tolerance, unit, within};
-use super::online_args::{online_plan_config, sensor_range, OnlineArgs};
+use super::online_args::{sensor_range, OnlineArgs};
 use anyhow::Context;
 use clap::Args;
 use serde::Serialize;
@@ -267,16 +267,17 @@ impl ControllerCmd {
         quiet_logs();
         let truth = self.plan.load_terrain()?;
         let goal = self.plan.goal_on(&truth);
-        let config = online_plan_config(&self.plan, slip_adjust(self.model));
+        // All the controller needs of the planner's configuration.
+        let policy = self.plan.options().policy(slip_adjust(self.model));
         let o = IpcOptions::with_prefix(self.prefix.clone());
         let deadline = Duration::from_millis(self.deadline_ms);
-        let sub = PolicySubscriber::new(&o, Some(config_fingerprint(&config)), deadline)?;
+        let sub = PolicySubscriber::new(&o, Some(config_fingerprint(&policy)), deadline)?;
         let link = PlannerLink::new(&o)?;
         let geometry = stride_core::collision::TerrainGeometry::new(
             &truth,
-            config.collision.unwrap_or_default(),
+            policy.collision.unwrap_or_default(),
         )?;
-        let controller = ListController::new(&config)?.with_terrain(truth.clone());
+        let controller = ListController::new(&policy)?.with_terrain(truth.clone());
         let mut pol = IpcPolicies::new(
             sub,
             link,
@@ -317,10 +318,10 @@ impl ControllerCmd {
         };
         let model: Box<dyn Hopper> = match self.model {
             ModelKind::Bhop => Box::new(Bhop {
-                params: config.params,
+                params: policy.params,
             }),
             ModelKind::Slip => Box::new(Slip {
-                params: config.params,
+                params: policy.params,
                 limits: SlipLimits::default(),
             }),
         };

@@ -4,7 +4,6 @@ use super::args::PlanArgs;
 use super::bounds::{coordinate, positive_up_to, within};
 use clap::{Args, ValueEnum};
 use stride_core::model::Apex;
-use stride_core::plan::PlanConfig;
 use stride_core::region::SlipAdjust;
 use stride_core::terrain::Terrain;
 use stride_online::sensing::{Sensor, MAX_RANGE};
@@ -122,13 +121,6 @@ impl OnlineArgs {
     pub fn sensor(&self, truth: &Terrain, height_noise: f64, seed: u64) -> anyhow::Result<Sensor> {
         Ok(self.options().sensor(truth, height_noise, seed)?)
     }
-}
-
-/// The planner configuration `p` asks for, with the online planner's `d_e` cap:
-/// what the planner process plans with and the controller process checks lists
-/// against (their fingerprints must agree).
-pub fn online_plan_config(p: &PlanArgs, slip: Option<SlipAdjust>) -> PlanConfig {
-    p.options().online_config(slip)
 }
 
 /// This process's peak resident memory, MB (Linux `VmHWM`), if known.

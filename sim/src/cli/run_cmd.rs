@@ -147,7 +147,7 @@ impl RunCmd {
             );
             let boxes = policy_boxes(&e.plan, &r);
             let pic = RunPicture {
-                rho0: e.plan.config.params.rho0,
+                rho0: e.plan.config.policy.params.rho0,
                 boxes: &boxes,
                 ..picture(&e.base.truth, &r, g, &title, &summary)
             };

@@ -101,7 +101,7 @@ impl Grid {
                 let (y0, y1) = plan.terrain.span();
                 let hs = plan.terrain.regions().iter().map(|r| r.height);
                 let (hmin, hmax) = hs.fold((f64::MAX, f64::MIN), |(a, b), h| (a.min(h), b.max(h)));
-                let rho0 = plan.config.params.rho0;
+                let rho0 = plan.config.policy.params.rho0;
                 let zmax_rel = plan
                     .regions
                     .iter()
