@@ -24,8 +24,9 @@ pub struct ListController {
 }
 
 impl ListController {
-    /// Builds the template regions of `policy` exactly as [`Plan::build`](stride_core::plan::Plan::build)
-    /// does ([`PolicyDefinition::template_regions`], validation included).
+    /// Builds the template regions of `policy` exactly as
+    /// [`Plan::build`](stride_core::plan::Plan::build) does
+    /// ([`PolicyDefinition::template_regions`], validation included).
     pub fn new(policy: &PolicyDefinition) -> Result<Self, PolicyDefinitionError> {
         Ok(ListController {
             params: policy.params,
