@@ -182,3 +182,37 @@ impl<'a> DeployedList for SharedList<'a> {
         e.is_goal_policy()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The controller refuses a definition the planner would refuse, instead of
+    /// building regions from it (it used to skip the planner's validation).
+    #[test]
+    fn a_definition_the_planner_refuses_builds_no_controller() {
+        let flat = PolicyDefinition {
+            half_length: 0.0,
+            ..PolicyDefinition::default()
+        };
+        assert!(matches!(
+            ListController::new(&flat),
+            Err(PolicyDefinitionError::HalfLength(_))
+        ));
+        let mut massless = PolicyDefinition::default();
+        massless.params.mass = 0.0;
+        assert!(matches!(
+            ListController::new(&massless),
+            Err(PolicyDefinitionError::Params(_))
+        ));
+        let c = ListController::new(&PolicyDefinition::default()).expect("default");
+        assert_eq!(
+            c.regions().len(),
+            PolicyDefinition::default().templates.len()
+        );
+        assert_eq!(
+            c.fingerprint(),
+            config_fingerprint(&PolicyDefinition::default())
+        );
+    }
+}
