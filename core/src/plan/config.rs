@@ -1,6 +1,8 @@
 //! What the planner is built from ([`PlanConfig`]: a [`PolicyDefinition`] and
 //! the planner's knobs), and why a configuration is refused ([`ConfigError`]).
 
+#[cfg(doc)]
+use super::Plan;
 use super::{PlanError, PolicyDefinition, PolicyDefinitionError};
 use crate::deploy::PickBest;
 use crate::region::TemplateRegions;
