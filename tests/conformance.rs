@@ -6,9 +6,11 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::collections::HashMap;
 use stride_core::control::{DeployedList, Selection, StrideController};
 use stride_core::model::Apex;
 use stride_core::plan::{Plan, PlanConfig};
+use stride_core::policy::PolicyId;
 use stride_core::region::Box3;
 use stride_core::template::Interval;
 use stride_core::terrain::Terrain;
@@ -59,10 +61,18 @@ fn samples<L: DeployedList>(list: &L, n: usize, seed: u64) -> Vec<Apex> {
         .collect()
 }
 
-/// The candidate of a selection, found by walking the whole list.
-fn candidate_of<L: DeployedList>(list: &L, s: &Selection) -> L::Candidate {
-    list.in_order()
-        .find(|&c| list.policy(c) == s.policy)
+/// Every candidate of the list by its policy id, from one walk of the whole list.
+fn by_policy<L: DeployedList>(list: &L) -> HashMap<PolicyId, L::Candidate> {
+    let mut all = HashMap::new();
+    for c in list.in_order() {
+        all.entry(list.policy(c)).or_insert(c);
+    }
+    all
+}
+
+/// The candidate of a selection.
+fn candidate_of<C: Copy>(all: &HashMap<PolicyId, C>, s: &Selection) -> C {
+    *all.get(&s.policy)
         .expect("a selection names a listed policy")
 }
 
@@ -95,6 +105,7 @@ fn nearest_recoverable<L: DeployedList>(list: &L, z: Apex) -> Option<(f64, u32, 
 /// The suite: run on `n` seeded samples of `list`.
 fn conformance<L: DeployedList>(list: &L, n: usize, seed: u64) -> Seen {
     let ctl = StrideController::new(list);
+    let all = by_policy(list);
     let mut seen = Seen::default();
     for z in samples(list, n, seed) {
         seen.samples += 1;
@@ -103,7 +114,7 @@ fn conformance<L: DeployedList>(list: &L, n: usize, seed: u64) -> Seen {
         assert_eq!(sel, ctl.select_by_scan(z), "index and scan differ at {z:?}");
         if let Some(s) = sel {
             seen.selected += 1;
-            let c = candidate_of(list, &s);
+            let c = candidate_of(&all, &s);
             assert_eq!(list.rank(c), s.rank);
             let sp = list.situated(c);
             let r = &list.regions()[sp.template()];
@@ -130,6 +141,7 @@ fn conformance<L: DeployedList>(list: &L, n: usize, seed: u64) -> Seen {
         for eps in [0.0, -1.0, f64::NAN] {
             assert_eq!(ctl.select_with_recovery(z, eps), sel, "eps {eps} at {z:?}");
         }
+        ranked_agrees(list, &all, &ctl, z, rec);
     }
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         for z in [
@@ -151,6 +163,47 @@ fn conformance<L: DeployedList>(list: &L, n: usize, seed: u64) -> Seen {
         seen.samples
     );
     seen
+}
+
+/// The controller's ranked candidates at `z`: Fig. 8's (or the recovered)
+/// selection first, the domains containing `z` by rank before the near ones, each
+/// domain within `EPS` of `z`, no policy twice.
+fn ranked_agrees<L: DeployedList>(
+    list: &L,
+    by_id: &HashMap<PolicyId, L::Candidate>,
+    ctl: &StrideController<'_, L>,
+    z: Apex,
+    rec: Option<Selection>,
+) {
+    let all = ctl.ranked(z, EPS);
+    assert_eq!(
+        all.first().copied(),
+        rec,
+        "ranked's first is not the selection at {z:?}"
+    );
+    let cands: Vec<L::Candidate> = all.iter().map(|s| candidate_of(by_id, s)).collect();
+    let inside: Vec<bool> = cands.iter().map(|&c| ctl.domain_holds(c, z)).collect();
+    let n_in = inside.iter().take_while(|&&i| i).count();
+    assert!(
+        !inside[n_in..].contains(&true),
+        "a containing domain after a near one at {z:?}"
+    );
+    assert!(
+        all[..n_in].windows(2).all(|w| w[0].rank < w[1].rank),
+        "containing domains out of rank order at {z:?}"
+    );
+    for ((s, &c), &inside) in all.iter().zip(&cands).zip(&inside) {
+        let sp = list.situated(c);
+        let m = sp.domain_margin(&list.regions()[sp.template()], z);
+        assert!(inside || m > -EPS, "{s:?} is {m} from {z:?}, beyond {EPS}");
+        let twice = all.iter().filter(|o| o.policy == s.policy).count();
+        assert_eq!(twice, 1, "{s:?} listed {twice} times at {z:?}");
+    }
+    assert_eq!(
+        ctl.ranked(z, 0.0).len(),
+        n_in,
+        "eps 0 offered a near domain at {z:?}"
+    );
 }
 
 fn plan_without_collision() -> Plan {

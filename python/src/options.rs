@@ -145,6 +145,8 @@ impl RunKw<'_> {
             recovery: within("recovery", self.recovery, 0.0, MAX_TOLERANCE)?,
             compensation: within("compensation", self.compensation, 0.0, 1.0)?,
             goal_tolerance: within("goal_tolerance", self.goal_tolerance, 0.0, MAX_TOLERANCE)?,
+            // The CLI's default (`--no-predict` has no keyword yet).
+            predict: true,
         })
     }
 }

@@ -161,6 +161,9 @@ pub struct RunOptions {
     pub compensation: f64,
     /// Max-norm distance to the goal that counts as reaching it.
     pub goal_tolerance: f64,
+    /// Predict each stride on the planner's map and skip policies whose stride
+    /// would fail ([`SimConfig::predict`]); `false` is Fig. 8's choice.
+    pub predict: bool,
 }
 
 impl Default for RunOptions {
@@ -174,6 +177,7 @@ impl Default for RunOptions {
             recovery: 0.1,
             compensation: 0.0,
             goal_tolerance: 0.05,
+            predict: true,
         }
     }
 }
@@ -279,6 +283,7 @@ impl RunOptions {
             path_samples,
             recovery: self.recovery,
             compensation: self.compensation,
+            predict: self.predict,
         };
         let collision = CollisionParams::default().with_body_radius(plan.body_radius);
         let geometry = TerrainGeometry::new(&truth, collision)?;
@@ -453,6 +458,7 @@ pub fn sweep_options(
         }),
         sensor_behind: online.map(|o| o.sensor_behind),
         keep_behind: online.map(|o| o.keep_behind),
+        predict: base.config.predict,
     }
 }
 

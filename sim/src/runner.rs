@@ -37,6 +37,14 @@ pub struct SimConfig {
     /// exponential average with this weight on the newest stride) and aims that much
     /// beyond the next goal. 0: off, as in the paper.
     pub compensation: f64,
+    /// Predict each stride before taking it: the controller flies the stride it
+    /// is about to command on the terrain as the planner knows it (from the
+    /// measured apex, without disturbance) and, when that stride would strike
+    /// the ground or end outside every deployed domain, takes the next policy of
+    /// [`StrideController::ranked`] whose predicted stride does neither (the
+    /// first one if none does). For the SLIP on BHop plans (Section VII), whose
+    /// strides the plan only approximates. `false`: Fig. 8's choice, always.
+    pub predict: bool,
 }
 
 impl Default for SimConfig {
@@ -47,6 +55,7 @@ impl Default for SimConfig {
             path_samples: 16,
             recovery: 0.0,
             compensation: 0.0,
+            predict: false,
         }
     }
 }
@@ -112,6 +121,16 @@ pub trait Policies {
     /// flat ground around it as the planner knows it
     /// ([`StrideController::foothold`]).
     fn foothold(&self, sel: &Selection) -> Foothold;
+    /// Every policy for `z` in the controller's order of preference
+    /// ([`StrideController::ranked`]); the first is [`Policies::select`]'s.
+    fn candidates(&self, z: Apex, recovery: f64) -> Vec<Selection> {
+        self.select(z, recovery).into_iter().collect()
+    }
+    /// The terrain as the planner knows it and its solid geometry, where a
+    /// stride can be predicted ([`SimConfig::predict`]); `None`: no prediction.
+    fn known_world(&self) -> Option<(&Terrain, &TerrainGeometry)> {
+        None
+    }
 }
 
 /// A static plan's stride controller.
@@ -127,6 +146,12 @@ impl Policies for StaticPolicies<'_> {
     }
     fn foothold(&self, sel: &Selection) -> Foothold {
         StrideController::new(self.0).foothold(sel)
+    }
+    fn candidates(&self, z: Apex, recovery: f64) -> Vec<Selection> {
+        StrideController::new(self.0).ranked(z, recovery)
+    }
+    fn known_world(&self) -> Option<(&Terrain, &TerrainGeometry)> {
+        (self.0.geometry.as_ref()).map(|g| (&self.0.terrain, g))
     }
 }
 
@@ -261,17 +286,15 @@ impl Loop<'_> {
             .map_err(|e| failed(Failure::Setup, e.to_string()))?;
         self.aim.learn(measured);
         self.policies.at_apex(z, measured);
-        let Some(sel) = self.policies.select(measured, cfg.recovery) else {
+        let Some((sel, u)) = self.choose(measured) else {
             let why = format!(
                 "measured apex [{:.3}, {:.3}, {:.3}] is outside every deployed policy's domain",
                 measured.y, measured.z, measured.ydot
             );
             return Err(failed(Failure::NoPolicy, why));
         };
-        let aim = self.aim.aim_at(sel.goal);
-        let foothold = self.policies.foothold(&sel);
-        let u = (self.model.control(measured, aim, &foothold))
-            .map_err(|e| failed(Failure::NoPolicy, format!("deadbeat control failed: {e}")))?;
+        let u =
+            u.map_err(|e| failed(Failure::NoPolicy, format!("deadbeat control failed: {e}")))?;
         self.res.controls.push(u);
         self.res.policies.push(sel.policy.to_bits());
         self.res.goals.push(sel.goal.to_array());
@@ -286,6 +309,62 @@ impl Loop<'_> {
             return Err(End::Reached(next));
         }
         Ok(next)
+    }
+}
+
+impl Loop<'_> {
+    /// The policy and control for the measured apex: Fig. 8's selection, or with
+    /// [`SimConfig::predict`] the first candidate whose predicted stride lands in
+    /// a deployed domain (or completes a goal policy) without a collision.
+    fn choose(&mut self, measured: Apex) -> Option<(Selection, Result<[f64; 3], ControlError>)> {
+        let cfg = self.world.config;
+        let control = |l: &Self, sel: &Selection| {
+            let aim = l.aim.peek(sel.goal);
+            let foothold = l.policies.foothold(sel);
+            l.model.control(measured, aim, &foothold)
+        };
+        let chosen = match (cfg.predict, self.policies.known_world()) {
+            (true, Some(_)) => {
+                let all = self.policies.candidates(measured, cfg.recovery);
+                let pick = (all.iter())
+                    .map(|sel| (*sel, control(self, sel)))
+                    .find(|(sel, u)| {
+                        u.as_ref()
+                            .is_ok_and(|u| self.predicts_well(measured, u, sel))
+                    });
+                pick.or_else(|| all.first().map(|s| (*s, control(self, s))))
+            }
+            _ => (self.policies.select(measured, cfg.recovery)).map(|s| (s, control(self, &s))),
+        }?;
+        self.aim.aim_at(chosen.0.goal);
+        Some(chosen)
+    }
+
+    /// Whether the stride `u` from `measured` towards `sel`, flown without
+    /// disturbance on the terrain as the planner knows it, ends in an apex some
+    /// deployed policy accepts (or completes a goal policy) without a collision.
+    fn predicts_well(&self, measured: Apex, u: &[f64; 3], sel: &Selection) -> bool {
+        let Some((terrain, geometry)) = self.policies.known_world() else {
+            return true;
+        };
+        let world = World {
+            terrain,
+            geometry,
+            noise: Noise::default(),
+            config: SimConfig {
+                path_samples: 0,
+                ..self.world.config
+            },
+        };
+        let mut scratch = started_at(measured);
+        match stride(self.model, &world, &mut scratch, measured, u, sel) {
+            Ok(next) => {
+                sel.is_goal_policy
+                    || next.max_abs_diff(self.goal) <= world.config.goal_tolerance
+                    || self.policies.select(next, world.config.recovery).is_some()
+            }
+            Err(_) => false,
+        }
     }
 }
 
@@ -317,10 +396,15 @@ impl Compensation {
     }
 
     /// Where to aim for the policy goal `goal`: the goal plus the bias.
-    fn aim_at(&mut self, goal: Apex) -> Apex {
-        self.last_goal = Some(goal);
+    fn peek(&self, goal: Apex) -> Apex {
         let b = self.bias;
         Apex::new(goal.y + b[0], goal.z + b[1], goal.ydot + b[2])
+    }
+
+    /// [`Compensation::peek`], remembering `goal` as the one aimed at.
+    fn aim_at(&mut self, goal: Apex) -> Apex {
+        self.last_goal = Some(goal);
+        self.peek(goal)
     }
 }
 

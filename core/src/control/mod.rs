@@ -124,28 +124,68 @@ impl<'a, L: DeployedList> StrideController<'a, L> {
         if let Some(s) = self.select(z) {
             return Some(s);
         }
-        if eps.is_nan() || eps <= 0.0 || z.check_finite().is_err() {
-            return None;
+        self.near(z, eps)
+            .first()
+            .map(|&(_, _, c)| self.selection(c))
+    }
+
+    /// Every policy the controller could steer `z` by, in the order it prefers
+    /// them: the deployed domains containing `z` by rank (the first is
+    /// [`StrideController::select`]'s), then the domains `z` is within `eps` of,
+    /// nearest first, as [`StrideController::select_with_recovery`] ranks them (so
+    /// the first entry is always its answer).
+    ///
+    /// Fig. 8 takes the first; a controller that can predict a stride (the SLIP
+    /// running BHop plans, Section VII) may skip those it predicts to fail.
+    pub fn ranked(&self, z: Apex, eps: f64) -> Vec<Selection> {
+        if z.check_finite().is_err() {
+            return Vec::new();
         }
-        let (l, ground) = (self.list, self.list.known_ground()?);
+        let mut inside: Vec<(u32, L::Candidate)> = Vec::new();
+        self.list.for_each_containing(z, |c| {
+            if self.domain_holds(c, z) {
+                inside.push((self.list.rank(c), c));
+            }
+        });
+        inside.sort_by_key(|&(r, _)| r);
+        let mut out: Vec<Selection> = inside.iter().map(|&(_, c)| self.selection(c)).collect();
+        for (_, _, c) in self.near(z, eps) {
+            let s = self.selection(c);
+            if !out.iter().any(|o| o.policy == s.policy) {
+                out.push(s);
+            }
+        }
+        out
+    }
+
+    /// The deployed policies whose domain `z` is within `eps` of (by the domain
+    /// margin `d_g` of (34); a domain containing `z` by (41) alone counts), whose fall from `z` lands on their
+    /// flat ground as the list knows it: nearest first, ties to the lower rank.
+    fn near(&self, z: Apex, eps: f64) -> Vec<(f64, u32, L::Candidate)> {
+        let mut out = Vec::new();
+        if eps.is_nan() || eps <= 0.0 || z.check_finite().is_err() {
+            return out;
+        }
+        let l = self.list;
+        let Some(ground) = l.known_ground() else {
+            return out;
+        };
         let q = Box3::around(z, eps);
-        let mut best: Option<(f64, u32, L::Candidate)> = None;
         l.for_each_meeting(&q, |c| {
             let sp = l.situated(c);
             let Some(r) = l.regions().get(sp.template()) else {
                 return;
             };
-            let (m, rank) = (sp.domain_margin(r, z), l.rank(c));
-            let better = best.is_none_or(|(bm, br, _)| m > bm || (m == bm && rank < br));
+            let m = sp.domain_margin(r, z);
             if m > -eps
-                && better
                 && sp.domain_box().intersects(&q)
                 && sp.descent_reaches_its_ground(l.params(), ground, z)
             {
-                best = Some((m, rank, c));
+                out.push((m, l.rank(c), c));
             }
         });
-        best.map(|(_, _, c)| self.selection(c))
+        out.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        out
     }
 
     /// STRIDECONTROL of Fig. 8 as written: scan the whole list in order.

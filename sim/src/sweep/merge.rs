@@ -97,6 +97,7 @@ fn option_of(field: &str) -> Option<&'static str> {
             "slip_limits" => "--slip-limits",
             "sensor_behind" => "--sensor-behind",
             "keep_behind" => "--keep-behind",
+            "predict" => "--no-predict",
             _ => return None,
         },
         _ => return None,

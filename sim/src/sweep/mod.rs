@@ -107,6 +107,11 @@ pub struct SweepOptions {
     /// The online planner's retirement distance, m; `None` for the static plan.
     #[serde(default)]
     pub keep_behind: Option<f64>,
+    /// Whether the controller predicted each stride on the planner's map
+    /// (`--no-predict` turns it off); `false` in parts written before it existed,
+    /// whose controllers did not.
+    #[serde(default)]
+    pub predict: bool,
 }
 
 /// A digest of `terrain`'s ground (FNV-1a over its regions' bits, hex): equal for
