@@ -11,8 +11,10 @@
 use crate::runner::Policies;
 use serde::Serialize;
 use std::time::Instant;
+use stride_core::collision::TerrainGeometry;
 use stride_core::control::{Foothold, Selection, StrideController};
 use stride_core::model::Apex;
+use stride_core::terrain::Terrain;
 use stride_online::sensing::Sensor;
 use stride_online::snapshot::PolicyList;
 use stride_online::{OnlineError, OnlinePlanner};
@@ -102,5 +104,13 @@ impl Policies for OnlinePolicies {
 
     fn foothold(&self, sel: &Selection) -> Foothold {
         StrideController::new(&self.list).foothold(sel)
+    }
+
+    fn candidates(&self, z: Apex, recovery: f64) -> Vec<Selection> {
+        StrideController::new(&self.list).ranked(z, recovery)
+    }
+
+    fn known_world(&self) -> Option<(&Terrain, &TerrainGeometry)> {
+        Some((self.planner.terrain()?.as_ref(), self.planner.geometry()?))
     }
 }

@@ -601,6 +601,12 @@ impl OnlinePlanner {
         self.terrain.as_ref()
     }
 
+    /// The collision geometry of the known terrain as planned on (`None` before
+    /// any ground is known, or without collision pruning).
+    pub fn geometry(&self) -> Option<&TerrainGeometry> {
+        self.geometry.as_ref()
+    }
+
     /// The known terrain's merged patches.
     pub fn known(&self) -> &KnownTerrain {
         &self.known
