@@ -200,6 +200,136 @@ fn body_hits_before(
     Ok(())
 }
 
+/// The stance integration in progress: the DOP853 integrator on [`Spring`],
+/// the event-refinement steps it does not count itself, and the longest leg
+/// seen since the bottom (reported by [`SlipError::NoLiftoff`]).
+struct StanceRun {
+    ode: Dop853<Spring>,
+    extra_steps: usize,
+    rho_max: f64,
+}
+
+/// The step on which a phase event (or the body at the ground) was found: the
+/// time at the step's start, the step, and the event's fraction of it
+/// (`∞` when only the ground was reached).
+struct EventStep {
+    t_prev: f64,
+    last: Step,
+    s_event: f64,
+}
+
+impl StanceRun {
+    /// Compression from the touchdown state `x0` relative to the toe, spring `k_c`.
+    fn new(p: &Params, u: SlipControl, x0: State) -> Self {
+        let sys = Spring {
+            k_over_m: u.k_c / p.mass,
+            rho0: p.rho0,
+            g: p.g,
+        };
+        StanceRun {
+            ode: Dop853::new(sys, TOL, TOL, 0.0, x0, initial_step(p, u.k_c)),
+            extra_steps: 0,
+            rho_max: f64::NAN,
+        }
+    }
+
+    /// Integrates until `phase` crosses to `phase > 0` or the body reaches the
+    /// ground (refused unless after the phase event), at most
+    /// [`MAX_STANCE_TIME`]; `track_rho` keeps `rho_max` up to date.
+    fn next_event(
+        &mut self,
+        phase: impl Fn(&State) -> f64,
+        track_rho: bool,
+    ) -> Result<EventStep, SlipError> {
+        let ground = |x: &State| x[1];
+        loop {
+            if self.ode.t >= MAX_STANCE_TIME * (1.0 - 1e-12) {
+                return Err(SlipError::NoLiftoff {
+                    time_limit: MAX_STANCE_TIME,
+                    rho_max: self.rho_max,
+                });
+            }
+            let t_prev = self.ode.t;
+            self.ode
+                .advance(MAX_STANCE_TIME - t_prev)
+                .map_err(|f| integrator_error(t_prev, f))?;
+            let last = self.ode.last;
+            let (x_prev, x) = (last.x0, last.x1);
+            let (gp, gc) = (phase(&x_prev), phase(&x));
+            let event = crossed_up(gp, gc);
+            let (hp, hc) = (ground(&x_prev), ground(&x));
+            let hit = hp > 0.0 && hc <= 0.0;
+            if !event && !hit {
+                if track_rho {
+                    self.rho_max = self.rho_max.max(x[0].hypot(x[1]));
+                }
+                continue;
+            }
+            let s_event = if event {
+                locate(&last, &phase, gp, gc)
+            } else {
+                f64::INFINITY
+            };
+            if hit {
+                body_hits_before(&last, t_prev, (hp, hc), s_event)?;
+            }
+            return Ok(EventStep {
+                t_prev,
+                last,
+                s_event,
+            });
+        }
+    }
+
+    /// Compression with `k_c` up to the bottom, the first `q·v = ρ ρ̇ = 0`;
+    /// returns its time and state.
+    fn compress_to_bottom(&mut self, tol: f64) -> Result<(f64, State), SlipError> {
+        let at = self.next_event(q_dot_v, false)?;
+        // d(q·v)/dt = |v|² + q·q̈.
+        let g = |x: &State, f: &State| {
+            (
+                q_dot_v(x),
+                x[2] * x[2] + x[3] * x[3] + x[0] * f[2] + x[1] * f[3],
+            )
+        };
+        let (he, xb) = refine(
+            &self.ode.sys,
+            &at.last,
+            at.s_event,
+            g,
+            tol,
+            &mut self.extra_steps,
+        );
+        Ok((at.t_prev + he, xb))
+    }
+
+    /// Switches the spring to `k_d` at the bottom `(tb, xb)` and restarts there.
+    fn switch_spring(&mut self, p: &Params, u: SlipControl, (tb, xb): (f64, State)) {
+        self.rho_max = xb[0].hypot(xb[1]);
+        self.ode.sys.k_over_m = u.k_d / p.mass;
+        // Keep the step the controller found, shorter for a stiffer spring.
+        let h_max = self.ode.h * (u.k_c / u.k_d).sqrt().min(1.0);
+        self.ode.restart(tb, xb, h_max);
+    }
+
+    /// Decompression with `k_d` up to liftoff, `|q|² = ρ0²`; returns its time
+    /// and state.
+    fn decompress_to_liftoff(&mut self, rho0_sq: f64, tol: f64) -> Result<(f64, State), SlipError> {
+        let ext = |x: &State| x[0] * x[0] + x[1] * x[1] - rho0_sq;
+        let at = self.next_event(ext, true)?;
+        let g = |x: &State, _: &State| (ext(x), 2.0 * q_dot_v(x));
+        let (he, xl) = refine(
+            &self.ode.sys,
+            &at.last,
+            at.s_event,
+            g,
+            tol,
+            &mut self.extra_steps,
+        );
+        Ok((at.t_prev + he, xl))
+    }
+}
+
 /// SLIP stance (10) from a touchdown state of the body on flat ground of height
 /// `h`, the toe at the touchdown position `(td.y + ρ0 sin θ_td, h)`; `td.z` must
 /// be `h + ρ0 cos θ_td` (to 1e-9 m), as [`super::descent`] gives it.
@@ -213,87 +343,19 @@ pub fn stance(
     h: f64,
 ) -> Result<StanceResult, SlipError> {
     let (toe_y, x0) = loaded_touchdown(p, td, u, h)?;
-    let sys = Spring {
-        k_over_m: u.k_c / p.mass,
-        rho0: p.rho0,
-        g: p.g,
-    };
-    let mut ode = Dop853::new(sys, TOL, TOL, 0.0, x0, initial_step(p, u.k_c));
     let rho0_sq = p.rho0 * p.rho0;
     let tol = EVENT_TOL * rho0_sq;
-    let ground = |x: &State| x[1];
-    let mut extra_steps = 0usize;
-    let mut bottom: Option<State> = None;
-    let mut rho_max = f64::NAN;
-    loop {
-        if ode.t >= MAX_STANCE_TIME * (1.0 - 1e-12) {
-            return Err(SlipError::NoLiftoff {
-                time_limit: MAX_STANCE_TIME,
-                rho_max,
-            });
-        }
-        let t_prev = ode.t;
-        ode.advance(MAX_STANCE_TIME - t_prev)
-            .map_err(|f| integrator_error(t_prev, f))?;
-        let last = ode.last;
-        let (x_prev, x) = (last.x0, last.x1);
-        // The phase event: the bottom (q·v = 0), then liftoff (|q|² = ρ0²).
-        let ext = |x: &State| x[0] * x[0] + x[1] * x[1] - rho0_sq;
-        let phase = |x: &State| {
-            if bottom.is_none() {
-                q_dot_v(x)
-            } else {
-                ext(x)
-            }
-        };
-        let (gp, gc) = (phase(&x_prev), phase(&x));
-        let event = crossed_up(gp, gc);
-        let (hp, hc) = (ground(&x_prev), ground(&x));
-        let hit = hp > 0.0 && hc <= 0.0;
-        if !event && !hit {
-            if bottom.is_some() {
-                rho_max = rho_max.max(x[0].hypot(x[1]));
-            }
-            continue;
-        }
-        let s_event = if event {
-            locate(&last, phase, gp, gc)
-        } else {
-            f64::INFINITY
-        };
-        if hit {
-            body_hits_before(&last, t_prev, (hp, hc), s_event)?;
-        }
-        match bottom {
-            None => {
-                // d(q·v)/dt = |v|² + q·q̈.
-                let g = |x: &State, f: &State| {
-                    (
-                        q_dot_v(x),
-                        x[2] * x[2] + x[3] * x[3] + x[0] * f[2] + x[1] * f[3],
-                    )
-                };
-                let (he, xb) = refine(&ode.sys, &last, s_event, g, tol, &mut extra_steps);
-                let tb = t_prev + he;
-                bottom = Some(xb);
-                rho_max = xb[0].hypot(xb[1]);
-                ode.sys.k_over_m = u.k_d / p.mass;
-                // Keep the step the controller found, shorter for a stiffer spring.
-                ode.restart(tb, xb, ode.h * (u.k_c / u.k_d).sqrt().min(1.0));
-            }
-            Some(xb) => {
-                let g = |x: &State, _: &State| (ext(x), 2.0 * q_dot_v(x));
-                let (he, xl) = refine(&ode.sys, &last, s_event, g, tol, &mut extra_steps);
-                return Ok(StanceResult {
-                    touchdown: td,
-                    bottom: body(toe_y, h, &xb),
-                    rho_bottom: xb[0].hypot(xb[1]),
-                    liftoff: body(toe_y, h, &xl),
-                    theta_liftoff: (-xl[0]).atan2(xl[1]),
-                    stance_time: t_prev + he,
-                    steps: ode.steps + extra_steps,
-                });
-            }
-        }
-    }
+    let mut run = StanceRun::new(p, u, x0);
+    let (tb, xb) = run.compress_to_bottom(tol)?;
+    run.switch_spring(p, u, (tb, xb));
+    let (tl, xl) = run.decompress_to_liftoff(rho0_sq, tol)?;
+    Ok(StanceResult {
+        touchdown: td,
+        bottom: body(toe_y, h, &xb),
+        rho_bottom: xb[0].hypot(xb[1]),
+        liftoff: body(toe_y, h, &xl),
+        theta_liftoff: (-xl[0]).atan2(xl[1]),
+        stance_time: tl,
+        steps: run.ode.steps + run.extra_steps,
+    })
 }
