@@ -63,25 +63,42 @@ const BBOX_SAMPLES: usize = 256;
 /// Resolution per axis of the candidate grid.
 pub const CANDIDATE_GRID: usize = 24;
 
+/// What the polar scan of [`GoalVelocitySet::polar_scan`] saw of `W`: the
+/// ranges of `ẏ`, `ż` and `ẏ·ż` over the scan points inside it, and the scan's
+/// spacing `pad`, m/s.
+struct PolarScan {
+    y: (f64, f64),
+    z: (f64, f64),
+    product: (f64, f64),
+    pad: f64,
+}
+
+/// The half-planes `n·v ≥ max_{w ∈ V_td} n·w` of the angle limits (28): the
+/// direction of `Δ = v − w` must lie in the cone `[θ_l, θ_u]` for every `w`.
+fn angle_half_planes(t: &PolicyTemplate, td: &TouchdownVelocitySet) -> Vec<([f64; 2], f64)> {
+    let c = t.controls;
+    let mut half_planes = Vec::new();
+    // θ_line(Δ) ≥ θ_l  ⇔  (−cos θ_l, −sin θ_l)·Δ ≥ 0, for Δ_z ≥ 0 and θ_l > −π/2.
+    if c.theta.lo > -std::f64::consts::FRAC_PI_2 + 1e-12 {
+        let n = [-c.theta.lo.cos(), -c.theta.lo.sin()];
+        half_planes.push((n, td.max_linear(n)));
+    }
+    // θ_line(Δ) ≤ θ_u  ⇔  (cos θ_u, sin θ_u)·Δ ≥ 0, for θ_u < π/2.
+    if c.theta.hi < std::f64::consts::FRAC_PI_2 - 1e-12 {
+        let n = [c.theta.hi.cos(), c.theta.hi.sin()];
+        half_planes.push((n, td.max_linear(n)));
+    }
+    half_planes
+}
+
 impl GoalVelocitySet {
     /// `None` when no velocity is reachable from all of `V_td`.
     pub fn new(t: &PolicyTemplate, td: &TouchdownVelocitySet) -> Option<Self> {
         let c = t.controls;
-        let mut half_planes = Vec::new();
-        // θ_line(Δ) ≥ θ_l  ⇔  (−cos θ_l, −sin θ_l)·Δ ≥ 0, for Δ_z ≥ 0 and θ_l > −π/2.
-        if c.theta.lo > -std::f64::consts::FRAC_PI_2 + 1e-12 {
-            let n = [-c.theta.lo.cos(), -c.theta.lo.sin()];
-            half_planes.push((n, td.max_linear(n)));
-        }
-        // θ_line(Δ) ≤ θ_u  ⇔  (cos θ_u, sin θ_u)·Δ ≥ 0, for θ_u < π/2.
-        if c.theta.hi < std::f64::consts::FRAC_PI_2 - 1e-12 {
-            let n = [c.theta.hi.cos(), c.theta.hi.sin()];
-            half_planes.push((n, td.max_linear(n)));
-        }
         let mut w = GoalVelocitySet {
             vertices: td.vertices.clone(),
             flat_pieces: td.flat_pieces.clone(),
-            half_planes,
+            half_planes: angle_half_planes(t, td),
             k_lo: c.k.lo,
             k_hi: c.k.hi,
             bbox: (Interval::new(0.0, 0.0), Interval::new(0.0, 0.0)),
@@ -96,6 +113,15 @@ impl GoalVelocitySet {
         if r0 > r1 {
             return None;
         }
+        let scan = w.polar_scan(r0, r1)?;
+        w.bound(&scan, r1);
+        w.sample_grid();
+        Some(w)
+    }
+
+    /// Scans the half-annulus `r0 ≤ |v| ≤ r1`, `v_z ≥ 0` on a polar grid of
+    /// [`BBOX_SAMPLES`]² cells; `None` when no scan point lies in `W`.
+    fn polar_scan(&self, r0: f64, r1: f64) -> Option<PolarScan> {
         let n = BBOX_SAMPLES;
         let (dr, dphi) = ((r1 - r0) / n as f64, std::f64::consts::PI / n as f64);
         let (mut ylo, mut yhi, mut zlo, mut zhi) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
@@ -105,7 +131,7 @@ impl GoalVelocitySet {
             for j in 0..=n {
                 let phi = dphi * j as f64;
                 let v = [r * phi.cos(), r * phi.sin()];
-                if w.contains(v) {
+                if self.contains(v) {
                     ylo = ylo.min(v[0]);
                     yhi = yhi.max(v[0]);
                     zlo = zlo.min(v[1]);
@@ -118,38 +144,55 @@ impl GoalVelocitySet {
         if ylo > yhi {
             return None;
         }
-        let pad = dr.max(r1 * dphi);
+        Some(PolarScan {
+            y: (ylo, yhi),
+            z: (zlo, zhi),
+            product: (prod_lo, prod_hi),
+            pad: dr.max(r1 * dphi),
+        })
+    }
+
+    /// Sets [`Self::bbox`] and [`Self::product_range`] from the scan, padded by
+    /// its spacing so that they hold all of `W`, not only the scan points.
+    fn bound(&mut self, s: &PolarScan, r1: f64) {
+        let pad = s.pad;
+        let ((ylo, yhi), (zlo, zhi)) = (s.y, s.z);
         // A point of W lies within `pad` of a sample in each component, so its
         // product lies within `pad·(|ẏ| + |ż|) + pad²` of the sample's.
         let pp = pad * (ylo.abs().max(yhi.abs()) + zhi.abs()) + 2.0 * pad * pad;
-        w.product_range = Interval::new(prod_lo - pp, prod_hi + pp);
-        w.bbox = (
+        self.product_range = Interval::new(s.product.0 - pp, s.product.1 + pp);
+        self.bbox = (
             Interval::new((ylo - pad).max(-r1), (yhi + pad).min(r1)),
             Interval::new((zlo - pad).max(0.0), (zhi + pad).min(r1)),
         );
+    }
+
+    /// Fills [`Self::samples`] with the centres of a [`CANDIDATE_GRID`]² grid
+    /// over the bounding box that lie in `W`, sorted by `ẏ`, and their
+    /// [`Self::sample_speed2`].
+    fn sample_grid(&mut self) {
         let g = CANDIDATE_GRID;
-        let (by, bz) = w.bbox;
-        w.sample_step = [by.width() / g as f64, bz.width() / g as f64];
+        let (by, bz) = self.bbox;
+        self.sample_step = [by.width() / g as f64, bz.width() / g as f64];
         for i in 0..g {
             for j in 0..g {
                 let v = [
-                    by.lo + (i as f64 + 0.5) * w.sample_step[0],
-                    bz.lo + (j as f64 + 0.5) * w.sample_step[1],
+                    by.lo + (i as f64 + 0.5) * self.sample_step[0],
+                    bz.lo + (j as f64 + 0.5) * self.sample_step[1],
                 ];
-                if w.contains(v) {
-                    w.samples.push(v);
+                if self.contains(v) {
+                    self.samples.push(v);
                 }
             }
         }
-        for v in &w.samples {
+        for v in &self.samples {
             let s2 = v[0] * v[0] + v[1] * v[1];
-            let (lo, hi, vz2) = w.sample_speed2;
-            w.sample_speed2 = (lo.min(s2), hi.max(s2), vz2.max(v[1] * v[1]));
+            let (lo, hi, vz2) = self.sample_speed2;
+            self.sample_speed2 = (lo.min(s2), hi.max(s2), vz2.max(v[1] * v[1]));
         }
         // Sorted by ẏ so a velocity window is a contiguous slice.
-        w.samples
+        self.samples
             .sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-        Some(w)
     }
 
     /// Exact membership: `v` is reachable with admissible `θ`, `k` from every
