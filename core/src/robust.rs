@@ -369,27 +369,51 @@ impl<'a> CoverageMap<'a> {
             ..
         } = first_contact(self.terrain, &arc, 0.0)
         else {
-            // A fall that meets no ground read all the ground on its way.
-            let (lo, hi) = match mid.ydot {
-                v if v > 0.0 => (mid.y, f64::INFINITY),
-                v if v < 0.0 => (f64::NEG_INFINITY, mid.y),
-                _ => (f64::NEG_INFINITY, f64::INFINITY),
-            };
-            out.read(lo, hi);
-            out.missing += 1;
-            // Past the lowest ground the fall has travelled at most this far.
-            let reach =
-                mid.ydot.abs() * (2.0 * (mid.z - self.lowest - p.rho0).max(0.0) / p.g).sqrt();
-            out.unknown += u32::from(self.reaches_unknown(mid.y - reach, mid.y + reach));
+            self.add_fall_without_ground(mid, out);
             return;
         };
         out.read(y_mid, y_mid);
-        let Some((a, e)) = self.terrain.flat_extent(y_mid) else {
+        let Some(stretch) = self.terrain.flat_extent(y_mid) else {
             out.read(f64::NEG_INFINITY, f64::INFINITY);
             out.missing += 1;
             return;
         };
-        let zeta = Interval::new(b.z.lo - h - p.rho0, b.z.hi - h - p.rho0);
+        let (zeta, fall) = self.fall_onto_stretch(b, v, stretch, h, out);
+        self.add_slot_cells(b, v, (zeta, fall), stretch, out);
+    }
+
+    /// The box's middle apex `mid` falls onto no ground: one missing part, and
+    /// unknown when the fall may reach unsensed ground.
+    fn add_fall_without_ground(&self, mid: Apex, out: &mut Cells) {
+        let p = &self.params;
+        // A fall that meets no ground read all the ground on its way.
+        let (lo, hi) = match mid.ydot {
+            v if v > 0.0 => (mid.y, f64::INFINITY),
+            v if v < 0.0 => (f64::NEG_INFINITY, mid.y),
+            _ => (f64::NEG_INFINITY, f64::INFINITY),
+        };
+        out.read(lo, hi);
+        out.missing += 1;
+        // Past the lowest ground the fall has travelled at most this far.
+        let reach = mid.ydot.abs() * (2.0 * (mid.z - self.lowest - p.rho0).max(0.0) / p.g).sqrt();
+        out.unknown += u32::from(self.reaches_unknown(mid.y - reach, mid.y + reach));
+    }
+
+    /// The falls from `b` (speeds `v`) onto the flat stretch `(a, e)` of height
+    /// `h` under the box's middle: the box's apex heights above the stretch
+    /// `ζ` (clamped at 0) and the touchdown range. Counts a missing part for
+    /// an apex below the stretch, a fall leaving it, and ground that can
+    /// intercept the fall.
+    fn fall_onto_stretch(
+        &self,
+        b: &Box3,
+        v: Interval,
+        (a, e): (f64, f64),
+        h: f64,
+        out: &mut Cells,
+    ) -> (Interval, Interval) {
+        let rho0 = self.params.rho0;
+        let zeta = Interval::new(b.z.lo - h - rho0, b.z.hi - h - rho0);
         if zeta.lo < 0.0 {
             out.missing += 1;
         }
@@ -409,6 +433,20 @@ impl<'a> CoverageMap<'a> {
         if self.intercepted(b.y, fall, (a, e), h) {
             out.missing += 1;
         }
+        (zeta, fall)
+    }
+
+    /// The situated cells in the slots of the stretch `(a, e)` that the falls
+    /// (and, for SLIP, the toe positions) reach, one per template that covers
+    /// `ζ` and `v`; a missing part for each slot and template with no cell.
+    fn add_slot_cells(
+        &self,
+        b: &Box3,
+        v: Interval,
+        (zeta, fall): (Interval, Interval),
+        (a, e): (f64, f64),
+        out: &mut Cells,
+    ) {
         let slots = match &self.slip {
             Some(s) => {
                 let toe = self.touchdown_range(b.y, zeta, v, s.toe_offset(1.0));
