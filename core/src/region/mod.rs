@@ -94,46 +94,7 @@ impl TemplateRegions {
         half_length: f64,
         slip: Option<SlipAdjust>,
     ) -> Result<Self, RegionError> {
-        let bad = |what: &str| RegionError::Invalid {
-            index,
-            what: what.to_string(),
-        };
-        let finite = [
-            template.energy.lo,
-            template.energy.hi,
-            template.velocity.lo,
-            template.velocity.hi,
-            template.controls.dy.lo,
-            template.controls.dy.hi,
-            template.controls.theta.lo,
-            template.controls.theta.hi,
-            template.controls.k.lo,
-            template.controls.k.hi,
-            half_length,
-        ];
-        if finite.iter().any(|v| !v.is_finite()) {
-            return Err(bad("a limit is not a finite number"));
-        }
-        if template.energy.lo < 0.0 || template.energy.lo > template.energy.hi {
-            return Err(bad("R_E must be an interval of non-negative energies"));
-        }
-        if template.velocity.lo > template.velocity.hi {
-            return Err(bad("R_V must have lo <= hi"));
-        }
-        let c = template.controls;
-        if !(0.0 < c.k.lo && c.k.lo < 1.0 && 1.0 < c.k.hi) {
-            return Err(bad("k limits must satisfy 0 < k_l < 1 < k_u"));
-        }
-        if c.theta.width() >= std::f64::consts::PI
-            || c.theta.lo < -std::f64::consts::FRAC_PI_2 - 1e-12
-        {
-            return Err(bad(
-                "θ limits must lie in [−π/2, π/2 + π) and span less than π",
-            ));
-        }
-        if c.dy.width() < 2.0 * half_length {
-            return Err(bad("Δy range must be at least the segment length 2l"));
-        }
+        check_template(index, &template, half_length)?;
         let touchdown = TouchdownVelocitySet::new(&template, &params)
             .ok_or(RegionError::EmptyDomain { index })?;
         let goal_velocities =
@@ -148,17 +109,7 @@ impl TemplateRegions {
         if liftoff_hull.0 > liftoff_hull.1 {
             return Err(RegionError::EmptyGoal { index });
         }
-        let mut domain_box = domain::bounding_box(&template, &params, half_length);
-        if let Some(s) = &slip {
-            let (a, b) = (
-                s.toe_offset(domain_box.ydot.lo),
-                s.toe_offset(domain_box.ydot.hi),
-            );
-            domain_box.y = crate::template::Interval::new(
-                domain_box.y.lo - a.max(b),
-                domain_box.y.hi - a.min(b),
-            );
-        }
+        let domain_box = domain_box(&template, &params, half_length, slip.as_ref());
         let goal_box = goal::bounding_box(&goal_velocities, liftoff_hull, &params);
         Ok(TemplateRegions {
             index,
@@ -269,4 +220,74 @@ impl TemplateRegions {
             }
         }
     }
+}
+
+/// Refuses a template whose limits are not finite, whose `R_E` or `R_V` is not
+/// an interval, whose gains break `0 < k_l < 1 < k_u` (29), whose angle range
+/// spans π or more, or whose `Δy` range (49)–(50) is shorter than the segment.
+fn check_template(
+    index: usize,
+    template: &PolicyTemplate,
+    half_length: f64,
+) -> Result<(), RegionError> {
+    let bad = |what: &str| RegionError::Invalid {
+        index,
+        what: what.to_string(),
+    };
+    let finite = [
+        template.energy.lo,
+        template.energy.hi,
+        template.velocity.lo,
+        template.velocity.hi,
+        template.controls.dy.lo,
+        template.controls.dy.hi,
+        template.controls.theta.lo,
+        template.controls.theta.hi,
+        template.controls.k.lo,
+        template.controls.k.hi,
+        half_length,
+    ];
+    if finite.iter().any(|v| !v.is_finite()) {
+        return Err(bad("a limit is not a finite number"));
+    }
+    if template.energy.lo < 0.0 || template.energy.lo > template.energy.hi {
+        return Err(bad("R_E must be an interval of non-negative energies"));
+    }
+    if template.velocity.lo > template.velocity.hi {
+        return Err(bad("R_V must have lo <= hi"));
+    }
+    let c = template.controls;
+    if !(0.0 < c.k.lo && c.k.lo < 1.0 && 1.0 < c.k.hi) {
+        return Err(bad("k limits must satisfy 0 < k_l < 1 < k_u"));
+    }
+    if c.theta.width() >= std::f64::consts::PI || c.theta.lo < -std::f64::consts::FRAC_PI_2 - 1e-12
+    {
+        return Err(bad(
+            "θ limits must lie in [−π/2, π/2 + π) and span less than π",
+        ));
+    }
+    if c.dy.width() < 2.0 * half_length {
+        return Err(bad("Δy range must be at least the segment length 2l"));
+    }
+    Ok(())
+}
+
+/// The domain's bounding box, template-local; for SLIP (41) shifted back by the
+/// toe offset `Y` of (37) over the box's speeds, since the foot lands `Y` ahead.
+fn domain_box(
+    template: &PolicyTemplate,
+    params: &Params,
+    half_length: f64,
+    slip: Option<&SlipAdjust>,
+) -> Box3 {
+    let mut domain_box = domain::bounding_box(template, params, half_length);
+    if let Some(s) = slip {
+        let (a, b) = (
+            s.toe_offset(domain_box.ydot.lo),
+            s.toe_offset(domain_box.ydot.hi),
+        );
+        domain_box.y =
+            crate::template::Interval::new(domain_box.y.lo - a.max(b), domain_box.y.hi - a.min(b));
+    }
+    domain_box
 }
