@@ -12,16 +12,19 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 use stride_core::model::slip::SlipLimits;
 use stride_core::model::Apex;
+use stride_core::plan::PlanConfig;
 use stride_core::region::SlipAdjust;
 use stride_core::terrain::generate::CourseSpec;
+use stride_core::terrain::Terrain;
 use stride_ipc::service::{
     quiet_logs, Inbound, IpcOptions, PlannerInbox, PlannerLink, PolicyPublisher, PolicySubscriber,
 };
 use stride_ipc::wire::{config_fingerprint, prepare_list, ListController};
 use stride_online::{OnlinePlanner, TerrainPatch};
 use stride_sim::bhop::Bhop;
-use stride_sim::ipc_link::IpcPolicies;
+use stride_sim::ipc_link::{IpcPolicies, LinkStats};
 use stride_sim::noise::{run_rng, Noise};
+use stride_sim::outcome::RunResult;
 use stride_sim::runner::{run_with, Hopper, SimConfig, World};
 use stride_sim::slip::Slip;
 
@@ -262,48 +265,39 @@ fn quantile(v: &[f64], q: f64) -> f64 {
     stride_sim::stats::quantile(v, q).unwrap_or(0.0)
 }
 
+impl ControllerOut {
+    /// The summary of run `r`, with the link's statistics `s`.
+    fn new(r: &RunResult, s: LinkStats, first_list_ms: f64) -> Self {
+        ControllerOut {
+            reached_goal: r.reached_goal,
+            steps: r.steps,
+            failure: r.failure.map(|f| f.as_str()),
+            failure_detail: r.failure_detail.clone(),
+            list_versions: s.list_versions,
+            stale_waits: s.stale_waits,
+            refused: s.refused,
+            undelivered_patches: s.undelivered_patches,
+            wait_ms_p50: quantile(&s.wait_ms, 0.5),
+            decision_us_p50: quantile(&s.decision_us, 0.5),
+            decision_us_p99: quantile(&s.decision_us, 0.99),
+            errors: s.errors.iter().take(5).cloned().collect(),
+            first_list_ms,
+        }
+    }
+}
+
 impl ControllerCmd {
     pub fn run(self, json: bool) -> anyhow::Result<()> {
         quiet_logs();
         let truth = self.plan.load_terrain()?;
         let goal = self.plan.goal_on(&truth);
         let config = online_plan_config(&self.plan, slip_adjust(self.model));
-        let o = IpcOptions::with_prefix(self.prefix.clone());
-        let deadline = Duration::from_millis(self.deadline_ms);
-        let sub = PolicySubscriber::new(&o, Some(config_fingerprint(&config)), deadline)?;
-        let link = PlannerLink::new(&o)?;
+        let mut pol = self.connect(&config, &truth, goal)?;
         let geometry = stride_core::collision::TerrainGeometry::new(
             &truth,
             config.collision.unwrap_or_default(),
         )?;
-        let controller = ListController::new(&config)?.with_terrain(truth.clone());
-        let mut pol = IpcPolicies::new(
-            sub,
-            link,
-            self.online.sensor(&truth, 0.0, 0)?,
-            controller,
-            goal,
-            deadline,
-        );
-        pol.progress = self.progress;
-        pol.recovery = self.recovery;
-        stderr_line(format_args!(
-            "controller: waiting for the planner on prefix '{}'",
-            self.prefix
-        ));
-        let t_first = Instant::now();
-        if !pol.wait_for_newer(None, Duration::from_secs(self.startup_s)) {
-            anyhow::bail!(
-                "no policy list on prefix '{}' within {} s: is `stride planner` running?",
-                self.prefix,
-                self.startup_s
-            );
-        }
-        let first_list_ms = t_first.elapsed().as_secs_f64() * 1e3;
-        stderr_line(format_args!(
-            "controller: planner found, running from [{}, {}, {}]",
-            self.start.y, self.start.z, self.start.ydot
-        ));
+        let first_list_ms = self.wait_for_planner(&mut pol)?;
         let world = World {
             terrain: &truth,
             geometry: &geometry,
@@ -325,22 +319,7 @@ impl ControllerCmd {
             }),
         };
         let r = run_with(&*model, &mut pol, &world, self.start, &mut run_rng(0, 0));
-        let s = pol.finish();
-        let out = ControllerOut {
-            reached_goal: r.reached_goal,
-            steps: r.steps,
-            failure: r.failure.map(|f| f.as_str()),
-            failure_detail: r.failure_detail.clone(),
-            list_versions: s.list_versions,
-            stale_waits: s.stale_waits,
-            refused: s.refused,
-            undelivered_patches: s.undelivered_patches,
-            wait_ms_p50: quantile(&s.wait_ms, 0.5),
-            decision_us_p50: quantile(&s.decision_us, 0.5),
-            decision_us_p99: quantile(&s.decision_us, 0.99),
-            errors: s.errors.iter().take(5).cloned().collect(),
-            first_list_ms,
-        };
+        let out = ControllerOut::new(&r, pol.finish(), first_list_ms);
         if json {
             return super::print_json(&out);
         }
@@ -356,6 +335,56 @@ impl ControllerCmd {
             outln!("  {d}");
         }
         Ok(())
+    }
+
+    /// The controller's side of the link: the list subscriber (refusing lists of
+    /// another configuration), the link to the planner, the robot's sensor on
+    /// the true terrain `truth`, and the list controller.
+    fn connect(
+        &self,
+        config: &PlanConfig,
+        truth: &Terrain,
+        goal: Apex,
+    ) -> anyhow::Result<IpcPolicies> {
+        let o = IpcOptions::with_prefix(self.prefix.clone());
+        let deadline = Duration::from_millis(self.deadline_ms);
+        let sub = PolicySubscriber::new(&o, Some(config_fingerprint(config)), deadline)?;
+        let link = PlannerLink::new(&o)?;
+        let controller = ListController::new(config)?.with_terrain(truth.clone());
+        let mut pol = IpcPolicies::new(
+            sub,
+            link,
+            self.online.sensor(truth, 0.0, 0)?,
+            controller,
+            goal,
+            deadline,
+        );
+        pol.progress = self.progress;
+        pol.recovery = self.recovery;
+        Ok(pol)
+    }
+
+    /// Waits up to `--startup-s` for the planner's first list; returns how long
+    /// that took, ms.
+    fn wait_for_planner(&self, pol: &mut IpcPolicies) -> anyhow::Result<f64> {
+        stderr_line(format_args!(
+            "controller: waiting for the planner on prefix '{}'",
+            self.prefix
+        ));
+        let t_first = Instant::now();
+        if !pol.wait_for_newer(None, Duration::from_secs(self.startup_s)) {
+            anyhow::bail!(
+                "no policy list on prefix '{}' within {} s: is `stride planner` running?",
+                self.prefix,
+                self.startup_s
+            );
+        }
+        let first_list_ms = t_first.elapsed().as_secs_f64() * 1e3;
+        stderr_line(format_args!(
+            "controller: planner found, running from [{}, {}, {}]",
+            self.start.y, self.start.z, self.start.ydot
+        ));
+        Ok(first_list_ms)
     }
 }
 
@@ -409,6 +438,15 @@ struct DemoOut {
     seconds: f64,
 }
 
+/// The arguments both demo processes are given, as command-line text.
+struct DemoArgs {
+    exe: std::path::PathBuf,
+    goal: String,
+    range: String,
+    prefix: String,
+    model: &'static str,
+}
+
 impl DemoCmd {
     pub fn run(self, json: bool) -> anyhow::Result<()> {
         let t0 = Instant::now();
@@ -422,58 +460,17 @@ impl DemoCmd {
         std::fs::create_dir_all(&dir)?;
         let course = dir.join("course.json");
         std::fs::write(&course, c.terrain.to_json_string())?;
-        let prefix = self
-            .prefix
-            .clone()
-            .unwrap_or_else(|| format!("stride-demo-{}", std::process::id()));
-        let exe = std::env::current_exe()?;
-        let g = c.goal;
-        let goal = format!("{},{},{}", g.y, g.z, g.ydot);
-        let range = self.range.to_string();
-        let model = match self.model {
-            ModelKind::Bhop => "bhop",
-            ModelKind::Slip => "slip",
-        };
+        let args = self.process_args(c.goal)?;
         if !json {
             outln!(
-                "demo: a {} m course (seed {}), planner and controller in two processes on prefix '{prefix}'",
+                "demo: a {} m course (seed {}), planner and controller in two processes on prefix '{}'",
                 self.length,
-                self.seed
+                self.seed,
+                args.prefix
             );
         }
-        let mut planner = Command::new(&exe)
-            .args([
-                "planner", "--goal", &goal, "--range", &range, "--prefix", &prefix,
-            ])
-            .args(["--model", model])
-            .args(["--max-idle-s", "2"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .context("starting the planner process")?;
-        // Relay the planner's progress, one line in ten.
-        let perr = planner.stderr.take();
-        let quiet = json;
-        let relay = std::thread::spawn(move || {
-            let Some(e) = perr else { return };
-            for (i, line) in BufReader::new(e).lines().map_while(Result::ok).enumerate() {
-                if !quiet && (i % 10 == 0 || !line.contains(": list ")) {
-                    stderr_line(format_args!("  {line}"));
-                }
-            }
-        });
-        let out = Command::new(&exe)
-            .args(["--json", "controller", "--terrain"])
-            .arg(&course)
-            .args(["--goal", &goal, "--range", &range, "--prefix", &prefix])
-            .args(["--deadline-ms", "1000", "--model", model])
-            .stderr(if json {
-                Stdio::null()
-            } else {
-                Stdio::inherit()
-            })
-            .output()
-            .context("running the controller process")?;
+        let (mut planner, relay) = spawn_planner(&args, json)?;
+        let out = run_controller(&args, &course, json)?;
         stop_gently(&mut planner);
         let _ = relay.join();
         let _ = std::fs::remove_dir_all(&dir);
@@ -485,18 +482,7 @@ impl DemoCmd {
         }
         let v: serde_json::Value =
             serde_json::from_slice(&out.stdout).context("reading the controller's summary")?;
-        let f = |k: &str| v[k].as_f64().unwrap_or(0.0);
-        let d = DemoOut {
-            reached_goal: v["reached_goal"].as_bool().unwrap_or(false),
-            steps: f("steps") as usize,
-            processes: 2,
-            list_versions: f("list_versions") as usize,
-            stale_waits: f("stale_waits") as usize,
-            decision_us_p50: f("decision_us_p50"),
-            wait_ms_p50: f("wait_ms_p50"),
-            course: c.terrain.name().unwrap_or("generated").to_string(),
-            seconds: t0.elapsed().as_secs_f64(),
-        };
+        let d = DemoOut::from_summary(&v, c.terrain.name(), t0);
         if json {
             return super::print_json(&d);
         }
@@ -511,5 +497,92 @@ impl DemoCmd {
             d.seconds
         );
         Ok(())
+    }
+
+    /// The processes' shared arguments for the goal `g`.
+    fn process_args(&self, g: Apex) -> anyhow::Result<DemoArgs> {
+        Ok(DemoArgs {
+            exe: std::env::current_exe()?,
+            goal: format!("{},{},{}", g.y, g.z, g.ydot),
+            range: self.range.to_string(),
+            prefix: self
+                .prefix
+                .clone()
+                .unwrap_or_else(|| format!("stride-demo-{}", std::process::id())),
+            model: match self.model {
+                ModelKind::Bhop => "bhop",
+                ModelKind::Slip => "slip",
+            },
+        })
+    }
+}
+
+/// Starts `stride planner` (exiting after two idle seconds) and a thread that
+/// relays its progress to stderr, one list line in ten (nothing when `quiet`).
+fn spawn_planner(
+    a: &DemoArgs,
+    quiet: bool,
+) -> anyhow::Result<(std::process::Child, std::thread::JoinHandle<()>)> {
+    let mut planner = Command::new(&a.exe)
+        .args([
+            "planner", "--goal", &a.goal, "--range", &a.range, "--prefix", &a.prefix,
+        ])
+        .args(["--model", a.model])
+        .args(["--max-idle-s", "2"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .context("starting the planner process")?;
+    let perr = planner.stderr.take();
+    let relay = std::thread::spawn(move || {
+        let Some(e) = perr else { return };
+        for (i, line) in BufReader::new(e).lines().map_while(Result::ok).enumerate() {
+            if !quiet && (i % 10 == 0 || !line.contains(": list ")) {
+                stderr_line(format_args!("  {line}"));
+            }
+        }
+    });
+    Ok((planner, relay))
+}
+
+/// Runs `stride --json controller` on the course file to its end; its stderr
+/// is shown unless `json`.
+fn run_controller(
+    a: &DemoArgs,
+    course: &std::path::Path,
+    json: bool,
+) -> anyhow::Result<std::process::Output> {
+    Command::new(&a.exe)
+        .args(["--json", "controller", "--terrain"])
+        .arg(course)
+        .args([
+            "--goal", &a.goal, "--range", &a.range, "--prefix", &a.prefix,
+        ])
+        .args(["--deadline-ms", "1000", "--model", a.model])
+        .stderr(if json {
+            Stdio::null()
+        } else {
+            Stdio::inherit()
+        })
+        .output()
+        .context("running the controller process")
+}
+
+impl DemoOut {
+    /// The demo's summary from the controller's JSON summary `v`, on the course
+    /// named `course`, the demo having started at `t0`.
+    fn from_summary(v: &serde_json::Value, course: Option<&str>, t0: Instant) -> Self {
+        let f = |k: &str| v[k].as_f64().unwrap_or(0.0);
+        DemoOut {
+            reached_goal: v["reached_goal"].as_bool().unwrap_or(false),
+            steps: f("steps") as usize,
+            processes: 2,
+            list_versions: f("list_versions") as usize,
+            stale_waits: f("stale_waits") as usize,
+            decision_us_p50: f("decision_us_p50"),
+            wait_ms_p50: f("wait_ms_p50"),
+            course: course.unwrap_or("generated").to_string(),
+            seconds: t0.elapsed().as_secs_f64(),
+        }
     }
 }
