@@ -23,6 +23,26 @@ pub fn check_header(
     entries_len: usize,
     expected_fingerprint: Option<u64>,
 ) -> Result<(), WireError> {
+    check_format(header)?;
+    check_fingerprint(header, expected_fingerprint)?;
+    if header.template_count as usize > MAX_TEMPLATES {
+        return Err(WireError::TooManyTemplates {
+            count: header.template_count as usize,
+            max: MAX_TEMPLATES,
+        });
+    }
+    if header.entry_count as usize != entries_len {
+        return Err(WireError::CountMismatch {
+            header: header.entry_count,
+            slice: entries_len,
+        });
+    }
+    check_segment_table(header, entries_len)
+}
+
+/// The magic, the format version and the entry size: that this is a list of
+/// the layout this reader knows.
+fn check_format(header: &PolicyListHeader) -> Result<(), WireError> {
     if header.magic != MAGIC {
         return Err(WireError::BadMagic {
             found: header.magic,
@@ -42,7 +62,13 @@ pub fn check_header(
             expected: size,
         });
     }
-    if let Some(f) = expected_fingerprint {
+    Ok(())
+}
+
+/// The fingerprint against `expected` (`None` skips it), then the model block
+/// against the fingerprint ([`header_fingerprint`]).
+fn check_fingerprint(header: &PolicyListHeader, expected: Option<u64>) -> Result<(), WireError> {
+    if let Some(f) = expected {
         if header.config_fingerprint != f {
             return Err(WireError::Fingerprint {
                 found: header.config_fingerprint,
@@ -57,18 +83,13 @@ pub fn check_header(
             computed,
         });
     }
-    if header.template_count as usize > MAX_TEMPLATES {
-        return Err(WireError::TooManyTemplates {
-            count: header.template_count as usize,
-            max: MAX_TEMPLATES,
-        });
-    }
-    if header.entry_count as usize != entries_len {
-        return Err(WireError::CountMismatch {
-            header: header.entry_count,
-            slice: entries_len,
-        });
-    }
+    Ok(())
+}
+
+/// The segment table of a list of `entries_len` entries: slot count, half
+/// length, reach, and the slot starts and selectable ends nested in order, so
+/// that lookups by segment cannot index out of range.
+fn check_segment_table(header: &PolicyListHeader, entries_len: usize) -> Result<(), WireError> {
     let slots = header.segment_slots as usize;
     if slots > SEGMENT_SLOTS {
         return Err(WireError::SegmentTable(TableFault::TooManySlots));
