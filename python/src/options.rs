@@ -226,3 +226,32 @@ pub fn online_planner(name: &str) -> PyResult<bool> {
         ))),
     }
 }
+
+/// The keyword arguments `stride.run` and `stride.sweep` share: the run's, the
+/// planner's kind, and the online planner's.
+pub struct ExperimentKw<'a> {
+    pub run: RunKw<'a>,
+    pub planner: &'a str,
+    pub online: OnlineKw<'a>,
+}
+
+/// The checked options of a run or sweep.
+pub struct ExperimentOptions {
+    pub run: RunOptions,
+    /// The online planner's options; `None` plans the whole terrain first.
+    pub online: Option<OnlineOptions>,
+}
+
+impl ExperimentKw<'_> {
+    /// The options, checked in the order of the arguments: the run's, the
+    /// planner's kind, the online planner's (checked for a static run too).
+    pub fn options(&self) -> PyResult<ExperimentOptions> {
+        let run = self.run.options()?;
+        let online = online_planner(self.planner)?;
+        let online_opts = self.online.options()?;
+        Ok(ExperimentOptions {
+            run,
+            online: online.then_some(online_opts),
+        })
+    }
+}

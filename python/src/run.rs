@@ -2,11 +2,12 @@
 
 use crate::arrays;
 use crate::errors::OrInvalid;
-use crate::options::{self, OnlineKw, RunKw};
-use crate::setup::{prepare, Subject};
+use crate::options::{self, ExperimentKw, OnlineKw, RunKw};
+use crate::setup::{prepare, Prepared, Subject};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use stride_sim::experiment::run_online;
+use stride_core::model::Apex;
+use stride_sim::experiment::{run_online, OnlineOptions, RunOptions};
 use stride_sim::noise::run_rng;
 use stride_sim::outcome::RunResult;
 use stride_sim::runner::{run as run_static, Setup};
@@ -213,59 +214,86 @@ pub fn run(
     compensation: f64,
     goal_tolerance: f64,
 ) -> PyResult<PyRunResult> {
-    let run_opts = RunKw {
-        model,
-        wind,
-        sensor_noise,
-        ground_noise,
-        slip_limits,
-        seed,
-        max_steps,
-        recovery,
-        compensation,
-        goal_tolerance,
-    }
-    .options()?;
-    let online = options::online_planner(planner)?;
-    let online_opts = OnlineKw {
-        range,
-        sensor_behind,
-        keep_behind,
-        frontier,
-        wall_unsensed,
-        online_order,
+    let x = ExperimentKw {
+        run: RunKw {
+            model,
+            wind,
+            sensor_noise,
+            ground_noise,
+            slip_limits,
+            seed,
+            max_steps,
+            recovery,
+            compensation,
+            goal_tolerance,
+        },
+        planner,
+        online: OnlineKw {
+            range,
+            sensor_behind,
+            keep_behind,
+            frontier,
+            wall_unsensed,
+            online_order,
+        },
     }
     .options()?;
     let start = options::apex("start", start)?;
     let subject = plan_or_terrain.unwrap_or_else(crate::setup::default_subject);
-    let e = prepare(py, &subject, goal, &run_opts, 16, !online)?;
-    let mut rng = run_rng(seed, stream);
-    if online {
-        let (result, pol) = py
-            .detach(|| {
-                run_online(
-                    &online_opts,
-                    &e.options,
-                    &run_opts,
-                    &e.base,
-                    e.goal,
-                    start,
-                    &mut rng,
-                )
-            })
-            .or_invalid()?;
-        let updates = pol
-            .updates
-            .iter()
-            .map(|u| [u.sensed_metres, u.seconds, u.policies as f64])
-            .collect();
-        return Ok(PyRunResult {
-            result,
-            goal: e.goal.to_array(),
-            updates: Some(updates),
-            planner_error: pol.error.as_ref().map(|e| e.to_string()),
-        });
+    let e = prepare(py, &subject, goal, &x.run, 16, x.online.is_none())?;
+    match &x.online {
+        Some(online_opts) => online_run(py, online_opts, &x.run, &e, start, (seed, stream)),
+        None => static_run(py, &e, start, (seed, stream)),
     }
+}
+
+/// An online run (`planner="online"`) of the prepared experiment `e` on the
+/// random stream `stream` of `seed`, the planner's updates kept for
+/// `RunResult.updates`.
+fn online_run(
+    py: Python<'_>,
+    online_opts: &OnlineOptions,
+    run_opts: &RunOptions,
+    e: &Prepared,
+    start: Apex,
+    (seed, stream): (u64, u64),
+) -> PyResult<PyRunResult> {
+    let mut rng = run_rng(seed, stream);
+    let (result, pol) = py
+        .detach(|| {
+            run_online(
+                online_opts,
+                &e.options,
+                run_opts,
+                &e.base,
+                e.goal,
+                start,
+                &mut rng,
+            )
+        })
+        .or_invalid()?;
+    let updates = pol
+        .updates
+        .iter()
+        .map(|u| [u.sensed_metres, u.seconds, u.policies as f64])
+        .collect();
+    Ok(PyRunResult {
+        result,
+        goal: e.goal.to_array(),
+        updates: Some(updates),
+        planner_error: pol.error.as_ref().map(|e| e.to_string()),
+    })
+}
+
+/// A static run (`planner="static"`) on the prepared experiment's plan, on the
+/// random stream `stream` of `seed`.
+fn static_run(
+    py: Python<'_>,
+    e: &Prepared,
+    start: Apex,
+    (seed, stream): (u64, u64),
+) -> PyResult<PyRunResult> {
+    let mut rng = run_rng(seed, stream);
     let Some(plan) = e.plan.as_deref() else {
         return Err(crate::errors::invalid(
             "internal: the run's plan was not built",

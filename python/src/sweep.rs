@@ -3,11 +3,12 @@
 
 use crate::arrays;
 use crate::errors::{invalid, OrInvalid};
-use crate::options::{self, OnlineKw, RunKw};
-use crate::setup::{prepare, Subject};
+use crate::options::{self, ExperimentKw, ExperimentOptions, OnlineKw, RunKw};
+use crate::setup::{prepare, Prepared, Subject};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
+use stride_core::plan::Plan;
 use stride_sim::experiment::{sweep_experiment, sweep_options};
 use stride_sim::outcome::Failure;
 use stride_sim::sweep::{terrain_digest, Grid, SweepReport, SweepSpec};
@@ -296,27 +297,28 @@ pub fn sweep(
     progress: bool,
 ) -> PyResult<PySweepResult> {
     let t0 = std::time::Instant::now();
-    let run_opts = RunKw {
-        model,
-        wind,
-        sensor_noise,
-        ground_noise,
-        slip_limits,
-        seed,
-        max_steps,
-        recovery,
-        compensation,
-        goal_tolerance,
-    }
-    .options()?;
-    let online = options::online_planner(planner)?;
-    let online_opts = OnlineKw {
-        range,
-        sensor_behind,
-        keep_behind,
-        frontier,
-        wall_unsensed,
-        online_order,
+    let x = ExperimentKw {
+        run: RunKw {
+            model,
+            wind,
+            sensor_noise,
+            ground_noise,
+            slip_limits,
+            seed,
+            max_steps,
+            recovery,
+            compensation,
+            goal_tolerance,
+        },
+        planner,
+        online: OnlineKw {
+            range,
+            sensor_behind,
+            keep_behind,
+            frontier,
+            wall_unsensed,
+            online_order,
+        },
     }
     .options()?;
     let grid = grid(spacing, y, z, n)?;
@@ -325,27 +327,13 @@ pub fn sweep(
         return Err(invalid(format!("shard = ({k}, {n}): needs 0 <= k < n")));
     }
     let subject = plan_or_terrain.unwrap_or_else(crate::setup::default_subject);
-    let e = prepare(py, &subject, goal, &run_opts, 0, true)?;
+    let e = prepare(py, &subject, goal, &x.run, 0, true)?;
     let (ideal, plan) = match (&e.ideal, &e.plan) {
         (Some(i), Some(p)) => (i.as_ref(), p.as_ref()),
         _ => return Err(invalid("internal: the sweep's plans were not built")),
     };
-    let online = online.then_some(&online_opts);
-    let spec = SweepSpec {
-        terrain: e.label.clone(),
-        terrain_digest: terrain_digest(&e.base.truth),
-        goal: plan.goal.to_array(),
-        model: run_opts.model.name().to_string(),
-        ydot0,
-        grid,
-        noise: e.base.noise,
-        seed,
-        max_steps: e.base.config.max_steps,
-        goal_tolerance: e.base.config.goal_tolerance,
-        online_range: online.map(|o| o.range),
-        options: sweep_options(&e.options, &run_opts, online, &e.base),
-    };
-    let with = online.map(|o| (o, &e.options));
+    let spec = sweep_spec(&e, plan, &x, grid, ydot0, seed);
+    let with = x.online.as_ref().map(|o| (o, &e.options));
     let report = py
         .detach(|| sweep_experiment(ideal, plan, &e.base, spec, shard, progress, with))
         .or_invalid()?;
@@ -353,4 +341,32 @@ pub fn sweep(
         report,
         seconds: t0.elapsed().as_secs_f64(),
     })
+}
+
+/// What the sweep's report records of its set-up (`stride sweep --json`'s
+/// fields): the experiment `e` with its `plan`, the options `x`, the grid, the
+/// start speed `ydot0` and the seed.
+fn sweep_spec(
+    e: &Prepared,
+    plan: &Plan,
+    x: &ExperimentOptions,
+    grid: Grid,
+    ydot0: f64,
+    seed: u64,
+) -> SweepSpec {
+    let online = x.online.as_ref();
+    SweepSpec {
+        terrain: e.label.clone(),
+        terrain_digest: terrain_digest(&e.base.truth),
+        goal: plan.goal.to_array(),
+        model: x.run.model.name().to_string(),
+        ydot0,
+        grid,
+        noise: e.base.noise,
+        seed,
+        max_steps: e.base.config.max_steps,
+        goal_tolerance: e.base.config.goal_tolerance,
+        online_range: online.map(|o| o.range),
+        options: sweep_options(&e.options, &x.run, online, &e.base),
+    }
 }
