@@ -29,6 +29,62 @@ fn measured_step(
     Ok((apex_s, o.update(std::slice::from_ref(patch))?))
 }
 
+/// The measured updates: each one's wall time and its phases, ms.
+#[derive(Default)]
+struct Profile {
+    /// apex, choose, facts, repair, other, and `settled` (a count, /1e3).
+    phases: [Vec<f64>; 6],
+    totals: Vec<f64>,
+}
+
+impl Profile {
+    /// Records one update of `all` seconds in all, `apex_s` of them in `apex`.
+    fn record(&mut self, all: f64, apex_s: f64, r: &stride_online::UpdateReport) {
+        self.totals.push(all * 1e3);
+        let other = r.seconds - r.choose_seconds - r.facts_seconds - r.repair_seconds;
+        for (v, x) in self.phases.iter_mut().zip([
+            apex_s,
+            r.choose_seconds,
+            r.facts_seconds,
+            r.repair_seconds,
+            other,
+            r.settled as f64 / 1e3,
+        ]) {
+            v.push(x * 1e3);
+        }
+    }
+
+    /// Prints the median and mean of the totals and each phase's median, mean
+    /// and maximum.
+    fn print(mut self, known: f64, o: &OnlinePlanner) {
+        let median = |v: &mut Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        println!(
+            "{} updates at {known} m known, {} live policies: total median {:.2} ms, mean {:.2} ms",
+            self.totals.len(),
+            o.live_policies(),
+            median(&mut self.totals),
+            mean(&self.totals)
+        );
+        for (name, v) in ["apex", "choose", "facts", "repair", "other", "settled"]
+            .iter()
+            .zip(self.phases.iter_mut())
+        {
+            let m = mean(v);
+            println!(
+                "  {name:>7}: median {:8.2}  mean {:8.2}  max {:8.2}",
+                median(v),
+                m,
+                v[v.len() - 1]
+            );
+        }
+        println!("  stats: {:?}", o.stats());
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let known: f64 = args.next().map_or(Ok(100.0), |s| s.parse())?;
@@ -53,9 +109,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .map(|h| Apex::new(y, h + 1.3, 0.5))
             .unwrap_or(Apex::new(y, 1.5, 0.5))
     };
-    let mut phases: Vec<Vec<f64>> = vec![Vec::new(); 6];
-    let mut n = 0usize;
-    let mut totals = Vec::new();
+    let mut profile = Profile::default();
     while edge - start < known + step * samples as f64 {
         let measuring = edge - start >= known;
         let t0 = Instant::now();
@@ -68,52 +122,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         };
         edge += step;
         if measuring {
-            let all = t0.elapsed().as_secs_f64();
-            totals.push(all * 1e3);
-            let other = r.seconds - r.choose_seconds - r.facts_seconds - r.repair_seconds;
-            for (v, x) in phases.iter_mut().zip([
-                apex_s,
-                r.choose_seconds,
-                r.facts_seconds,
-                r.repair_seconds,
-                other,
-                r.settled as f64 / 1e3,
-            ]) {
-                v.push(x * 1e3);
-            }
-            n += 1;
+            profile.record(t0.elapsed().as_secs_f64(), apex_s, &r);
             if std::env::var_os("STRIDE_PROFILE_REPORTS").is_some() {
                 eprintln!("{r:?}");
             }
         }
     }
-    if n == 0 {
+    if profile.totals.is_empty() {
         println!("{} live policies at {known} m known", o.live_policies());
         return Ok(());
     }
-    let median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-    println!(
-        "{n} updates at {known} m known, {} live policies: total median {:.2} ms, mean {:.2} ms",
-        o.live_policies(),
-        median(&mut totals),
-        mean(&totals)
-    );
-    for (name, v) in ["apex", "choose", "facts", "repair", "other", "settled"]
-        .iter()
-        .zip(phases.iter_mut())
-    {
-        let m = mean(v);
-        println!(
-            "  {name:>7}: median {:8.2}  mean {:8.2}  max {:8.2}",
-            median(v),
-            m,
-            v[v.len() - 1]
-        );
-    }
-    println!("  stats: {:?}", o.stats());
+    profile.print(known, &o);
     Ok(())
 }
