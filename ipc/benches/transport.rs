@@ -275,6 +275,13 @@ impl Cursor<'_> {
 
 fn deserialise(b: &[u8]) -> (PolicyListHeader, Vec<PolicyEntry>) {
     let mut c = Cursor(b);
+    let h = read_header(&mut c);
+    let entries = (0..h.entry_count).map(|_| read_entry(&mut c)).collect();
+    (h, entries)
+}
+
+/// The header, field by field in `serialise`'s order.
+fn read_header(c: &mut Cursor) -> PolicyListHeader {
     let mut h = PolicyListHeader {
         magic: c.u64(),
         format_version: c.u32(),
@@ -325,36 +332,38 @@ fn deserialise(b: &[u8]) -> (PolicyListHeader, Vec<PolicyEntry>) {
             k_hi: v[9],
         };
     }
-    let entries = (0..h.entry_count)
-        .map(|_| PolicyEntry {
-            policy_id: c.u64(),
-            situated_id: c.u64(),
-            cost: c.f64(),
-            segment_index: c.u64() as i64,
-            segment_center: c.f64(),
-            segment_height: c.f64(),
-            segment_half_length: c.f64(),
-            segment_edge_distance: c.f64(),
-            goal_y: c.f64(),
-            goal_z: c.f64(),
-            goal_ydot: c.f64(),
-            energy_lo: c.f64(),
-            energy_hi: c.f64(),
-            velocity_lo: c.f64(),
-            velocity_hi: c.f64(),
-            domain_y_lo: c.f64(),
-            domain_y_hi: c.f64(),
-            domain_z_lo: c.f64(),
-            domain_z_hi: c.f64(),
-            domain_ydot_lo: c.f64(),
-            domain_ydot_hi: c.f64(),
-            rank: c.u32(),
-            template: c.u32(),
-            flags: c.u32(),
-            reserved: 0,
-        })
-        .collect();
-    (h, entries)
+    h
+}
+
+/// One entry, field by field in `serialise`'s order.
+fn read_entry(c: &mut Cursor) -> PolicyEntry {
+    PolicyEntry {
+        policy_id: c.u64(),
+        situated_id: c.u64(),
+        cost: c.f64(),
+        segment_index: c.u64() as i64,
+        segment_center: c.f64(),
+        segment_height: c.f64(),
+        segment_half_length: c.f64(),
+        segment_edge_distance: c.f64(),
+        goal_y: c.f64(),
+        goal_z: c.f64(),
+        goal_ydot: c.f64(),
+        energy_lo: c.f64(),
+        energy_hi: c.f64(),
+        velocity_lo: c.f64(),
+        velocity_hi: c.f64(),
+        domain_y_lo: c.f64(),
+        domain_y_hi: c.f64(),
+        domain_z_lo: c.f64(),
+        domain_z_hi: c.f64(),
+        domain_ydot_lo: c.f64(),
+        domain_ydot_hi: c.f64(),
+        rank: c.u32(),
+        template: c.u32(),
+        flags: c.u32(),
+        reserved: 0,
+    }
 }
 
 fn uds_receive(mut rx: UnixStream, mut sink: impl FnMut(u64)) {
