@@ -13,8 +13,8 @@
 //!   reports means, not percentiles).
 //! * the same, the list built straight into the loaned sample
 //!   (`PolicyPublisher::publish_from_fn`, stamped once built): what the planner
-//!   process could do (it builds a sorted `Vec` with `build_list` and copies it
-//!   in today), so that publishing copies nothing.
+//!   process does (`prepare_list` + `publish_prepared`), so that publishing
+//!   copies nothing.
 //! * `select/slice` vs `select/plan`: one controller selection for an apex on
 //!   `rough-10m`, on the borrowed wire slice, against `StrideController::select`
 //!   over the plan's own index.
