@@ -3,7 +3,7 @@
 
 use super::args::{apex, ModelKind, PlanArgs};
 use super::bounds::{steps, tolerance, unit, within};
-use super::online_args::{online_plan_config, sensor_range, OnlineArgs};
+use super::online_args::{sensor_range, OnlineArgs};
 use anyhow::Context;
 use clap::Args;
 use serde::Serialize;
@@ -12,7 +12,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 use stride_core::model::slip::SlipLimits;
 use stride_core::model::Apex;
-use stride_core::plan::PlanConfig;
+use stride_core::plan::PolicyDefinition;
 use stride_core::region::SlipAdjust;
 use stride_core::terrain::generate::CourseSpec;
 use stride_core::terrain::Terrain;
@@ -291,11 +291,12 @@ impl ControllerCmd {
         quiet_logs();
         let truth = self.plan.load_terrain()?;
         let goal = self.plan.goal_on(&truth);
-        let config = online_plan_config(&self.plan, slip_adjust(self.model));
-        let mut pol = self.connect(&config, &truth, goal)?;
+        // All the controller needs of the planner's configuration.
+        let policy = self.plan.options().policy(slip_adjust(self.model));
+        let mut pol = self.connect(&policy, &truth, goal)?;
         let geometry = stride_core::collision::TerrainGeometry::new(
             &truth,
-            config.collision.unwrap_or_default(),
+            policy.collision.unwrap_or_default(),
         )?;
         let first_list_ms = self.wait_for_planner(&mut pol)?;
         let world = World {
@@ -311,10 +312,10 @@ impl ControllerCmd {
         };
         let model: Box<dyn Hopper> = match self.model {
             ModelKind::Bhop => Box::new(Bhop {
-                params: config.params,
+                params: policy.params,
             }),
             ModelKind::Slip => Box::new(Slip {
-                params: config.params,
+                params: policy.params,
                 limits: SlipLimits::default(),
             }),
         };
@@ -338,19 +339,19 @@ impl ControllerCmd {
     }
 
     /// The controller's side of the link: the list subscriber (refusing lists of
-    /// another configuration), the link to the planner, the robot's sensor on
-    /// the true terrain `truth`, and the list controller.
+    /// another policy definition), the link to the planner, the robot's sensor
+    /// on the true terrain `truth`, and the list controller.
     fn connect(
         &self,
-        config: &PlanConfig,
+        policy: &PolicyDefinition,
         truth: &Terrain,
         goal: Apex,
     ) -> anyhow::Result<IpcPolicies> {
         let o = IpcOptions::with_prefix(self.prefix.clone());
         let deadline = Duration::from_millis(self.deadline_ms);
-        let sub = PolicySubscriber::new(&o, Some(config_fingerprint(config)), deadline)?;
+        let sub = PolicySubscriber::new(&o, Some(config_fingerprint(policy)), deadline)?;
         let link = PlannerLink::new(&o)?;
-        let controller = ListController::new(config)?.with_terrain(truth.clone());
+        let controller = ListController::new(policy)?.with_terrain(truth.clone());
         let mut pol = IpcPolicies::new(
             sub,
             link,
