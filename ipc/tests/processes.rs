@@ -157,9 +157,18 @@ impl Drop for Janitor {
 }
 
 /// Removes what the killed processes of `prefix` left behind and checks nothing is left.
+/// Removes the dead nodes of `prefix` and asserts none is left. A removal can
+/// fail while another test's process is tearing down its own nodes at the same
+/// moment (`Cleanup::failed`), so a failed pass is retried a few times.
 fn clean(prefix: &str) {
     let o = IpcOptions::with_prefix(prefix);
-    o.cleanup_dead_nodes().expect("cleanup");
+    for _ in 0..20 {
+        let c = o.cleanup_dead_nodes().expect("cleanup");
+        if c.failed == 0 && o.dead_nodes().expect("list").is_empty() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
     assert_eq!(o.dead_nodes().expect("list"), Vec::<String>::new());
 }
 

@@ -128,6 +128,9 @@ pub trait Policies {
     }
     /// The terrain as the planner knows it and its solid geometry, where a
     /// stride can be predicted ([`SimConfig::predict`]); `None`: no prediction.
+    /// A source that returns `Some` is asked to [`Policies::select`] at predicted
+    /// apexes too, so its `select` must have no side effects (the controller
+    /// process's, which reports each selection to the planner, returns `None`).
     fn known_world(&self) -> Option<(&Terrain, &TerrainGeometry)> {
         None
     }
