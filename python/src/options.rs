@@ -112,6 +112,7 @@ pub struct RunKw<'a> {
     pub recovery: f64,
     pub compensation: f64,
     pub goal_tolerance: f64,
+    pub predict: bool,
 }
 
 impl RunKw<'_> {
@@ -145,8 +146,7 @@ impl RunKw<'_> {
             recovery: within("recovery", self.recovery, 0.0, MAX_TOLERANCE)?,
             compensation: within("compensation", self.compensation, 0.0, 1.0)?,
             goal_tolerance: within("goal_tolerance", self.goal_tolerance, 0.0, MAX_TOLERANCE)?,
-            // The CLI's default (`--no-predict` has no keyword yet).
-            predict: true,
+            predict: self.predict,
         })
     }
 }

@@ -166,6 +166,9 @@ impl PyRunResult {
 ///         nearest domain's policy; 0 is the paper's controller.
 ///     compensation: disturbance compensation gain in [0, 1]; 0 is off.
 ///     goal_tolerance: max-norm distance to the goal that counts as reaching it.
+///     predict: fly each stride over the planner's map before taking it and skip
+///         policies whose stride would collide or leave every domain (the CLI's
+///         default); False is Fig. 8's choice as it is (`--no-predict`).
 ///
 /// Returns:
 ///     RunResult: `reached_goal`, `failure`, `steps`, `apexes` and `controls` as
@@ -180,14 +183,15 @@ impl PyRunResult {
     model='bhop', planner='static', range=3.0, sensor_behind=0.5, keep_behind=1.0, \
     frontier='viable', wall_unsensed=False, online_order='robust', wind=0.0, sensor_noise=None, \
     ground_noise=0.0, slip_limits=None, seed=1, stream=0, max_steps=200, recovery=0.1, \
-    compensation=0.0, goal_tolerance=0.05)"
+    compensation=0.0, goal_tolerance=0.05, predict=True)"
 )]
 #[pyo3(signature = (
     plan_or_terrain = None, start = [0.3, 1.5, 0.5], *, goal = None, model = "bhop",
     planner = "static", range = 3.0, sensor_behind = 0.5, keep_behind = 1.0,
     frontier = "viable", wall_unsensed = false, online_order = "robust", wind = 0.0,
     sensor_noise = None, ground_noise = 0.0, slip_limits = None, seed = 1, stream = 0,
-    max_steps = 200, recovery = 0.1, compensation = 0.0, goal_tolerance = 0.05
+    max_steps = 200, recovery = 0.1, compensation = 0.0, goal_tolerance = 0.05,
+    predict = true
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn run(
@@ -213,6 +217,7 @@ pub fn run(
     recovery: f64,
     compensation: f64,
     goal_tolerance: f64,
+    predict: bool,
 ) -> PyResult<PyRunResult> {
     let x = ExperimentKw {
         run: RunKw {
@@ -226,6 +231,7 @@ pub fn run(
             recovery,
             compensation,
             goal_tolerance,
+            predict,
         },
         planner,
         online: OnlineKw {

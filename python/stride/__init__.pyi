@@ -149,6 +149,7 @@ def run(
     recovery: float = 0.1,
     compensation: float = 0.0,
     goal_tolerance: float = 0.05,
+    predict: bool = True,
 ) -> RunResult: ...
 
 class SweepResult:
@@ -205,6 +206,7 @@ def sweep(
     recovery: float = 0.1,
     compensation: float = 0.0,
     goal_tolerance: float = 0.05,
+    predict: bool = True,
     ydot0: float = 0.5,
     spacing: Tuple[float, float] = (0.05, 0.05),
     y: Optional[Tuple[float, float]] = None,

@@ -90,3 +90,15 @@ def test_a_shard_equals_the_cli_shard(cli):
     want.pop("seconds")
     assert json.loads(res.to_json()) == want
     assert res.shard == (1, 3)
+
+
+def test_predict_keyword_equals_the_cli_flag(cli):
+    # A SLIP start whose first-ranked policy strikes the riser at 1.8 m: the
+    # prediction (default) takes another candidate, `--no-predict` does not.
+    start = (1.6, 1.5, 0.5)
+    arg = ",".join(str(x) for x in start)
+    for predict, flags in [(True, []), (False, ["--no-predict"])]:
+        want = cli("run", "--model", "slip", "--start", arg, *flags)
+        r = stride.run(model="slip", start=start, predict=predict)
+        same_run(r, want)
+        assert r.reached_goal == predict
