@@ -333,7 +333,7 @@ impl ChoiceTable {
 
 /// Whether any grid candidate of `ri` can meet `rj`'s energy band and reach its
 /// height across a step `dh = h_i − h_j`: exactly the candidates' own tests in
-/// [`goal_for`], over the grid's extremes. A pair failing it is never
+/// `goal_for`, over the grid's extremes. A pair failing it is never
 /// instantiated, on any terrain.
 pub fn can_meet(ri: &TemplateRegions, rj: &TemplateRegions, dh: f64) -> bool {
     let p = &ri.params;

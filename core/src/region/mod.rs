@@ -142,7 +142,7 @@ impl TemplateRegions {
     }
 
     /// Distance-to-boundary measure `d_g` of (34) for a template-local apex inside
-    /// the domain (negative outside). See [`domain::margin`] for how it is computed.
+    /// the domain (negative outside). Computed by `region::domain::margin`, whose docs say how.
     pub fn domain_margin(&self, z: Apex) -> f64 {
         domain::margin(
             &self.template,

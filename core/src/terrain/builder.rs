@@ -21,7 +21,7 @@ use std::ops::Range;
 
 use super::{Region, Terrain, TerrainError};
 
-/// A list of flat stretches that becomes a [`Terrain`]; see the [module docs](self).
+/// A list of flat stretches that becomes a [`Terrain`]; see the module docs of `terrain::builder`.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TerrainBuilder {
     regions: Vec<Region>,

@@ -11,7 +11,7 @@ use std::cmp::Reverse;
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId};
 use stride_core::prepares::PreparesGraph;
 
-/// The order of the deployment: the robust cost ([`super::robust`]), then fewest
+/// The order of the deployment: the robust cost (`planner::robust`), then fewest
 /// strides to the goal, then the safest (34), then content, so it never depends on
 /// id allocation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -36,7 +36,7 @@ impl DeployKey {
         f64::from_bits(self.cost)
     }
 
-    /// The robust cost ([`super::robust`]; ∞: not robust).
+    /// The robust cost (`planner::robust`; ∞: not robust).
     pub fn robust(&self) -> f64 {
         f64::from_bits(self.robust)
     }
