@@ -9,6 +9,7 @@ pub mod limits;
 pub mod noise;
 pub mod online;
 pub mod outcome;
+mod predict;
 pub mod runner;
 pub mod slip;
 pub mod stats;

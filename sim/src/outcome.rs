@@ -59,6 +59,10 @@ pub struct RunResult {
     pub goals: Vec<[f64; 3]>,
     /// `(y, ground height)` of each touchdown.
     pub footholds: Vec<[f64; 2]>,
+    /// The horizontal disturbance, m/s², the controller had estimated from the
+    /// strides before each stride it predicted (`SimConfig::predict`; empty
+    /// without prediction or without a map to predict on).
+    pub wind_estimates: Vec<f64>,
     /// Dense body path `(y, z)` for figures.
     #[serde(skip)]
     pub path: Vec<[f64; 2]>,

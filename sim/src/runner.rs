@@ -8,6 +8,7 @@
 
 use crate::noise::Noise;
 use crate::outcome::{Failure, RunResult};
+use crate::predict::{Ctx, Predictor};
 use rand_chacha::ChaCha8Rng;
 use stride_core::collision::TerrainGeometry;
 use stride_core::control::{ControlError, Selection, StrideController};
@@ -37,13 +38,15 @@ pub struct SimConfig {
     /// exponential average with this weight on the newest stride) and aims that much
     /// beyond the next goal. 0: off, as in the paper.
     pub compensation: f64,
-    /// Predict each stride before taking it: the controller flies the stride it
-    /// is about to command on the terrain as the planner knows it (from the
-    /// measured apex, without disturbance) and, when that stride would strike
-    /// the ground or end outside every deployed domain, takes the next policy of
+    /// Predict each stride before taking it (`crate::predict`): the controller
+    /// flies the stride it is about to command on the terrain as the planner
+    /// knows it (from the measured apex, with the horizontal disturbance it has
+    /// learnt from its past strides) and, when that stride would strike the
+    /// ground or end outside every deployed domain, takes the next policy of
     /// [`StrideController::ranked`] whose predicted stride does neither (the
     /// first one if none does). For the SLIP on BHop plans (Section VII), whose
-    /// strides the plan only approximates. `false`: Fig. 8's choice, always.
+    /// strides the plan only approximates, and for steady winds. `false`: Fig. 8's
+    /// choice, always.
     pub predict: bool,
 }
 
@@ -210,6 +213,7 @@ pub fn run_with(
         goal,
         res: started_at(start),
         aim: Compensation::new(setup.config.compensation),
+        predictor: Predictor::default(),
     };
     let mut z = start;
     loop {
@@ -231,7 +235,7 @@ pub fn run_with(
 }
 
 /// A run's record before its first stride: the start as apex and path.
-fn started_at(start: Apex) -> RunResult {
+pub(crate) fn started_at(start: Apex) -> RunResult {
     RunResult {
         reached_goal: false,
         steps: 0,
@@ -243,6 +247,7 @@ fn started_at(start: Apex) -> RunResult {
         policies: Vec::new(),
         goals: Vec::new(),
         footholds: Vec::new(),
+        wind_estimates: Vec::new(),
         path: vec![[start.y, start.z]],
         final_error: f64::NAN,
     }
@@ -264,6 +269,7 @@ struct Loop<'a> {
     goal: Apex,
     res: RunResult,
     aim: Compensation,
+    predictor: Predictor,
 }
 
 impl Loop<'_> {
@@ -289,6 +295,11 @@ impl Loop<'_> {
             .map_err(|e| failed(Failure::Setup, e.to_string()))?;
         self.aim.learn(measured);
         self.policies.at_apex(z, measured);
+        if cfg.predict {
+            let mut p = self.predictor;
+            p.learn(&self.ctx(), measured);
+            self.predictor = p;
+        }
         let Some((sel, u)) = self.choose(measured) else {
             let why = format!(
                 "measured apex [{:.3}, {:.3}, {:.3}] is outside every deployed policy's domain",
@@ -328,45 +339,32 @@ impl Loop<'_> {
         };
         let chosen = match (cfg.predict, self.policies.known_world()) {
             (true, Some(_)) => {
+                self.res.wind_estimates.push(self.predictor.wind());
                 let all = self.policies.candidates(measured, cfg.recovery);
+                let cx = self.ctx();
                 let pick = (all.iter())
                     .map(|sel| (*sel, control(self, sel)))
                     .find(|(sel, u)| {
-                        u.as_ref()
-                            .is_ok_and(|u| self.predicts_well(measured, u, sel))
+                        (u.as_ref()).is_ok_and(|u| self.predictor.accepts(&cx, measured, u, sel))
                     });
                 pick.or_else(|| all.first().map(|s| (*s, control(self, s))))
             }
             _ => (self.policies.select(measured, cfg.recovery)).map(|s| (s, control(self, &s))),
         }?;
         self.aim.aim_at(chosen.0.goal);
+        if let (true, Ok(u)) = (cfg.predict, &chosen.1) {
+            self.predictor.remember(measured, *u, chosen.0);
+        }
         Some(chosen)
     }
 
-    /// Whether the stride `u` from `measured` towards `sel`, flown without
-    /// disturbance on the terrain as the planner knows it, ends in an apex some
-    /// deployed policy accepts (or completes a goal policy) without a collision.
-    fn predicts_well(&self, measured: Apex, u: &[f64; 3], sel: &Selection) -> bool {
-        let Some((terrain, geometry)) = self.policies.known_world() else {
-            return true;
-        };
-        let world = World {
-            terrain,
-            geometry,
-            noise: Noise::default(),
-            config: SimConfig {
-                path_samples: 0,
-                ..self.world.config
-            },
-        };
-        let mut scratch = started_at(measured);
-        match stride(self.model, &world, &mut scratch, measured, u, sel) {
-            Ok(next) => {
-                sel.is_goal_policy
-                    || next.max_abs_diff(self.goal) <= world.config.goal_tolerance
-                    || self.policies.select(next, world.config.recovery).is_some()
-            }
-            Err(_) => false,
+    /// What the predictor needs of the loop.
+    fn ctx(&self) -> Ctx<'_> {
+        Ctx {
+            model: self.model,
+            policies: &*self.policies,
+            config: self.world.config,
+            goal: self.goal,
         }
     }
 }
@@ -412,7 +410,7 @@ impl Compensation {
 }
 
 /// One stride from the true apex `z`: descent, stance, ascent.
-fn stride(
+pub(crate) fn stride(
     model: &dyn Hopper,
     setup: &World,
     res: &mut RunResult,

@@ -75,3 +75,61 @@ fn prediction_leaves_guaranteed_strides_alone() {
         );
     }
 }
+
+/// The controller learns a steady wind from the strides it flies (it is never
+/// told it): the estimate starts at 0 and, from the first stride on, is within
+/// 1 mm/s² of the true wind, whatever its sign. Without any disturbance there is
+/// nothing to learn: it stays exactly 0.
+#[test]
+fn the_wind_estimate_learns_a_steady_wind_and_stays_zero_without_one() {
+    let base = [
+        "run",
+        "--terrain",
+        "rough-10m",
+        "--goal",
+        "9.5,1.3,0",
+        "--json",
+    ];
+    for wind in [-0.2, 0.3] {
+        let w = wind.to_string();
+        let r = run(&[&base[..], &["--wind", &w]].concat());
+        let est: Vec<f64> = (r["wind_estimates"].as_array().unwrap().iter())
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert!(est.len() > 3, "{wind}: {est:?}");
+        assert_eq!(est[0], 0.0, "nothing is known before the first stride");
+        assert!(
+            est[1..].iter().all(|e| (e - wind).abs() < 1e-3),
+            "{wind}: {est:?}"
+        );
+    }
+    let calm = run(&base);
+    let est = calm["wind_estimates"].as_array().unwrap();
+    assert!(
+        est.len() > 2 && est.iter().all(|v| v.as_f64() == Some(0.0)),
+        "{est:?}"
+    );
+}
+
+/// On narrow islands a headwind shortens every arrival, and Fig. 8's policy
+/// often ends in the hole in front of an island or outside every domain; flown
+/// with the learnt wind, those strides are seen to fail and another candidate is
+/// taken. Over the whole global domain prediction must gain over 5 points.
+#[test]
+fn a_learnt_headwind_steers_clear_of_a_short_arrival() {
+    let course = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scripts/courses/islands-12m.json"
+    );
+    let args = ["sweep", "--terrain", course, "--wind", "-0.2", "--json"];
+    let on = run(&args);
+    let off = run(&[&args[..], &["--no-predict"]].concat());
+    let rate = |v: &Value| v["success_rate"].as_f64().unwrap();
+    assert_eq!(on["runs"], off["runs"], "the same starts");
+    assert!(
+        rate(&on) > rate(&off) + 0.05,
+        "{} against {}",
+        rate(&on),
+        rate(&off)
+    );
+}

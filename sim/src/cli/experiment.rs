@@ -88,10 +88,10 @@ pub struct ExperimentArgs {
     #[arg(long, allow_hyphen_values = true, value_parser = tolerance, default_value = "0.05")]
     pub goal_tolerance: f64,
     /// Take Fig. 8's policy as it is. By default the controller of a static or
-    /// online plan first flies the stride on the planner's map (from the measured apex, no
-    /// disturbance) and, if it would strike the ground or end outside every
-    /// domain, takes the next candidate policy whose stride would not: the SLIP
-    /// on BHop plans needs it; for the BHop the plan already guarantees it.
+    /// online plan first flies the stride on the planner's map (from the measured
+    /// apex, with the wind it has learnt from its strides) and, if it would strike
+    /// the ground or end outside every domain, takes the next candidate policy
+    /// whose stride would not: the SLIP on BHop plans and headwinds need it.
     #[arg(long)]
     pub no_predict: bool,
 }

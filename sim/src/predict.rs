@@ -1,0 +1,114 @@
+//! Stride prediction ([`SimConfig::predict`]): before a stride is taken, the
+//! controller flies it over the terrain as the planner knows it, from the
+//! measured apex, and skips a policy whose stride would strike the ground or end
+//! outside every deployed domain.
+//!
+//! The flight uses a horizontal disturbance the controller *estimates* from the
+//! strides it has flown, never the true one: after each stride the estimate is
+//! set to the constant acceleration that makes the predicted apex speed equal
+//! the measured one (one secant step on the predicted stride, from the previous
+//! estimate; exact for a steady wind, which moves the apex speed linearly).
+//! Trusting the last stride fully learns a steady wind in one stride; under
+//! sensor noise the estimate jitters by about ±0.1 m/s², which on every course
+//! of the robustness matrix changed no sensor-noise outcome. With
+//! nothing to explain (no wind, exact model, known ground) the estimate stays 0
+//! and prediction is a check of the nominal stride; under a steady wind it learns
+//! the wind, and the controller avoids strides that the wind would end short.
+
+use crate::noise::Noise;
+use crate::runner::{started_at, stride, Hopper, Policies, SimConfig, World};
+use stride_core::control::Selection;
+use stride_core::model::Apex;
+
+/// Largest disturbance the estimate may take, m/s² (the CLI's wind bound is
+/// far above any a stride can survive).
+const MAX_ESTIMATE: f64 = 2.0;
+
+/// Weight of the newest stride in the estimate (1: the last stride alone; a
+/// half weight learnt a steady wind over four strides and saved fewer runs on
+/// narrow islands, 95.1 % against 96.6 %).
+const GAIN: f64 = 1.0;
+
+/// Step of the secant on the disturbance, m/s².
+const PROBE: f64 = 0.1;
+
+/// The estimated disturbance and the stride it will learn from.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Predictor {
+    wind: f64,
+    last: Option<(Apex, [f64; 3], Selection)>,
+}
+
+/// What a prediction needs of the closed loop.
+pub(crate) struct Ctx<'a> {
+    pub model: &'a dyn Hopper,
+    pub policies: &'a dyn Policies,
+    pub config: SimConfig,
+    pub goal: Apex,
+}
+
+impl Predictor {
+    /// The estimated horizontal disturbance, m/s².
+    pub fn wind(&self) -> f64 {
+        self.wind
+    }
+
+    /// The apex the stride `u` from `from` towards `sel` ends at, flown over the
+    /// planner's map with horizontal disturbance `wind`; `None` if it strikes the
+    /// ground or falls, or if there is no map.
+    fn fly(cx: &Ctx, from: Apex, u: &[f64; 3], sel: &Selection, wind: f64) -> Option<Apex> {
+        let (terrain, geometry) = cx.policies.known_world()?;
+        let world = World {
+            terrain,
+            geometry,
+            noise: Noise {
+                wind,
+                ..Noise::default()
+            },
+            config: SimConfig {
+                path_samples: 0,
+                ..cx.config
+            },
+        };
+        stride(cx.model, &world, &mut started_at(from), from, u, sel).ok()
+    }
+
+    /// Folds in the stride flown since the last call, which ended at `measured`.
+    pub fn learn(&mut self, cx: &Ctx, measured: Apex) {
+        let Some((from, u, sel)) = self.last.take() else {
+            return;
+        };
+        let w = self.wind;
+        let (Some(a), Some(b)) = (
+            Self::fly(cx, from, &u, &sel, w),
+            Self::fly(cx, from, &u, &sel, w + PROBE),
+        ) else {
+            return;
+        };
+        let slope = (b.ydot - a.ydot) / PROBE;
+        if slope.abs() > 1e-6 && measured.ydot.is_finite() {
+            let fit = (w + (measured.ydot - a.ydot) / slope).clamp(-MAX_ESTIMATE, MAX_ESTIMATE);
+            self.wind = w + GAIN * (fit - w);
+        }
+    }
+
+    /// Remembers the stride about to be flown, to learn from at the next apex.
+    pub fn remember(&mut self, from: Apex, u: [f64; 3], sel: Selection) {
+        self.last = Some((from, u, sel));
+    }
+
+    /// Whether the stride `u` from `measured` towards `sel`, flown with the
+    /// estimated disturbance over the planner's map, ends in an apex some
+    /// deployed policy accepts (or at the goal, or completes a goal policy)
+    /// without striking the ground. True where there is no map to fly over.
+    pub fn accepts(&self, cx: &Ctx, measured: Apex, u: &[f64; 3], sel: &Selection) -> bool {
+        if cx.policies.known_world().is_none() {
+            return true;
+        }
+        Self::fly(cx, measured, u, sel, self.wind).is_some_and(|next| {
+            sel.is_goal_policy
+                || next.max_abs_diff(cx.goal) <= cx.config.goal_tolerance
+                || cx.policies.select(next, cx.config.recovery).is_some()
+        })
+    }
+}
