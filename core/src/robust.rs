@@ -188,6 +188,11 @@ pub struct CoverageMap<'a> {
     lowest: f64,
 }
 
+/// The capacity a box's cell list starts with: a δ-box of the default `δ` meets
+/// about a dozen cells ([`CoverageMap::cells_of`]), which pushing would have
+/// grown to this capacity anyway.
+const CELLS_EXPECTED: usize = 16;
+
 /// How close to the known span's end a stretch's end or a slot must be, m, to be
 /// the sensed edge rather than a known one.
 const EDGE_TOLERANCE: f64 = 1e-6;
@@ -340,7 +345,11 @@ impl<'a> CoverageMap<'a> {
     /// One fall and one region query per sign of `ẏ` in the box, then one lookup per
     /// cell (about a dozen for the default `δ`).
     pub fn cells_of(&self, b: &Box3) -> Cells {
-        let mut out = Cells::default();
+        // Room for the usual dozen cells: one allocation where pushing would make three.
+        let mut out = Cells {
+            cells: Vec::with_capacity(CELLS_EXPECTED),
+            ..Cells::default()
+        };
         let v = b.ydot;
         if v.lo < 0.0 && 0.0 < v.hi {
             self.add_signed(b, Interval::new(v.lo, 0.0), &mut out);
@@ -485,9 +494,11 @@ impl<'a> CoverageMap<'a> {
             p.mass * p.g * zeta.hi + 0.5 * p.mass * v2hi,
         );
         let meets = |a: Interval, b: Interval| a.lo <= b.hi && b.lo <= a.hi;
-        let ts: Vec<usize> = (0..self.bands.len())
-            .filter(|&t| meets(self.bands[t].0, energy) && meets(self.bands[t].1, v))
-            .collect();
+        let mut ts: Vec<usize> = Vec::with_capacity(self.bands.len());
+        ts.extend(
+            (0..self.bands.len())
+                .filter(|&t| meets(self.bands[t].0, energy) && meets(self.bands[t].1, v)),
+        );
         let inside = |(he, hv): (Interval, Interval)| {
             he.lo <= energy.lo && energy.hi <= he.hi && hv.lo <= v.lo && v.hi <= hv.hi
         };
