@@ -364,7 +364,7 @@ pub struct OnlinePlanner {
     cells_stale: Vec<(f64, f64)>,
     cells_fresh: Vec<PolicyId>,
     /// The robust cost of the instances of finite one, as last solved.
-    inst_robust: FastMap<PolicyId, f64>,
+    inst_robust: robust::Solved,
     /// The viable set ([`viable`](self) module docs), while it applies.
     viable: SecondaryMap<SituatedId, ()>,
     /// The walls over unsensed ground in the collision geometry.
@@ -430,7 +430,7 @@ impl OnlinePlanner {
             inst_cells: SecondaryMap::new(),
             cells_stale: Vec::new(),
             cells_fresh: Vec::new(),
-            inst_robust: FastMap::default(),
+            inst_robust: robust::Solved::default(),
             viable: SecondaryMap::new(),
             walls: viable::Walls::default(),
             first_instance: SecondaryMap::new(),

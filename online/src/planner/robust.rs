@@ -38,10 +38,10 @@
 use super::par::par_map;
 use super::situate::y_band;
 use super::viable::HOLD;
-use super::{union, OnlinePlanner};
+use super::{union, OnlinePlanner, Slot};
+use slotmap::SecondaryMap;
 use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-use stride_core::index::FastMap;
+use std::collections::{BTreeMap, BinaryHeap};
 use stride_core::policy::{PolicyId, SituatedId};
 use stride_core::robust::{CoverageMap, SlotLookup};
 
@@ -64,6 +64,73 @@ struct CellRows {
     insts: Vec<(PolicyId, u32)>,
     start: Vec<u32>,
     by_cell: Vec<u32>,
+}
+
+/// The situated policies of the slots from `k0` on, one row per slot, for the
+/// cells' (slot, template) lookups; slots past the rows are read from the tree.
+struct SlotTable<'a> {
+    k0: i64,
+    rows: Vec<&'a [SituatedId]>,
+    slots: &'a BTreeMap<i64, Slot>,
+}
+
+impl SlotTable<'_> {
+    fn get(&self, k: i64, t: usize) -> Option<SituatedId> {
+        let row = k
+            .checked_sub(self.k0)
+            .and_then(|i| usize::try_from(i).ok())
+            .and_then(|i| self.rows.get(i));
+        match row {
+            Some(row) => row.get(t).copied(),
+            None => self.slots.get(&k).and_then(|s| s.situated.get(t)).copied(),
+        }
+    }
+}
+
+/// The robust costs as last solved, by instance, with the instances listed: a new
+/// solve finds the costs that moved by one direct lookup per instance, old or new.
+#[derive(Debug, Default)]
+pub(super) struct Solved {
+    /// `R` and the number of the solve that set it.
+    by_instance: SecondaryMap<PolicyId, (f64, u64)>,
+    /// The instances of the last solve.
+    ids: Vec<PolicyId>,
+    solve: u64,
+    /// Empty between solves: numbers the window's policies during one.
+    scratch: SecondaryMap<SituatedId, u32>,
+}
+
+impl Solved {
+    /// The robust cost of `a` as last solved, if it was.
+    pub(super) fn get(&self, a: PolicyId) -> Option<f64> {
+        self.by_instance.get(a).map(|&(r, _)| r)
+    }
+
+    /// Forgets `a` (a removed instance).
+    pub(super) fn remove(&mut self, a: PolicyId) {
+        self.by_instance.remove(a);
+    }
+
+    /// Replaces the costs by `fresh` (each instance once); returns the instances
+    /// whose cost is new, changed or gone, each once.
+    fn replace(&mut self, fresh: Vec<(PolicyId, f64)>) -> Vec<PolicyId> {
+        self.solve += 1;
+        let solve = self.solve;
+        let mut moved = Vec::new();
+        for &(a, r) in &fresh {
+            if self.by_instance.insert(a, (r, solve)).map(|(old, _)| old) != Some(r) {
+                moved.push(a);
+            }
+        }
+        for a in std::mem::replace(&mut self.ids, fresh.into_iter().map(|(a, _)| a).collect()) {
+            // Absent: removed with its instance, so not among the old costs.
+            if self.by_instance.get(a).is_some_and(|&(_, k)| k != solve) {
+                self.by_instance.remove(a);
+                moved.push(a);
+            }
+        }
+        moved
+    }
 }
 
 impl OnlinePlanner {
@@ -94,8 +161,7 @@ impl OnlinePlanner {
             self.goal_points
                 .for_each_intersecting(&y_band(lo - d, hi + d), |a, _| ids.push(a));
         }
-        ids.sort_unstable();
-        ids.dedup();
+        // The test reads only `a`: filtering first sorts fewer.
         ids.retain(|&a| {
             self.instantiated.get(a).is_some_and(|i| i.target.is_some())
                 && self
@@ -103,6 +169,8 @@ impl OnlinePlanner {
                     .get(a)
                     .is_none_or(|c| changed.iter().any(|&(lo, hi)| c.reads_meet(lo, hi)))
         });
+        ids.sort_unstable();
+        ids.dedup();
         ids
     }
 
@@ -112,8 +180,8 @@ impl OnlinePlanner {
         let Some(terrain) = self.terrain.clone() else {
             return;
         };
-        let slots = &self.slots;
-        let lookup = |k: i64, t: usize| slots.get(&k).and_then(|s| s.situated.get(t)).copied();
+        let table = self.slot_table(&ids);
+        let lookup = |k: i64, t: usize| table.get(k, t);
         let lookup: SlotLookup = &lookup;
         let mut map = CoverageMap::with_lookup(&terrain, &self.regions, lookup);
         if let Some((lo, hi)) = self.known.span() {
@@ -126,6 +194,37 @@ impl OnlinePlanner {
         });
         for (a, c) in ids.into_iter().zip(fresh) {
             self.inst_cells.insert(a, c);
+        }
+    }
+
+    /// The slots the cells of `ids` can look up: those within
+    /// [`OnlinePlanner::cell_reach`] of their goals.
+    fn slot_table(&self, ids: &[PolicyId]) -> SlotTable<'_> {
+        let (lo, hi) = ids
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &a| {
+                let y = self.instantiated[a].goal.y;
+                (lo.min(y), hi.max(y))
+            });
+        let d = self.cell_reach();
+        let (k0, k1) = if lo <= hi {
+            (self.slot_of(lo - d), self.slot_of(hi + d))
+        } else {
+            (0, -1)
+        };
+        let mut rows: Vec<&[SituatedId]> = Vec::new();
+        // Rows for slot numbers, not slots: none when the goals lie far apart.
+        let width = k1.saturating_sub(k0);
+        if k0 <= k1 && width <= 4 * self.slots.len() as i64 + 64 {
+            for (&k, slot) in self.slots.range(k0..=k1) {
+                rows.resize((k - k0) as usize, &[]);
+                rows.push(&slot.situated);
+            }
+        }
+        SlotTable {
+            k0,
+            rows,
+            slots: &self.slots,
         }
     }
 
@@ -151,14 +250,36 @@ impl OnlinePlanner {
     /// The window's situated policies and instances are numbered locally, so the
     /// solve runs over vectors and one compressed cell → instances table; the only
     /// hash lookups are the cells' local numbers, in a table sized by the window.
-    fn solve_robust(&mut self, members: &[SituatedId]) {
-        let local: FastMap<SituatedId, u32> = members.iter().copied().zip(0u32..).collect();
+    ///
+    /// `local` comes empty and is left empty (a scratch map kept between solves, so
+    /// that a solve does not grow a map to the largest policy id).
+    fn solve_robust(
+        &self,
+        members: &[SituatedId],
+        local: &mut SecondaryMap<SituatedId, u32>,
+    ) -> Vec<(PolicyId, f64)> {
+        for (i, &s) in (0u32..).zip(members) {
+            local.insert(s, i);
+        }
+        let solved = self.solve_numbered(members, local);
+        for &s in members {
+            local.remove(s);
+        }
+        solved
+    }
+
+    /// [`OnlinePlanner::solve_robust`] once `local` numbers the members.
+    fn solve_numbered(
+        &self,
+        members: &[SituatedId],
+        local: &SecondaryMap<SituatedId, u32>,
+    ) -> Vec<(PolicyId, f64)> {
         let n = members.len();
         let CellRows {
             mut insts,
             start,
             by_cell,
-        } = self.cell_rows(members, &local);
+        } = self.cell_rows(members, local);
         let mut best = vec![f64::INFINITY; n];
         let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
         let offer =
@@ -186,8 +307,7 @@ impl OnlinePlanner {
                 offer(&mut best, &mut heap, i, h);
             }
         }
-        let mut solved: FastMap<PolicyId, f64> = FastMap::default();
-        solved.reserve(insts.len());
+        let mut solved: Vec<(PolicyId, f64)> = Vec::with_capacity(insts.len());
         let mut done = vec![false; n];
         while let Some(Reverse((bits, t))) = heap.pop() {
             if std::mem::replace(&mut done[t as usize], true) {
@@ -209,34 +329,42 @@ impl OnlinePlanner {
                     } else {
                         OPEN_PENALTY
                     };
-                    solved.insert(*a, 1.0 + r + open);
+                    solved.push((*a, 1.0 + r + open));
                     let s = self.instantiated[*a].situated;
-                    offer(&mut best, &mut heap, local[&s], 1.0 + r + open);
+                    offer(&mut best, &mut heap, local[s], 1.0 + r + open);
                 }
             }
         }
-        self.inst_robust = solved;
+        solved
     }
 
     /// The window's instances whose cells all lie in the window, each with its
     /// count of cells, and for each cell (by local number) the instances it has.
-    fn cell_rows(&self, members: &[SituatedId], local: &FastMap<SituatedId, u32>) -> CellRows {
-        let mut insts: Vec<(PolicyId, u32)> = Vec::new();
+    fn cell_rows(&self, members: &[SituatedId], local: &SecondaryMap<SituatedId, u32>) -> CellRows {
+        // Sized as the last solve's: the window moves by a little per update.
+        let mut insts: Vec<(PolicyId, u32)> = Vec::with_capacity(self.inst_robust.ids.len());
         let mut edges: Vec<(u32, u32)> = Vec::new();
-        let mut cell: Vec<u32> = Vec::new();
         for &s in members {
             self.graph.for_each_instance(s, |a| {
                 let Some(c) = self.inst_cells.get(a) else {
                     return;
                 };
-                cell.clear();
-                cell.extend(c.cells.iter().map_while(|t| local.get(t).copied()));
-                if cell.is_empty() || cell.len() < c.cells.len() {
+                if c.cells.is_empty() {
                     return;
                 }
                 let k = insts.len() as u32;
+                let mark = edges.len();
+                for &t in &c.cells {
+                    match local.get(t) {
+                        Some(&t) => edges.push((t, k)),
+                        None => {
+                            // A cell outside the window: the instance is left out.
+                            edges.truncate(mark);
+                            return;
+                        }
+                    }
+                }
                 insts.push((a, c.cells.len() as u32));
-                edges.extend(cell.iter().map(|&t| (t, k)));
             });
         }
         let mut start = vec![0u32; members.len() + 1];
@@ -281,33 +409,31 @@ impl OnlinePlanner {
         }
         self.refresh_cells();
         let members = self.robust_window();
-        let old = std::mem::take(&mut self.inst_robust);
-        self.solve_robust(&members);
+        let mut scratch = std::mem::take(&mut self.inst_robust.scratch);
+        let fresh = self.solve_robust(&members, &mut scratch);
         let mut touched: Vec<SituatedId> = Vec::new();
+        // Each policy once; the re-deployments commute (keys differ by policy).
+        let seen = &mut scratch;
         // The keys read `R` as last solved: only an instance whose `R` moved (each
         // once) has a key to change.
-        let mut again: Vec<PolicyId> = self
-            .inst_robust
-            .iter()
-            .filter(|(a, r)| old.get(a) != Some(r))
-            .map(|(a, _)| *a)
-            .collect();
-        again.extend(
-            old.into_keys()
-                .filter(|a| !self.inst_robust.contains_key(a)),
-        );
+        let again = self.inst_robust.replace(fresh);
         for a in again {
             if let Some(k) = self.inst_key.get(a).copied() {
                 // Only the robust part of the key reads `R`.
                 let fresh = k.with_robust(self.robust_cost(a));
                 if fresh != k {
                     self.inst_key.insert(a, fresh);
-                    touched.push(self.instantiated[a].situated);
+                    let s = self.instantiated[a].situated;
+                    if seen.insert(s, 0).is_none() {
+                        touched.push(s);
+                    }
                 }
             }
         }
-        touched.sort_unstable();
-        touched.dedup();
+        for &s in &touched {
+            scratch.remove(s);
+        }
+        self.inst_robust.scratch = scratch;
         for s in touched {
             let b = self.first_of(s);
             self.deploy_first(s, b);
@@ -318,7 +444,7 @@ impl OnlinePlanner {
     pub(super) fn robust_cost(&self, a: PolicyId) -> f64 {
         match self.instantiated.get(a) {
             Some(i) if i.target.is_none() => 0.0,
-            _ => self.inst_robust.get(&a).copied().unwrap_or(f64::INFINITY),
+            _ => self.inst_robust.get(a).unwrap_or(f64::INFINITY),
         }
     }
 }

@@ -490,7 +490,7 @@ impl OnlinePlanner {
         }
         self.inst_key.remove(a);
         self.inst_cells.remove(a);
-        self.inst_robust.remove(&a);
+        self.inst_robust.remove(a);
         if self.situated.contains_key(inst.situated) {
             self.touched.push(Touched::Situated(inst.situated));
             self.dirty.insert(inst.situated, ());
