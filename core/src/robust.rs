@@ -188,10 +188,10 @@ pub struct CoverageMap<'a> {
     lowest: f64,
 }
 
-/// The capacity a box's cell list starts with: a δ-box of the default `δ` meets
-/// about a dozen cells ([`CoverageMap::cells_of`]), which pushing would have
-/// grown to this capacity anyway.
-const CELLS_EXPECTED: usize = 16;
+/// The capacity a box's cell list starts with ([`CoverageMap::cells_of`]): most
+/// boxes in one allocation, and no spare room beyond that, since planners cache
+/// the list per instance.
+const CELLS_EXPECTED: usize = 8;
 
 /// How close to the known span's end a stretch's end or a slot must be, m, to be
 /// the sensed edge rather than a known one.
@@ -345,7 +345,7 @@ impl<'a> CoverageMap<'a> {
     /// One fall and one region query per sign of `ẏ` in the box, then one lookup per
     /// cell (about a dozen for the default `δ`).
     pub fn cells_of(&self, b: &Box3) -> Cells {
-        // Room for the usual dozen cells: one allocation where pushing would make three.
+        // One allocation for most boxes, where pushing from empty makes two or three.
         let mut out = Cells {
             cells: Vec::with_capacity(CELLS_EXPECTED),
             ..Cells::default()
