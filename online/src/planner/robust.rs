@@ -245,11 +245,11 @@ impl OnlinePlanner {
         }
     }
 
-    /// Solves `R` over the window (module docs) into `self.inst_robust`.
+    /// Solves `R` over the window (module docs): each solved instance with its `R`.
     ///
     /// The window's situated policies and instances are numbered locally, so the
-    /// solve runs over vectors and one compressed cell → instances table; the only
-    /// hash lookups are the cells' local numbers, in a table sized by the window.
+    /// solve runs over vectors and one compressed cell → instances table; the cells'
+    /// local numbers are read from `local`, a map indexed by id (no hashing).
     ///
     /// `local` comes empty and is left empty (a scratch map kept between solves, so
     /// that a solve does not grow a map to the largest policy id).
