@@ -98,6 +98,13 @@ impl PyRunResult {
         arrays::rows(py, &self.result.footholds)
     }
 
+    /// The horizontal disturbance, m/s², the controller had learnt before each
+    /// stride it predicted (`predict=True`), float64; empty without prediction.
+    #[getter]
+    fn wind_estimates<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arrays::column(py, self.result.wind_estimates.clone())
+    }
+
     /// The body's path `(y, z)`, sampled along every flight, `(n, 2)`.
     #[getter]
     fn path<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {

@@ -39,6 +39,7 @@ def same_run(r, want):
     np.testing.assert_array_equal(r.goals, np.array(want["goals"]).reshape(-1, 3))
     assert r.policies.tolist() == want["policies"]
     np.testing.assert_array_equal(r.footholds, np.array(want["footholds"]).reshape(-1, 2))
+    np.testing.assert_array_equal(r.wind_estimates, np.array(want["wind_estimates"]))
 
 
 def test_static_run_equals_the_cli(cli):
