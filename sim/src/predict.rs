@@ -5,12 +5,10 @@
 //!
 //! The flight uses a horizontal disturbance the controller *estimates* from the
 //! strides it has flown, never the true one: after each stride the estimate is
-//! set to the constant acceleration that makes the predicted apex speed equal
-//! the measured one (one secant step on the predicted stride, from the previous
-//! estimate; exact for a steady wind, which moves the apex speed linearly).
-//! Trusting the last stride fully learns a steady wind in one stride; under
-//! sensor noise the estimate jitters by about ±0.1 m/s², which on every course
-//! of the robustness matrix changed no sensor-noise outcome. With
+//! moved half way to the constant acceleration that makes the predicted apex
+//! speed equal the measured one (one secant step on the predicted stride, from
+//! the previous estimate; exact for a steady wind, which moves the apex speed
+//! linearly), so a steady wind is learnt to within 1 % in seven strides. With
 //! nothing to explain (no wind, exact model, known ground) the estimate stays 0
 //! and prediction is a check of the nominal stride; under a steady wind it learns
 //! the wind, and the controller avoids strides that the wind would end short.
@@ -24,10 +22,12 @@ use stride_core::model::Apex;
 /// far above any a stride can survive).
 const MAX_ESTIMATE: f64 = 2.0;
 
-/// Weight of the newest stride in the estimate (1: the last stride alone; a
-/// half weight learnt a steady wind over four strides and saved fewer runs on
-/// narrow islands, 95.1 % against 96.6 %).
-const GAIN: f64 = 1.0;
+/// Weight of the newest stride in the estimate. Trusting the last stride alone
+/// (1) learns a steady wind at once (narrow islands under wind: 96.5 % against
+/// 95.1 % at ½), but also takes a ground-map error for wind: on `islands-12m`
+/// under ground noise it lost 0.5 points and made 168 runs cycle to the step
+/// limit (6 at ½, where no matrix row moved by more than 0.1 point but wind's).
+const GAIN: f64 = 0.5;
 
 /// Step of the secant on the disturbance, m/s².
 const PROBE: f64 = 0.1;

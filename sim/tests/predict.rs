@@ -77,9 +77,9 @@ fn prediction_leaves_guaranteed_strides_alone() {
 }
 
 /// The controller learns a steady wind from the strides it flies (it is never
-/// told it): the estimate starts at 0 and, from the first stride on, is within
-/// 1 mm/s² of the true wind, whatever its sign. Without any disturbance there is
-/// nothing to learn: it stays exactly 0.
+/// told it): the estimate starts at 0, closes half the gap each stride, and is
+/// within 1 cm/s² of the true wind after eight strides, whatever its sign.
+/// Without any disturbance there is nothing to learn: it stays exactly 0.
 #[test]
 fn the_wind_estimate_learns_a_steady_wind_and_stays_zero_without_one() {
     let base = [
@@ -96,12 +96,20 @@ fn the_wind_estimate_learns_a_steady_wind_and_stays_zero_without_one() {
         let est: Vec<f64> = (r["wind_estimates"].as_array().unwrap().iter())
             .map(|v| v.as_f64().unwrap())
             .collect();
-        assert!(est.len() > 3, "{wind}: {est:?}");
+        assert!(est.len() > 8, "{wind}: {est:?}");
         assert_eq!(est[0], 0.0, "nothing is known before the first stride");
-        assert!(
-            est[1..].iter().all(|e| (e - wind).abs() < 1e-3),
-            "{wind}: {est:?}"
-        );
+        for k in 1..est.len() {
+            let (before, now) = ((est[k - 1] - wind).abs(), (est[k] - wind).abs());
+            assert!(
+                now < before || now < 1e-3,
+                "{wind}: not closing at stride {k}: {est:?}"
+            );
+            assert!(
+                (before / 2.0 - now).abs() < 1e-3,
+                "{wind}: not half the gap at {k}: {est:?}"
+            );
+        }
+        assert!((est[8] - wind).abs() < 0.01, "{wind}: {est:?}");
     }
     let calm = run(&base);
     let est = calm["wind_estimates"].as_array().unwrap();
