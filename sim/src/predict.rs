@@ -39,12 +39,40 @@ pub(crate) struct Predictor {
     last: Option<(Apex, [f64; 3], Selection)>,
 }
 
-/// What a prediction needs of the closed loop.
+/// What a prediction needs of the closed loop: the model, the policies, and
+/// the world as the planner knows it (its map, no disturbance, no path samples).
 pub(crate) struct Ctx<'a> {
     pub model: &'a dyn Hopper,
     pub policies: &'a dyn Policies,
-    pub config: SimConfig,
+    pub known: World<'a>,
     pub goal: Apex,
+}
+
+impl<'a> Ctx<'a> {
+    /// The context over `policies`' map, or `None` where they have none.
+    pub fn new(
+        model: &'a dyn Hopper,
+        policies: &'a dyn Policies,
+        config: SimConfig,
+        goal: Apex,
+    ) -> Option<Self> {
+        let (terrain, geometry) = policies.known_world()?;
+        let known = World {
+            terrain,
+            geometry,
+            noise: Noise::default(),
+            config: SimConfig {
+                path_samples: 0,
+                ..config
+            },
+        };
+        Some(Ctx {
+            model,
+            policies,
+            known,
+            goal,
+        })
+    }
 }
 
 impl Predictor {
@@ -55,20 +83,14 @@ impl Predictor {
 
     /// The apex the stride `u` from `from` towards `sel` ends at, flown over the
     /// planner's map with horizontal disturbance `wind`; `None` if it strikes the
-    /// ground or falls, or if there is no map.
+    /// ground or falls.
     fn fly(cx: &Ctx, from: Apex, u: &[f64; 3], sel: &Selection, wind: f64) -> Option<Apex> {
-        let (terrain, geometry) = cx.policies.known_world()?;
         let world = World {
-            terrain,
-            geometry,
             noise: Noise {
                 wind,
-                ..Noise::default()
+                ..cx.known.noise
             },
-            config: SimConfig {
-                path_samples: 0,
-                ..cx.config
-            },
+            ..cx.known
         };
         stride(cx.model, &world, &mut started_at(from), from, u, sel).ok()
     }
@@ -100,15 +122,12 @@ impl Predictor {
     /// Whether the stride `u` from `measured` towards `sel`, flown with the
     /// estimated disturbance over the planner's map, ends in an apex some
     /// deployed policy accepts (or at the goal, or completes a goal policy)
-    /// without striking the ground. True where there is no map to fly over.
+    /// without striking the ground.
     pub fn accepts(&self, cx: &Ctx, measured: Apex, u: &[f64; 3], sel: &Selection) -> bool {
-        if cx.policies.known_world().is_none() {
-            return true;
-        }
         Self::fly(cx, measured, u, sel, self.wind).is_some_and(|next| {
             sel.is_goal_policy
-                || next.max_abs_diff(cx.goal) <= cx.config.goal_tolerance
-                || cx.policies.select(next, cx.config.recovery).is_some()
+                || next.max_abs_diff(cx.goal) <= cx.known.config.goal_tolerance
+                || cx.policies.select(next, cx.known.config.recovery).is_some()
         })
     }
 }

@@ -295,9 +295,9 @@ impl Loop<'_> {
             .map_err(|e| failed(Failure::Setup, e.to_string()))?;
         self.aim.learn(measured);
         self.policies.at_apex(z, measured);
-        if cfg.predict {
+        if let (true, Some(cx)) = (cfg.predict, self.ctx()) {
             let mut p = self.predictor;
-            p.learn(&self.ctx(), measured);
+            p.learn(&cx, measured);
             self.predictor = p;
         }
         let Some((sel, u)) = self.choose(measured) else {
@@ -337,11 +337,11 @@ impl Loop<'_> {
             let foothold = l.policies.foothold(sel);
             l.model.control(measured, aim, &foothold)
         };
-        let chosen = match (cfg.predict, self.policies.known_world()) {
-            (true, Some(_)) => {
-                self.res.wind_estimates.push(self.predictor.wind());
+        let cx = cfg.predict.then(|| self.ctx()).flatten();
+        let predicting = cx.is_some();
+        let chosen = match cx {
+            Some(cx) => {
                 let all = self.policies.candidates(measured, cfg.recovery);
-                let cx = self.ctx();
                 let pick = (all.iter())
                     .map(|sel| (*sel, control(self, sel)))
                     .find(|(sel, u)| {
@@ -349,23 +349,23 @@ impl Loop<'_> {
                     });
                 pick.or_else(|| all.first().map(|s| (*s, control(self, s))))
             }
-            _ => (self.policies.select(measured, cfg.recovery)).map(|s| (s, control(self, &s))),
-        }?;
+            None => (self.policies.select(measured, cfg.recovery)).map(|s| (s, control(self, &s))),
+        };
+        if predicting {
+            self.res.wind_estimates.push(self.predictor.wind());
+        }
+        let chosen = chosen?;
         self.aim.aim_at(chosen.0.goal);
-        if let (true, Ok(u)) = (cfg.predict, &chosen.1) {
+        if let (true, Ok(u)) = (predicting, &chosen.1) {
             self.predictor.remember(measured, *u, chosen.0);
         }
         Some(chosen)
     }
 
-    /// What the predictor needs of the loop.
-    fn ctx(&self) -> Ctx<'_> {
-        Ctx {
-            model: self.model,
-            policies: &*self.policies,
-            config: self.world.config,
-            goal: self.goal,
-        }
+    /// What the predictor needs of the loop; `None` where the policies have no
+    /// map to predict on.
+    fn ctx(&self) -> Option<Ctx<'_>> {
+        Ctx::new(self.model, &*self.policies, self.world.config, self.goal)
     }
 }
 

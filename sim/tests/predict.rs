@@ -16,6 +16,16 @@ fn run(args: &[&str]) -> Value {
     serde_json::from_slice(&out.stdout).expect("valid JSON")
 }
 
+/// `stride run` on `rough-10m` towards its standard goal, JSON out.
+const ROUGH_RUN: [&str; 6] = [
+    "run",
+    "--terrain",
+    "rough-10m",
+    "--goal",
+    "9.5,1.3,0",
+    "--json",
+];
+
 const SLIP: [&str; 9] = [
     "run",
     "--terrain",
@@ -56,14 +66,7 @@ fn prediction_leaves_guaranteed_strides_alone() {
         &["--wind", "-0.2"][..],
         &["--sensor-noise", "0.05,0.05", "--seed", "4"][..],
     ] {
-        let base = [
-            "run",
-            "--terrain",
-            "rough-10m",
-            "--goal",
-            "9.5,1.3,0",
-            "--json",
-        ];
+        let base = ROUGH_RUN;
         let on = run(&[&base[..], noise].concat());
         let off = run(&[&base[..], noise, &["--no-predict"]].concat());
         for key in ["apexes", "policies", "reached_goal", "failure"] {
@@ -82,14 +85,7 @@ fn prediction_leaves_guaranteed_strides_alone() {
 /// Without any disturbance there is nothing to learn: it stays exactly 0.
 #[test]
 fn the_wind_estimate_learns_a_steady_wind_and_stays_zero_without_one() {
-    let base = [
-        "run",
-        "--terrain",
-        "rough-10m",
-        "--goal",
-        "9.5,1.3,0",
-        "--json",
-    ];
+    let base = ROUGH_RUN;
     for wind in [-0.2, 0.3] {
         let w = wind.to_string();
         let r = run(&[&base[..], &["--wind", &w]].concat());
