@@ -124,9 +124,15 @@ impl<'a, L: DeployedList> StrideController<'a, L> {
         if let Some(s) = self.select(z) {
             return Some(s);
         }
-        self.near(z, eps)
-            .first()
-            .map(|&(_, _, c)| self.selection(c))
+        let mut best: Option<(f64, u32, L::Candidate)> = None;
+        self.for_each_near(z, eps, |m, rank, c, lands| {
+            // The fall is checked last: it is the dear test.
+            let better = best.is_none_or(|(bm, br, _)| m > bm || (m == bm && rank < br));
+            if better && lands() {
+                best = Some((m, rank, c));
+            }
+        });
+        best.map(|(_, _, c)| self.selection(c))
     }
 
     /// Every policy the controller could steer `z` by, in the order it prefers
@@ -159,16 +165,37 @@ impl<'a, L: DeployedList> StrideController<'a, L> {
     }
 
     /// The deployed policies whose domain `z` is within `eps` of (by the domain
-    /// margin `d_g` of (34); a domain containing `z` by (41) alone counts), whose fall from `z` lands on their
-    /// flat ground as the list knows it: nearest first, ties to the lower rank.
+    /// margin `d_g` of (34); a domain containing `z` by (41) alone counts), whose
+    /// fall from `z` lands on their flat ground as the list knows it: nearest
+    /// first, ties to the lower rank.
     fn near(&self, z: Apex, eps: f64) -> Vec<(f64, u32, L::Candidate)> {
         let mut out = Vec::new();
+        self.for_each_near(z, eps, |m, rank, c, lands| {
+            if lands() {
+                out.push((m, rank, c));
+            }
+        });
+        out.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        out
+    }
+
+    /// Calls `f(margin, rank, candidate, lands)` for every deployed policy whose
+    /// domain box meets the `eps` box around `z` and whose domain margin exceeds
+    /// `−eps`; `lands()` tells whether the fall from `z` reaches its flat ground
+    /// as the list knows it (the costly test, left to the caller). Nothing for a
+    /// non-positive or NaN `eps`, a non-finite `z`, or a list without known ground.
+    fn for_each_near(
+        &self,
+        z: Apex,
+        eps: f64,
+        mut f: impl FnMut(f64, u32, L::Candidate, &dyn Fn() -> bool),
+    ) {
         if eps.is_nan() || eps <= 0.0 || z.check_finite().is_err() {
-            return out;
+            return;
         }
         let l = self.list;
         let Some(ground) = l.known_ground() else {
-            return out;
+            return;
         };
         let q = Box3::around(z, eps);
         l.for_each_meeting(&q, |c| {
@@ -177,15 +204,11 @@ impl<'a, L: DeployedList> StrideController<'a, L> {
                 return;
             };
             let m = sp.domain_margin(r, z);
-            if m > -eps
-                && sp.domain_box().intersects(&q)
-                && sp.descent_reaches_its_ground(l.params(), ground, z)
-            {
-                out.push((m, l.rank(c), c));
+            if m > -eps && sp.domain_box().intersects(&q) {
+                let lands = || sp.descent_reaches_its_ground(l.params(), ground, z);
+                f(m, l.rank(c), c, &lands);
             }
         });
-        out.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-        out
     }
 
     /// STRIDECONTROL of Fig. 8 as written: scan the whole list in order.
