@@ -1,7 +1,10 @@
 //! Stride prediction ([`SimConfig::predict`]): before a stride is taken, the
 //! controller flies it over the terrain as the planner knows it, from the
 //! measured apex, and skips a policy whose stride would strike the ground or end
-//! outside every deployed domain.
+//! outside every deployed domain. It looks [`HORIZON`] strides ahead: from where
+//! each candidate's stride ends, the candidates there are controlled and flown
+//! too, and the first candidate safe furthest ahead is taken (the next strides
+//! use the policies' goals as they are, without `--compensation`).
 //!
 //! The flight uses a horizontal disturbance the controller *estimates* from the
 //! strides it has flown, never the true one: after each stride the estimate is
@@ -28,6 +31,13 @@ const MAX_ESTIMATE: f64 = 2.0;
 /// under ground noise it lost 0.5 points and made 168 runs cycle to the step
 /// limit (6 at ½, where no matrix row moved by more than 0.1 point but wind's).
 const GAIN: f64 = 0.5;
+
+/// Strides looked ahead: a candidate is preferred whose stride, and the best
+/// next stride from where it ends, and so on, are predicted safe for this
+/// many strides. One is the check of the stride alone; two also catches a
+/// stride that ends where every next stride fails (a headwind's approach to a
+/// gap that no candidate can cross any more).
+pub(crate) const HORIZON: usize = 2;
 
 /// Step of the secant on the disturbance, m/s².
 const PROBE: f64 = 0.1;
@@ -119,15 +129,41 @@ impl Predictor {
         self.last = Some((from, u, sel));
     }
 
-    /// Whether the stride `u` from `measured` towards `sel`, flown with the
-    /// estimated disturbance over the planner's map, ends in an apex some
-    /// deployed policy accepts (or at the goal, or completes a goal policy)
-    /// without striking the ground.
-    pub fn accepts(&self, cx: &Ctx, measured: Apex, u: &[f64; 3], sel: &Selection) -> bool {
-        Self::fly(cx, measured, u, sel, self.wind).is_some_and(|next| {
-            sel.is_goal_policy
-                || next.max_abs_diff(cx.goal) <= cx.known.config.goal_tolerance
-                || cx.policies.select(next, cx.known.config.recovery).is_some()
-        })
+    /// How many strides ahead the stride `u` from `measured` towards `sel` is
+    /// predicted safe, up to [`HORIZON`]: 0 if, flown with the estimated
+    /// disturbance over the planner's map, it strikes the ground or ends in an
+    /// apex no deployed policy accepts; [`HORIZON`] if it reaches the goal (or
+    /// completes a goal policy); otherwise 1 plus the best of the candidates at
+    /// the apex it ends at, each controlled and flown the same way.
+    pub fn reach(&self, cx: &Ctx, measured: Apex, u: &[f64; 3], sel: &Selection) -> usize {
+        self.reach_within(cx, measured, u, sel, HORIZON)
+    }
+
+    fn reach_within(&self, cx: &Ctx, from: Apex, u: &[f64; 3], sel: &Selection, h: usize) -> usize {
+        let Some(next) = Self::fly(cx, from, u, sel, self.wind) else {
+            return 0;
+        };
+        let cfg = cx.known.config;
+        if sel.is_goal_policy || next.max_abs_diff(cx.goal) <= cfg.goal_tolerance {
+            return h;
+        }
+        if h == 1 {
+            return usize::from(cx.policies.select(next, cfg.recovery).is_some());
+        }
+        let all = cx.policies.candidates(next, cfg.recovery);
+        if all.is_empty() {
+            return 0;
+        }
+        let mut best = 0;
+        for s in &all {
+            let foothold = cx.policies.foothold(s);
+            if let Ok(v) = cx.model.control(next, s.goal, &foothold) {
+                best = best.max(self.reach_within(cx, next, &v, s, h - 1));
+                if best == h - 1 {
+                    break;
+                }
+            }
+        }
+        1 + best
     }
 }

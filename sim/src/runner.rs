@@ -8,7 +8,7 @@
 
 use crate::noise::Noise;
 use crate::outcome::{Failure, RunResult};
-use crate::predict::{Ctx, Predictor};
+use crate::predict::{Ctx, Predictor, HORIZON};
 use rand_chacha::ChaCha8Rng;
 use stride_core::collision::TerrainGeometry;
 use stride_core::control::{ControlError, Selection, StrideController};
@@ -342,12 +342,20 @@ impl Loop<'_> {
         let chosen = match cx {
             Some(cx) => {
                 let all = self.policies.candidates(measured, cfg.recovery);
-                let pick = (all.iter())
-                    .map(|sel| (*sel, control(self, sel)))
-                    .find(|(sel, u)| {
-                        (u.as_ref()).is_ok_and(|u| self.predictor.accepts(&cx, measured, u, sel))
-                    });
-                pick.or_else(|| all.first().map(|s| (*s, control(self, s))))
+                // The first candidate predicted safe furthest ahead; with none
+                // safe even for one stride, Fig. 8's choice.
+                let mut pick: Option<(usize, (Selection, _))> = None;
+                for sel in &all {
+                    let u = control(self, sel);
+                    let r = (u.as_ref()).map_or(0, |u| self.predictor.reach(&cx, measured, u, sel));
+                    if r > 0 && pick.as_ref().is_none_or(|(best, _)| r > *best) {
+                        pick = Some((r, (*sel, u)));
+                        if r == HORIZON {
+                            break;
+                        }
+                    }
+                }
+                (pick.map(|(_, p)| p)).or_else(|| all.first().map(|s| (*s, control(self, s))))
             }
             None => (self.policies.select(measured, cfg.recovery)).map(|s| (s, control(self, &s))),
         };

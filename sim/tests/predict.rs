@@ -137,3 +137,42 @@ fn a_learnt_headwind_steers_clear_of_a_short_arrival() {
         rate(&off)
     );
 }
+
+/// Two strides ahead: from the start platform of `islands-12m` under a
+/// headwind, Fig. 8's choice falls into the hole in front of the island at
+/// 1.65 m after five strides (and so did a one-stride lookahead, measured while
+/// writing this). Looking two strides ahead, the controller changes a stride
+/// before the fatal one and reaches the goal.
+#[test]
+fn looking_two_strides_ahead_avoids_an_apex_every_next_stride_fails_from() {
+    let course = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scripts/courses/islands-12m.json"
+    );
+    let args = [
+        "run",
+        "--terrain",
+        course,
+        "--goal",
+        "10.4,1.3,0",
+        "--wind",
+        "-0.2",
+        "--start",
+        "-1.05,1.5,0.5",
+        "--json",
+    ];
+    let on = run(&args);
+    let off = run(&[&args[..], &["--no-predict"]].concat());
+    assert_eq!(off["failure"], "hole", "{off}");
+    assert_eq!(on["reached_goal"], true, "{on}");
+    let (a, b) = (
+        on["policies"].as_array().unwrap(),
+        off["policies"].as_array().unwrap(),
+    );
+    let first_change = a.iter().zip(b).position(|(x, y)| x != y);
+    assert!(
+        first_change.is_some_and(|k| k + 1 < b.len()),
+        "the lookahead changes a stride before the fatal one: {first_change:?} of {}",
+        b.len()
+    );
+}
