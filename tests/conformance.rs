@@ -78,7 +78,8 @@ fn candidate_of<C: Copy>(all: &HashMap<PolicyId, C>, s: &Selection) -> C {
 
 /// What recovery must pick for `z` outside every domain, by brute force over the
 /// whole list: among the policies whose box meets the `EPS` box, whose margin
-/// exceeds `−EPS` and whose fall from `z` lands on their flat ground, the largest
+/// exceeds `−EPS` and whose fall from some apex within `EPS` of `z` lands on their
+/// flat ground, the largest
 /// margin, then the lowest rank.
 fn nearest_recoverable<L: DeployedList>(list: &L, z: Apex) -> Option<(f64, u32, L::Candidate)> {
     let ground = list.known_ground()?;
@@ -90,7 +91,7 @@ fn nearest_recoverable<L: DeployedList>(list: &L, z: Apex) -> Option<(f64, u32, 
                 return None;
             }
             let m = sp.domain_margin(list.regions().get(sp.template())?, z);
-            let lands = sp.descent_reaches_its_ground(list.params(), ground, z);
+            let lands = sp.descent_may_reach_its_ground(list.params(), ground, z, EPS);
             (m > -EPS && lands).then_some((m, list.rank(c), c))
         })
         .reduce(|a, b| {
@@ -295,4 +296,47 @@ fn the_online_snapshot_conforms() {
 fn a_partly_sensed_online_snapshot_conforms() {
     let seen = conformance(&online_list(4.0), 2000, 4);
     assert!(seen.recovered > 0, "{seen:?}");
+}
+
+/// Recovery takes a domain when the fall from *some* apex within `EPS` of the
+/// measured one lands on its ground (`descent_may_reach_its_ground`), trying
+/// five apexes on the diagonal of the box inside the `EPS` ball. Checked by
+/// sampling that box, for domains the box meets: where it says no, no sampled
+/// apex lands; where a sample lands, it says yes.
+#[test]
+fn recovery_lands_from_some_apex_within_eps_as_sampling_finds() {
+    let p = plan("rough-10m", ROUGH_GOAL);
+    let ground = p.known_ground().expect("a plan knows its ground");
+    let e = EPS / 3f64.sqrt();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let (mut yes, mut no) = (0, 0);
+    for z in samples(&p, 1500, 5) {
+        let q = Box3::around(z, EPS);
+        let near: Vec<_> = (p.in_order())
+            .filter(|&c| p.situated(c).domain_box().intersects(&q))
+            .collect();
+        if near.is_empty() {
+            continue;
+        }
+        let sp = p.situated(near[rng.random_range(0..near.len())]);
+        let says = sp.descent_may_reach_its_ground(p.params(), ground, z, EPS);
+        let lands = (0..60).any(|_| {
+            let w = Apex::new(
+                z.y + rng.random_range(-e..=e),
+                z.z + rng.random_range(-e..=e),
+                z.ydot + rng.random_range(-e..=e),
+            );
+            sp.descent_reaches_its_ground(p.params(), ground, w)
+        });
+        assert!(says || !lands, "{sp:?} at {z:?}: a sampled apex lands");
+        if says {
+            yes += 1;
+        } else {
+            no += 1;
+        }
+    }
+    assert!(
+        yes > 50 && no > 50,
+        "both outcomes seen: {yes} yes, {no} no"
+    );
 }

@@ -144,6 +144,30 @@ impl SituatedPolicy {
             .is_some_and(|y| extent.is_some_and(|(a, b)| a <= y && y <= b))
     }
 
+    /// Whether the fall from some apex within `eps` of `z` (in each coordinate
+    /// `eps/√3`: the box inside the ball of radius `eps`) touches down first on
+    /// the flat ground this segment lies on: recovery from a measured apex
+    /// ([`crate::control`]) asks whether the true apex, within the sensor's
+    /// error of it, can land there. Touchdown moves forward with `y`, `ẏ` and
+    /// (for `ẏ > 0`) `z`, so the box's touchdowns span those of its two extreme
+    /// corners; five apexes on the diagonal between them are tried, so only
+    /// ground narrower than a quarter of that span (about 5 cm at the default
+    /// 0.1) could be missed.
+    pub fn descent_may_reach_its_ground(
+        &self,
+        p: &Params,
+        terrain: &Terrain,
+        z: Apex,
+        eps: f64,
+    ) -> bool {
+        let e = eps.max(0.0) / 3f64.sqrt();
+        let sz = if z.ydot >= 0.0 { e } else { -e };
+        let corner = |k: f64| Apex::new(z.y + k * e, z.z + k * sz, z.ydot + k * e);
+        [0.0, -1.0, 1.0, -0.5, 0.5]
+            .into_iter()
+            .any(|k| self.descent_reaches_its_ground(p, terrain, corner(k)))
+    }
+
     /// Where the virtual foot falling from apex `z` first touches down, if that is
     /// on ground of this segment's height.
     fn descent_touchdown(&self, p: &Params, terrain: &Terrain, z: Apex) -> Option<f64> {

@@ -184,7 +184,8 @@ impl PyPlan {
     /// Args:
     ///     apex: the measured apex `(y, z, ydot)`, world.
     ///     recovery: if no domain holds it, the nearest one within this distance
-    ///         (by the domain margin of (34)); 0 is the paper's controller.
+    ///         (by the domain margin of (34)) onto whose ground the fall from some
+    ///         apex within this distance lands; 0 is the paper's controller.
     ///
     /// Returns:
     ///     Policy, or None outside the deployed domain.

@@ -112,12 +112,18 @@ impl<'a, L: DeployedList> StrideController<'a, L> {
 
     /// [`StrideController::select`], and when no deployed domain contains `z`, the
     /// deployed policy whose domain `z` is nearest to, if within `eps` (by the
-    /// domain margin `d_g` of (34); ties to the lower rank) and the fall from `z`
-    /// lands on that policy's flat ground as the list knows it (perhaps beside its
-    /// segment). A list without known ground recovers nothing.
+    /// domain margin `d_g` of (34); ties to the lower rank) and the fall from some
+    /// apex within `eps` of `z` lands on that policy's flat ground as the list
+    /// knows it (perhaps beside its segment;
+    /// [`crate::policy::SituatedPolicy::descent_may_reach_its_ground`]). A list without known
+    /// ground recovers nothing.
     ///
     /// A measured apex slightly outside every domain is usually a true state inside
-    /// one, seen through sensor noise; this recovers it instead of stopping. Outside
+    /// one, seen through sensor noise; this recovers it instead of stopping. The
+    /// fall is asked of the apexes within `eps`, not of the measurement alone: a
+    /// start near a platform's end whose measurement falls 1 cm past the edge is
+    /// a true apex that lands (on the test courses, most sensor-noise failures
+    /// were such first apexes). Outside
     /// the paper's guarantee: the deadbeat control may then leave the template's
     /// limits slightly. `eps = 0` is [`StrideController::select`].
     pub fn select_with_recovery(&self, z: Apex, eps: f64) -> Option<Selection> {
@@ -205,7 +211,7 @@ impl<'a, L: DeployedList> StrideController<'a, L> {
             };
             let m = sp.domain_margin(r, z);
             if m > -eps && sp.domain_box().intersects(&q) {
-                let lands = || sp.descent_reaches_its_ground(l.params(), ground, z);
+                let lands = || sp.descent_may_reach_its_ground(l.params(), ground, z, eps);
                 f(m, l.rank(c), c, &lands);
             }
         });

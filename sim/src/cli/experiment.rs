@@ -75,8 +75,9 @@ pub struct ExperimentArgs {
     #[arg(long, allow_hyphen_values = true, value_parser = steps, default_value = "200")]
     pub max_steps: usize,
     /// Steer a measured apex that is outside every domain by less than this (by the
-    /// domain margin of (34)) with the nearest domain's policy; 0 stops there, as the
-    /// paper's controller does. The default, 0.1, is the largest distance a sensor
+    /// domain margin of (34)) with the nearest domain's policy onto whose ground the
+    /// fall from some apex within this of the measurement lands; 0 stops there, as
+    /// the paper's controller does. The default, 0.1, is the largest distance a sensor
     /// error of ±5 cm, ±5 cm/s puts between a true apex and its measurement (8.7 cm).
     #[arg(long, allow_hyphen_values = true, value_parser = tolerance, default_value = "0.1")]
     pub recovery: f64,

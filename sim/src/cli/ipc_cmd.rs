@@ -217,7 +217,8 @@ pub struct ControllerCmd {
     model: ModelKind,
     /// Steer a measured apex outside every domain by less than this (by the
     /// domain margin of (34)) with the nearest domain's policy whose ground the
-    /// fall reaches, on the ground the planner was sent; 0 stops there (as
+    /// fall from some apex within this of it reaches, on the ground the planner
+    /// was sent; 0 stops there (as
     /// `stride run --recovery`).
     #[arg(long, allow_hyphen_values = true, value_parser = tolerance, default_value = "0.1")]
     recovery: f64,
