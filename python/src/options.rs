@@ -113,6 +113,7 @@ pub struct RunKw<'a> {
     pub compensation: f64,
     pub goal_tolerance: f64,
     pub predict: bool,
+    pub feel_ground: bool,
 }
 
 impl RunKw<'_> {
@@ -147,6 +148,7 @@ impl RunKw<'_> {
             compensation: within("compensation", self.compensation, 0.0, 1.0)?,
             goal_tolerance: within("goal_tolerance", self.goal_tolerance, 0.0, MAX_TOLERANCE)?,
             predict: self.predict,
+            feel_ground: self.feel_ground,
         })
     }
 }

@@ -176,6 +176,9 @@ impl PyRunResult {
 ///     predict: fly each stride over the planner's map before taking it and skip
 ///         policies whose stride would collide or leave every domain (the CLI's
 ///         default); False is Fig. 8's choice as it is (`--no-predict`).
+///     feel_ground: control each stride with the ground height felt where the
+///         foot has touched that platform before (the default); False is the
+///         map's height (`--no-feel-ground`).
 ///
 /// Returns:
 ///     RunResult: `reached_goal`, `failure`, `steps`, `apexes` and `controls` as
@@ -190,7 +193,7 @@ impl PyRunResult {
     model='bhop', planner='static', range=3.0, sensor_behind=0.5, keep_behind=1.0, \
     frontier='viable', wall_unsensed=False, online_order='robust', wind=0.0, sensor_noise=None, \
     ground_noise=0.0, slip_limits=None, seed=1, stream=0, max_steps=200, recovery=0.1, \
-    compensation=0.0, goal_tolerance=0.05, predict=True)"
+    compensation=0.0, goal_tolerance=0.05, predict=True, feel_ground=True)"
 )]
 #[pyo3(signature = (
     plan_or_terrain = None, start = [0.3, 1.5, 0.5], *, goal = None, model = "bhop",
@@ -198,7 +201,7 @@ impl PyRunResult {
     frontier = "viable", wall_unsensed = false, online_order = "robust", wind = 0.0,
     sensor_noise = None, ground_noise = 0.0, slip_limits = None, seed = 1, stream = 0,
     max_steps = 200, recovery = 0.1, compensation = 0.0, goal_tolerance = 0.05,
-    predict = true
+    predict = true, feel_ground = true
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn run(
@@ -225,6 +228,7 @@ pub fn run(
     compensation: f64,
     goal_tolerance: f64,
     predict: bool,
+    feel_ground: bool,
 ) -> PyResult<PyRunResult> {
     let x = ExperimentKw {
         run: RunKw {
@@ -239,6 +243,7 @@ pub fn run(
             compensation,
             goal_tolerance,
             predict,
+            feel_ground,
         },
         planner,
         online: OnlineKw {

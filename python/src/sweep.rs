@@ -231,7 +231,8 @@ fn grid(
 /// Args:
 ///     plan_or_terrain, goal, model, planner, range, sensor_behind, keep_behind,
 ///     frontier, wall_unsensed, online_order, wind, sensor_noise, ground_noise,
-///     slip_limits, seed, max_steps, recovery, compensation, goal_tolerance, predict:
+///     slip_limits, seed, max_steps, recovery, compensation, goal_tolerance, predict,
+///     feel_ground:
 ///         as `stride.run` (each start runs with the seed's stream of its index).
 ///     ydot0: the horizontal speed of every start, m/s.
 ///     spacing: `(dy, dz)` of the grid over the whole course (the global
@@ -255,7 +256,7 @@ fn grid(
     planner='static', range=3.0, sensor_behind=0.5, keep_behind=1.0, frontier='viable', \
     wall_unsensed=False, online_order='robust', wind=0.0, sensor_noise=None, ground_noise=0.0, \
     slip_limits=None, seed=1, max_steps=200, recovery=0.1, compensation=0.0, \
-    goal_tolerance=0.05, predict=True, ydot0=0.5, spacing=(0.05, 0.05), y=None, z=None, n=None, shard=None, \
+    goal_tolerance=0.05, predict=True, feel_ground=True, ydot0=0.5, spacing=(0.05, 0.05), y=None, z=None, n=None, shard=None, \
     progress=False)"
 )]
 #[pyo3(signature = (
@@ -263,7 +264,7 @@ fn grid(
     range = 3.0, sensor_behind = 0.5, keep_behind = 1.0, frontier = "viable",
     wall_unsensed = false, online_order = "robust", wind = 0.0, sensor_noise = None,
     ground_noise = 0.0, slip_limits = None, seed = 1, max_steps = 200, recovery = 0.1,
-    compensation = 0.0, goal_tolerance = 0.05, predict = true, ydot0 = 0.5, spacing = (0.05, 0.05),
+    compensation = 0.0, goal_tolerance = 0.05, predict = true, feel_ground = true, ydot0 = 0.5, spacing = (0.05, 0.05),
     y = None, z = None, n = None, shard = None, progress = false
 ))]
 #[allow(clippy::too_many_arguments)]
@@ -289,6 +290,7 @@ pub fn sweep(
     compensation: f64,
     goal_tolerance: f64,
     predict: bool,
+    feel_ground: bool,
     ydot0: f64,
     spacing: (f64, f64),
     y: Option<(f64, f64)>,
@@ -311,6 +313,7 @@ pub fn sweep(
             compensation,
             goal_tolerance,
             predict,
+            feel_ground,
         },
         planner,
         online: OnlineKw {

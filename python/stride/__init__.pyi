@@ -152,6 +152,7 @@ def run(
     compensation: float = 0.0,
     goal_tolerance: float = 0.05,
     predict: bool = True,
+    feel_ground: bool = True,
 ) -> RunResult: ...
 
 class SweepResult:
@@ -209,6 +210,7 @@ def sweep(
     compensation: float = 0.0,
     goal_tolerance: float = 0.05,
     predict: bool = True,
+    feel_ground: bool = True,
     ydot0: float = 0.5,
     spacing: Tuple[float, float] = (0.05, 0.05),
     y: Optional[Tuple[float, float]] = None,

@@ -103,3 +103,15 @@ def test_predict_keyword_equals_the_cli_flag(cli):
         r = stride.run(model="slip", start=start, predict=predict)
         same_run(r, want)
         assert r.reached_goal == predict
+
+
+def test_feel_ground_keyword_equals_the_cli_flag(cli):
+    # Under ground-map noise the height felt at touchdown replaces the map's in
+    # later strides' control (default); `--no-feel-ground` keeps the map's.
+    runs = []
+    for feel, flags in [(True, []), (False, ["--no-feel-ground"])]:
+        want = cli("run", "--ground-noise", "0.15", "--seed", "2", *flags)
+        r = stride.run(ground_noise=0.15, seed=2, feel_ground=feel)
+        same_run(r, want)
+        runs.append(r)
+    assert not np.array_equal(runs[0].controls, runs[1].controls)

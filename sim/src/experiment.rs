@@ -174,6 +174,9 @@ pub struct RunOptions {
     /// Predict each stride on the planner's map and skip policies whose stride
     /// would fail ([`SimConfig::predict`]); `false` is Fig. 8's choice.
     pub predict: bool,
+    /// Control with the ground height felt where the foot has touched down
+    /// ([`SimConfig::feel_ground`]); `false` is the map's height, always.
+    pub feel_ground: bool,
 }
 
 impl Default for RunOptions {
@@ -188,6 +191,7 @@ impl Default for RunOptions {
             compensation: 0.0,
             goal_tolerance: 0.05,
             predict: true,
+            feel_ground: true,
         }
     }
 }
@@ -294,6 +298,7 @@ impl RunOptions {
             recovery: self.recovery,
             compensation: self.compensation,
             predict: self.predict,
+            feel_ground: self.feel_ground,
         };
         let collision = CollisionParams::default().with_body_radius(plan.body_radius);
         let geometry = TerrainGeometry::new(&truth, collision)?;
@@ -469,6 +474,7 @@ pub fn sweep_options(
         sensor_behind: online.map(|o| o.sensor_behind),
         keep_behind: online.map(|o| o.keep_behind),
         predict: base.config.predict,
+        feel_ground: base.config.feel_ground,
     }
 }
 

@@ -4,6 +4,7 @@
 
 pub mod bhop;
 pub mod experiment;
+mod felt;
 pub mod ipc_link;
 pub mod limits;
 pub mod noise;

@@ -6,7 +6,8 @@
 //! virtual foot, the SLIP toe) touches down on whatever ground is under it, or strikes
 //! a riser, or falls into a hole (`stride_core::flight::first_contact`).
 
-use crate::noise::Noise;
+use crate::felt::FeltGround;
+use crate::noise::{Noise, NoiseError};
 use crate::outcome::{Failure, RunResult};
 use crate::predict::{Ctx, Predictor, HORIZON};
 use rand_chacha::ChaCha8Rng;
@@ -48,6 +49,10 @@ pub struct SimConfig {
     /// strides the plan only approximates, and for steady winds. `false`: Fig. 8's
     /// choice, always.
     pub predict: bool,
+    /// Correct the map's ground height where the foot has touched down
+    /// (`crate::felt`): each stride's control uses the height felt on its
+    /// platform, if any, rather than the planner's. `false`: the map's, always.
+    pub feel_ground: bool,
 }
 
 impl Default for SimConfig {
@@ -59,6 +64,7 @@ impl Default for SimConfig {
             recovery: 0.0,
             compensation: 0.0,
             predict: false,
+            feel_ground: false,
         }
     }
 }
@@ -214,6 +220,7 @@ pub fn run_with(
         res: started_at(start),
         aim: Compensation::new(setup.config.compensation),
         predictor: Predictor::default(),
+        felt: FeltGround::default(),
     };
     let mut z = start;
     loop {
@@ -270,6 +277,7 @@ struct Loop<'a> {
     res: RunResult,
     aim: Compensation,
     predictor: Predictor,
+    felt: FeltGround,
 }
 
 impl Loop<'_> {
@@ -316,6 +324,10 @@ impl Loop<'_> {
         let next =
             stride(self.model, &self.world, &mut self.res, z, &u, &sel).map_err(End::Failed)?;
         self.res.apexes.push(next.to_array());
+        if cfg.feel_ground {
+            self.feel(&sel, rng)
+                .map_err(|e| failed(Failure::Setup, e.to_string()))?;
+        }
         if sel.is_goal_policy {
             // The plan's last policy has been executed: with no disturbance
             // this apex is the goal itself; otherwise it is off by what the
@@ -335,6 +347,11 @@ impl Loop<'_> {
         let control = |l: &Self, sel: &Selection| {
             let aim = l.aim.peek(sel.goal);
             let foothold = l.policies.foothold(sel);
+            let foothold = if cfg.feel_ground {
+                l.felt.correct(foothold)
+            } else {
+                foothold
+            };
             l.model.control(measured, aim, &foothold)
         };
         let cx = cfg.predict.then(|| self.ctx()).flatten();
@@ -368,6 +385,17 @@ impl Loop<'_> {
             self.predictor.remember(measured, *u, chosen.0);
         }
         Some(chosen)
+    }
+
+    /// Learns the ground height under the stride's touchdown (the last foothold),
+    /// as the robot feels it: the true height with the sensor's position error.
+    fn feel(&mut self, sel: &Selection, rng: &mut ChaCha8Rng) -> Result<(), NoiseError> {
+        let Some(&[y, h]) = self.res.footholds.last() else {
+            return Ok(());
+        };
+        let felt = self.world.noise.measure(Apex::new(y, h, 0.0), rng)?;
+        self.felt.learn(&self.policies.foothold(sel), y, felt.z);
+        Ok(())
     }
 
     /// What the predictor needs of the loop; `None` where the policies have no

@@ -95,6 +95,12 @@ pub struct ExperimentArgs {
     /// whose stride would not: the SLIP on BHop plans and headwinds need it.
     #[arg(long)]
     pub no_predict: bool,
+    /// Control with the map's ground height, always. By default, once the foot
+    /// has touched down on a platform, the controller's later strides onto it use
+    /// the height felt there (body height at touchdown less the leg, with the
+    /// sensor's error): ground-map errors then no longer shift every apex.
+    #[arg(long)]
+    pub no_feel_ground: bool,
 }
 
 /// An experiment ready to run (the library's: the Python bindings build the same).
@@ -125,6 +131,7 @@ impl ExperimentArgs {
             compensation: self.compensation,
             goal_tolerance: self.goal_tolerance,
             predict: !self.no_predict,
+            feel_ground: !self.no_feel_ground,
         }
     }
 

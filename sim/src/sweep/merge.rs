@@ -98,6 +98,7 @@ fn option_of(field: &str) -> Option<&'static str> {
             "sensor_behind" => "--sensor-behind",
             "keep_behind" => "--keep-behind",
             "predict" => "--no-predict",
+            "feel_ground" => "--no-feel-ground",
             _ => return None,
         },
         _ => return None,

@@ -112,6 +112,11 @@ pub struct SweepOptions {
     /// whose controllers did not.
     #[serde(default)]
     pub predict: bool,
+    /// Whether the controller used the ground height felt at touchdown
+    /// (`--no-feel-ground` turns it off); `false` in parts written before it
+    /// existed.
+    #[serde(default)]
+    pub feel_ground: bool,
 }
 
 /// A digest of `terrain`'s ground (FNV-1a over its regions' bits, hex): equal for
