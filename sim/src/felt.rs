@@ -10,8 +10,10 @@
 //! goal apex in world height though the map put the ground elsewhere. Without
 //! that, a goal platform mapped 12.5 cm too high keeps every stride on it
 //! 12.5 cm short of the goal's height, and the run ends outside every domain.
-//! Only the control's ground height changes: domains, ranks and prediction stay
-//! the planner's.
+//! A felt height within the sensor's rated position error of the map's keeps
+//! the map's (the sensor cannot tell them apart; under sensor noise alone the
+//! map is right). Only the control's ground height changes: domains, ranks and
+//! prediction stay the planner's.
 
 use stride_core::control::{Foothold, FOOTHOLD_MARGIN};
 
@@ -37,21 +39,30 @@ impl Felt {
 
 impl FeltGround {
     /// Records the ground height `felt` under the foot at `y`, after a stride
-    /// aimed at `foothold`; nothing if the foot landed off that platform (its
-    /// window widened by the margin it was cut in by).
-    pub fn learn(&mut self, foothold: &Foothold, y: f64, felt: f64) {
+    /// aimed at `foothold`, measured to within `tolerance` (the sensor's rated
+    /// position error); nothing if the foot landed off that platform (its
+    /// window widened by the margin it was cut in by). A height within
+    /// `tolerance` of the map's confirms the map: the sensor cannot tell them
+    /// apart, and a noisy height must not replace a right one.
+    pub fn learn(&mut self, foothold: &Foothold, y: f64, felt: f64, tolerance: f64) {
         let (a, b) = foothold.window;
         let on_it = a - FOOTHOLD_MARGIN <= y && y <= b + FOOTHOLD_MARGIN;
         if !(on_it && felt.is_finite()) {
             return;
         }
-        match self.felt.iter_mut().find(|e| e.names(foothold)) {
-            Some(e) => e.height = felt,
-            None => self.felt.push(Felt {
+        let map_holds = (felt - foothold.height).abs() <= tolerance;
+        let known = self.felt.iter().position(|e| e.names(foothold));
+        match (known, map_holds) {
+            (Some(k), true) => {
+                self.felt.swap_remove(k);
+            }
+            (Some(k), false) => self.felt[k].height = felt,
+            (None, false) => self.felt.push(Felt {
                 window: foothold.window,
                 map_height: foothold.height,
                 height: felt,
             }),
+            (None, true) => {}
         }
     }
 
@@ -80,23 +91,39 @@ mod tests {
         let mut g = FeltGround::default();
         let goal = on((9.35, 11.35), 0.125);
         let other = on((8.6, 8.8), 0.0);
-        g.learn(&goal, 10.4, 0.003);
+        g.learn(&goal, 10.4, 0.003, 0.0);
         assert_eq!(g.correct(goal).height, 0.003);
         assert_eq!(g.correct(goal).window, goal.window);
         assert_eq!(g.correct(other).height, 0.0);
         // The newest touch counts.
-        g.learn(&goal, 10.5, -0.002);
+        g.learn(&goal, 10.5, -0.002, 0.0);
         assert_eq!(g.correct(goal).height, -0.002);
+    }
+
+    #[test]
+    fn a_height_within_the_sensor_error_of_the_map_keeps_the_map() {
+        let mut g = FeltGround::default();
+        let step = on((2.45, 3.55), 0.2);
+        g.learn(&step, 3.0, 0.24, 0.05);
+        assert_eq!(g.correct(step).height, 0.2, "4 cm off: the sensor's error");
+        g.learn(&step, 3.0, 0.08, 0.05);
+        assert_eq!(g.correct(step).height, 0.08, "12 cm off: the map is wrong");
+        g.learn(&step, 3.1, 0.17, 0.05);
+        assert_eq!(
+            g.correct(step).height,
+            0.2,
+            "a touch that agrees with the map"
+        );
     }
 
     #[test]
     fn a_foot_that_lands_off_its_platform_teaches_nothing() {
         let mut g = FeltGround::default();
         let island = on((1.7, 1.9), 0.05);
-        g.learn(&island, 1.6, -0.4);
-        g.learn(&island, 1.7, f64::NAN);
+        g.learn(&island, 1.6, -0.4, 0.0);
+        g.learn(&island, 1.7, f64::NAN, 0.0);
         assert_eq!(g.correct(island).height, 0.05);
-        g.learn(&island, 1.67, 0.02);
+        g.learn(&island, 1.67, 0.02, 0.0);
         assert_eq!(g.correct(island).height, 0.02, "within the margin");
     }
 }

@@ -388,13 +388,16 @@ impl Loop<'_> {
     }
 
     /// Learns the ground height under the stride's touchdown (the last foothold),
-    /// as the robot feels it: the true height with the sensor's position error.
+    /// as the robot feels it: the true height with the sensor's position error,
+    /// whose bound (the sensor's rating, `--sensor-noise`) it is told.
     fn feel(&mut self, sel: &Selection, rng: &mut ChaCha8Rng) -> Result<(), NoiseError> {
         let Some(&[y, h]) = self.res.footholds.last() else {
             return Ok(());
         };
         let felt = self.world.noise.measure(Apex::new(y, h, 0.0), rng)?;
-        self.felt.learn(&self.policies.foothold(sel), y, felt.z);
+        let rated = self.world.noise.sensor.map_or(0.0, |(p, _)| p);
+        self.felt
+            .learn(&self.policies.foothold(sel), y, felt.z, rated);
         Ok(())
     }
 

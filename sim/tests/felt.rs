@@ -52,7 +52,10 @@ fn a_mismapped_goal_platform_is_reached_with_the_height_felt_on_it() {
     assert_eq!(felt["reached_goal"], true, "{felt}");
     let last = felt["apexes"].as_array().unwrap().last().unwrap().clone();
     let z = last[1].as_f64().unwrap();
-    assert!((z - 1.3).abs() <= 0.05 + 1e-6, "ends in the success box: {last}");
+    assert!(
+        (z - 1.3).abs() <= 0.05 + 1e-6,
+        "ends in the success box: {last}"
+    );
 }
 
 /// Where the map is right (no ground noise) the height felt is the map's and
