@@ -148,11 +148,13 @@ impl SituatedPolicy {
     /// `eps/√3`: the box inside the ball of radius `eps`) touches down first on
     /// the flat ground this segment lies on: recovery from a measured apex
     /// ([`crate::control`]) asks whether the true apex, within the sensor's
-    /// error of it, can land there. Touchdown moves forward with `y`, `ẏ` and
-    /// (for `ẏ > 0`) `z`, so the box's touchdowns span those of its two extreme
-    /// corners; five apexes on the diagonal between them are tried, so only
-    /// ground narrower than a quarter of that span (about 5 cm at the default
-    /// 0.1) could be missed.
+    /// error of it, can land there. Sampled, not proven: the 27 apexes of the
+    /// box's 3 × 3 × 3 grid are tried (`z` first, then the two corners whose
+    /// touchdowns are the farthest apart), so a landing region narrower than
+    /// the grid's spacing can be missed (the sampling test in
+    /// `tests/conformance.rs` measures how often). Apexes below the virtual
+    /// ground (the foot already in it) fall nowhere; the lowest that still
+    /// falls takes their place.
     pub fn descent_may_reach_its_ground(
         &self,
         p: &Params,
@@ -161,11 +163,21 @@ impl SituatedPolicy {
         eps: f64,
     ) -> bool {
         let e = eps.max(0.0) / 3f64.sqrt();
-        let sz = if z.ydot >= 0.0 { e } else { -e };
-        let corner = |k: f64| Apex::new(z.y + k * e, z.z + k * sz, z.ydot + k * e);
-        [0.0, -1.0, 1.0, -0.5, 0.5]
-            .into_iter()
-            .any(|k| self.descent_reaches_its_ground(p, terrain, corner(k)))
+        let floor = self.segment.height + p.rho0 + 1e-9;
+        if z.z + e < floor {
+            return false;
+        }
+        // Touchdown moves forward with y and ẏ, and with z where ẏ > 0.
+        let sz = if z.ydot >= 0.0 { 1.0 } else { -1.0 };
+        let first = [(0.0, 0.0, 0.0), (-1.0, -sz, -1.0), (1.0, sz, 1.0)];
+        let grid = (0..27).map(|i| (i % 3, i / 3 % 3, i / 9)).map(|(a, b, c)| {
+            let k = |v: i32| f64::from(v - 1);
+            (k(a), k(b), k(c))
+        });
+        first.into_iter().chain(grid).any(|(ky, kz, kv)| {
+            let c = Apex::new(z.y + ky * e, (z.z + kz * e).max(floor), z.ydot + kv * e);
+            self.descent_reaches_its_ground(p, terrain, c)
+        })
     }
 
     /// Where the virtual foot falling from apex `z` first touches down, if that is
