@@ -174,7 +174,8 @@ impl SituatedPolicy {
             let k = |v: i32| f64::from(v - 1);
             (k(a), k(b), k(c))
         });
-        first.into_iter().chain(grid).any(|(ky, kz, kv)| {
+        let rest = grid.filter(|k| !first.contains(k));
+        first.into_iter().chain(rest).any(|(ky, kz, kv)| {
             let c = Apex::new(z.y + ky * e, (z.z + kz * e).max(floor), z.ydot + kv * e);
             self.descent_reaches_its_ground(p, terrain, c)
         })

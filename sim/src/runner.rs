@@ -346,12 +346,8 @@ impl Loop<'_> {
         let cfg = self.world.config;
         let control = |l: &Self, sel: &Selection| {
             let aim = l.aim.peek(sel.goal);
-            let foothold = l.policies.foothold(sel);
-            let foothold = if cfg.feel_ground {
-                l.felt.correct(foothold)
-            } else {
-                foothold
-            };
+            // Empty unless `feel_ground`: nothing is learnt without it.
+            let foothold = l.felt.correct(l.policies.foothold(sel));
             l.model.control(measured, aim, &foothold)
         };
         let cx = cfg.predict.then(|| self.ctx()).flatten();
