@@ -23,15 +23,7 @@ fn refused(args: &[&str], needles: &[&str]) {
     }
 }
 
-fn accepted(args: &[&str]) -> serde_json::Value {
-    let out = support::run(args);
-    assert!(
-        out.status.success(),
-        "stride {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object")
-}
+use support::json as accepted;
 
 /// The corpus: the cases, then one extreme value per numeric option of
 /// every subcommand (the IPC commands' options are another part's).

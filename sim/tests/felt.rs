@@ -4,25 +4,7 @@
 
 mod support;
 
-use serde_json::Value;
-
-fn run(args: &[&str]) -> Value {
-    let out = support::run(args);
-    assert!(
-        out.status.success(),
-        "stride {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
-
-fn islands() -> String {
-    concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../scripts/courses/islands-12m.json"
-    )
-    .to_string()
-}
+use support::json as run;
 
 /// Ground-noise map 4 puts the goal platform of `islands-12m` 12.5 cm above
 /// the truth: with the map's height every stride on it ends about that much
@@ -31,7 +13,7 @@ fn islands() -> String {
 /// strides reach the goal.
 #[test]
 fn a_mismapped_goal_platform_is_reached_with_the_height_felt_on_it() {
-    let course = islands();
+    let course = support::course("islands-12m");
     let args = [
         "run",
         "--terrain",
@@ -62,7 +44,7 @@ fn a_mismapped_goal_platform_is_reached_with_the_height_felt_on_it() {
 /// nothing changes, stride for stride, under wind too.
 #[test]
 fn on_a_true_map_feeling_the_ground_changes_nothing() {
-    let course = islands();
+    let course = support::course("islands-12m");
     for noise in [&[][..], &["--wind", "-0.2"][..]] {
         let base = [
             "run",

@@ -6,15 +6,7 @@ mod support;
 
 use serde_json::Value;
 
-fn run(args: &[&str]) -> Value {
-    let out = support::run(args);
-    assert!(
-        out.status.success(),
-        "stride {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
+use support::json as run;
 
 /// `stride run` on `rough-10m` towards its standard goal, JSON out.
 const ROUGH_RUN: [&str; 6] = [
@@ -121,11 +113,8 @@ fn the_wind_estimate_learns_a_steady_wind_and_stays_zero_without_one() {
 /// taken. Over the whole global domain prediction must gain over 5 points.
 #[test]
 fn a_learnt_headwind_steers_clear_of_a_short_arrival() {
-    let course = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../scripts/courses/islands-12m.json"
-    );
-    let args = ["sweep", "--terrain", course, "--wind", "-0.2", "--json"];
+    let course = support::course("islands-12m");
+    let args = ["sweep", "--terrain", &course, "--wind", "-0.2", "--json"];
     let on = run(&args);
     let off = run(&[&args[..], &["--no-predict"]].concat());
     let rate = |v: &Value| v["success_rate"].as_f64().unwrap();
@@ -145,14 +134,11 @@ fn a_learnt_headwind_steers_clear_of_a_short_arrival() {
 /// before the fatal one and reaches the goal.
 #[test]
 fn looking_two_strides_ahead_avoids_an_apex_every_next_stride_fails_from() {
-    let course = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../scripts/courses/islands-12m.json"
-    );
+    let course = support::course("islands-12m");
     let args = [
         "run",
         "--terrain",
-        course,
+        &course,
         "--goal",
         "10.4,1.3,0",
         "--wind",
