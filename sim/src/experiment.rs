@@ -9,7 +9,9 @@ use crate::bhop::Bhop;
 use crate::noise::{Noise, NoiseError};
 use crate::online::OnlinePolicies;
 use crate::outcome::RunResult;
-use crate::runner::{run_with, Hopper, Policies, Setup, SimConfig, StaticPolicies, World};
+use crate::runner::{
+    run_with, Hopper, Policies, Setup, SimConfig, StaticPolicies, World, DEFAULT_MAP_BAND,
+};
 use crate::slip::Slip;
 use crate::sweep::{sweep_with, SweepError, SweepOptions, SweepReport, SweepSpec};
 use stride_core::collision::{CollisionError, CollisionParams, TerrainGeometry};
@@ -299,6 +301,7 @@ impl RunOptions {
             compensation: self.compensation,
             predict: self.predict,
             feel_ground: self.feel_ground,
+            map_band: DEFAULT_MAP_BAND,
         };
         let collision = CollisionParams::default().with_body_radius(plan.body_radius);
         let geometry = TerrainGeometry::new(&truth, collision)?;

@@ -43,12 +43,14 @@ impl FeltGround {
     /// position error); nothing if the foot landed off that platform (its
     /// window widened by the margin it was cut in by). A height within
     /// `tolerance` of the map's confirms the map: the sensor cannot tell them
-    /// apart, and a noisy height must not replace a right one.
-    pub fn learn(&mut self, foothold: &Foothold, y: f64, felt: f64, tolerance: f64) {
+    /// apart, and a noisy height must not replace a right one. Returns the
+    /// platform's height as now held (felt, or the map's), `None` if nothing was
+    /// learnt.
+    pub fn learn(&mut self, foothold: &Foothold, y: f64, felt: f64, tolerance: f64) -> Option<f64> {
         let (a, b) = foothold.window;
         let on_it = a - FOOTHOLD_MARGIN <= y && y <= b + FOOTHOLD_MARGIN;
         if !(on_it && felt.is_finite()) {
-            return;
+            return None;
         }
         let map_holds = (felt - foothold.height).abs() <= tolerance;
         let known = self.felt.iter().position(|e| e.names(foothold));
@@ -64,6 +66,7 @@ impl FeltGround {
             }),
             (None, true) => {}
         }
+        Some(if map_holds { foothold.height } else { felt })
     }
 
     /// `foothold` with the height felt on its platform, if it has been.

@@ -7,30 +7,34 @@
 //! use the policies' goals as they are, without `--compensation`).
 //!
 //! The flight uses a horizontal disturbance the controller *estimates* from the
-//! strides it has flown, never the true one: after each stride the estimate is
-//! moved half way to the constant acceleration that makes the predicted apex
-//! speed equal the measured one (one secant step on the predicted stride, from
-//! the previous estimate; exact for a steady wind, which moves the apex speed
-//! linearly), so a steady wind is learnt to within 1 % in seven strides. With
-//! nothing to explain (no wind, exact model, known ground) the estimate stays 0
-//! and prediction is a check of the nominal stride; under a steady wind it learns
-//! the wind, and the controller avoids strides that the wind would end short.
+//! strides it has flown (`crate::wind`), never the true one: after each stride,
+//! the stride is flown again as it was flown, from the apex measured before it
+//! with the control applied, onto level ground at the height the foot felt at
+//! touchdown (the map's where nothing was felt), so that a map error under the
+//! foot is not taken for wind. The constant acceleration that makes that
+//! flight's apex speed equal the measured one (one secant step, exact for a
+//! steady wind, which moves the apex speed linearly) is one measurement of the
+//! disturbance. With nothing to explain (no wind, exact model) the estimate
+//! stays 0 and prediction is a check of the nominal stride.
+//!
+//! The controller also acts on the estimate ([`Predictor::steer`]): the deadbeat
+//! control (25)–(29) aims at the goal as if there were no disturbance; steering
+//! moves the apex it aims at until the stride flown with the estimated
+//! disturbance ends at the goal, so a learnt headwind no longer ends every
+//! stride short.
+//!
+//! Under map errors ([`SimConfig::map_band`]) ties between candidates equally
+//! safe on the map are broken by their safety with the platform each lands on
+//! moved up and down by part of the map's rated error ([`Predictor::reach_in_band`]).
 
+use crate::level::Level;
 use crate::noise::Noise;
 use crate::runner::{started_at, stride, Hopper, Policies, SimConfig, World};
-use stride_core::control::Selection;
+use crate::wind::{speed_variance, WindEstimate};
+use stride_core::collision::TerrainGeometry;
+use stride_core::control::{ControlError, Foothold, Selection};
 use stride_core::model::Apex;
-
-/// Largest disturbance the estimate may take, m/s² (the CLI's wind bound is
-/// far above any a stride can survive).
-const MAX_ESTIMATE: f64 = 2.0;
-
-/// Weight of the newest stride in the estimate. Trusting the last stride alone
-/// (1) learns a steady wind at once (narrow islands under wind: 96.5 % against
-/// 95.1 % at ½), but also takes a ground-map error for wind: on `islands-12m`
-/// under ground noise it lost 0.5 points and made 168 runs cycle to the step
-/// limit (6 at ½, where no matrix row moved by more than 0.1 point but wind's).
-const GAIN: f64 = 0.5;
+use stride_core::terrain::Region;
 
 /// Strides looked ahead: a candidate is preferred whose stride, and the best
 /// next stride from where it ends, and so on, are predicted safe for this
@@ -39,14 +43,49 @@ const GAIN: f64 = 0.5;
 /// gap that no candidate can cross any more).
 pub(crate) const HORIZON: usize = 2;
 
+/// Below this standard deviation of the estimate, m/s², the tie-break does
+/// not fly the wind either side of it (a wind learnt, as from one stride with
+/// an exact sensor).
+const WIND_BAND_MIN: f64 = 0.05;
+
 /// Step of the secant on the disturbance, m/s².
 const PROBE: f64 = 0.1;
+
+/// Most corrections of the aimed apex per steered stride; each costs one
+/// control and one flight.
+const STEER_STEPS: usize = 3;
+
+/// Steering stops once the steered stride ends this close to the goal (each
+/// coordinate, SI units).
+const STEER_TOLERANCE: f64 = 1e-4;
 
 /// The estimated disturbance and the stride it will learn from.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Predictor {
-    wind: f64,
-    last: Option<(Apex, [f64; 3], Selection)>,
+    estimate: WindEstimate,
+    last: Option<Remembered>,
+}
+
+/// A stride as it was started: from the measured apex, with control `u`,
+/// towards `sel`, onto ground the controller took to be at `height`.
+#[derive(Debug, Clone, Copy)]
+struct Remembered {
+    from: Apex,
+    u: [f64; 3],
+    sel: Selection,
+    height: f64,
+}
+
+/// What the controller knows of the stride it has just flown, besides the apex
+/// it ended at.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Flown {
+    /// The ground height the foot felt at touchdown (`None`: as the controller
+    /// took it to be).
+    pub touchdown: Option<f64>,
+    /// The sensor's rated error, `(position m, velocity m/s)` half-widths of a
+    /// uniform error (`None`: exact).
+    pub sensor: Option<(f64, f64)>,
 }
 
 /// What a prediction needs of the closed loop: the model, the policies, and
@@ -56,15 +95,24 @@ pub(crate) struct Ctx<'a> {
     pub policies: &'a dyn Policies,
     pub known: World<'a>,
     pub goal: Apex,
+    /// Level ground for the strides' own dynamics (`None`: none could be built,
+    /// and nothing is learnt or steered).
+    pub level: Option<Level>,
+    /// How far the tie-break moves a platform, m ([`SimConfig::map_band`] of
+    /// the map's rated error, the bound of `--ground-noise`: the controller is
+    /// told it as it is told the sensor's rating).
+    pub map_band: f64,
 }
 
 impl<'a> Ctx<'a> {
-    /// The context over `policies`' map, or `None` where they have none.
+    /// The context over `policies`' map, or `None` where they have none;
+    /// `map_band` is [`Ctx::map_band`].
     pub fn new(
         model: &'a dyn Hopper,
         policies: &'a dyn Policies,
         config: SimConfig,
         goal: Apex,
+        map_band: f64,
     ) -> Option<Self> {
         let (terrain, geometry) = policies.known_world()?;
         let known = World {
@@ -81,6 +129,8 @@ impl<'a> Ctx<'a> {
             policies,
             known,
             goal,
+            level: Level::new(*geometry.params()),
+            map_band,
         })
     }
 }
@@ -88,7 +138,7 @@ impl<'a> Ctx<'a> {
 impl Predictor {
     /// The estimated horizontal disturbance, m/s².
     pub fn wind(&self) -> f64 {
-        self.wind
+        self.estimate.wind()
     }
 
     /// The apex the stride `u` from `from` towards `sel` ends at, flown over the
@@ -105,28 +155,89 @@ impl Predictor {
         stride(cx.model, &world, &mut started_at(from), from, u, sel).ok()
     }
 
-    /// Folds in the stride flown since the last call, which ended at `measured`.
-    pub fn learn(&mut self, cx: &Ctx, measured: Apex) {
-        let Some((from, u, sel)) = self.last.take() else {
+    /// Folds in the stride flown since the last call, which ended at `measured`:
+    /// one measurement of the disturbance, of the variance the sensor's rated
+    /// error gives it.
+    pub fn learn(&mut self, cx: &Ctx, measured: Apex, flown: Flown) {
+        let (Some(r), Some(level)) = (self.last.take(), &cx.level) else {
             return;
         };
-        let w = self.wind;
-        let (Some(a), Some(b)) = (
-            Self::fly(cx, from, &u, &sel, w),
-            Self::fly(cx, from, &u, &sel, w + PROBE),
-        ) else {
+        let height = flown.touchdown.unwrap_or(r.height);
+        let cfg = cx.known.config;
+        let fly = |a: Apex, w: f64| level.fly(cx.model, cfg, a, &r.u, &r.sel, w, height);
+        let w = self.wind();
+        let (Some(a), Some(b)) = (fly(r.from, w), fly(r.from, w + PROBE)) else {
             return;
         };
         let slope = (b.ydot - a.ydot) / PROBE;
-        if slope.abs() > 1e-6 && measured.ydot.is_finite() {
-            let fit = (w + (measured.ydot - a.ydot) / slope).clamp(-MAX_ESTIMATE, MAX_ESTIMATE);
-            self.wind = w + GAIN * (fit - w);
+        if slope.abs() <= 1e-6 || !measured.ydot.is_finite() {
+            return;
         }
+        let fit = w + (measured.ydot - a.ydot) / slope;
+        let noise = (flown.sensor).map_or(0.0, |s| speed_variance(s, r.from, a, &|z| fly(z, w)));
+        self.estimate.fold(fit, noise / (slope * slope));
     }
 
-    /// Remembers the stride about to be flown, to learn from at the next apex.
-    pub fn remember(&mut self, from: Apex, u: [f64; 3], sel: Selection) {
-        self.last = Some((from, u, sel));
+    /// Remembers the stride about to be flown from `from` with control `u`
+    /// towards `sel`, onto ground taken to be at `height`, to learn from at the
+    /// next apex.
+    pub fn remember(&mut self, from: Apex, u: [f64; 3], sel: Selection, height: f64) {
+        self.last = Some(Remembered {
+            from,
+            u,
+            sel,
+            height,
+        });
+    }
+
+    /// The control from `from` towards `sel` that reaches `goal` with the
+    /// estimated disturbance, onto `foothold`: the deadbeat control (25)–(29)
+    /// aimed at `goal`, then at `goal` moved by the steered stride's miss, up to
+    /// [`STEER_STEPS`] times while the miss shrinks. The stride is flown on level
+    /// ground at the foothold's height: whether it lands is the prediction's to
+    /// judge. The deadbeat control itself where the estimate is not told apart
+    /// from calm ([`WindEstimate::significant`]).
+    pub fn steer(
+        &self,
+        cx: &Ctx,
+        from: Apex,
+        goal: Apex,
+        foothold: &Foothold,
+        sel: &Selection,
+    ) -> Result<[f64; 3], ControlError> {
+        let u = cx.model.control(from, goal, foothold)?;
+        let (w, Some(level)) = (self.wind(), &cx.level) else {
+            return Ok(u);
+        };
+        if !self.estimate.significant() {
+            return Ok(u);
+        }
+        let cfg = cx.known.config;
+        let end = |u: &[f64; 3]| level.fly(cx.model, cfg, from, u, sel, w, foothold.height);
+        let Some(mut e) = end(&u) else {
+            return Ok(u);
+        };
+        let (mut best, mut miss, mut aim) = (u, e.max_abs_diff(goal), goal);
+        for _ in 0..STEER_STEPS {
+            if miss < STEER_TOLERANCE {
+                break;
+            }
+            aim = Apex::new(
+                aim.y + goal.y - e.y,
+                aim.z + goal.z - e.z,
+                aim.ydot + goal.ydot - e.ydot,
+            );
+            let Some((v, f)) =
+                (cx.model.control(from, aim, foothold).ok()).and_then(|v| end(&v).map(|f| (v, f)))
+            else {
+                break;
+            };
+            if f.max_abs_diff(goal) >= miss {
+                break;
+            }
+            (best, miss, e) = (v, f.max_abs_diff(goal), f);
+        }
+        Ok(best)
     }
 
     /// How many strides ahead the stride `u` from `measured` towards `sel` is
@@ -139,8 +250,62 @@ impl Predictor {
         self.reach_within(cx, measured, u, sel, HORIZON)
     }
 
+    /// [`Predictor::reach`] with the platform the stride lands on (the flat
+    /// stretch of its foothold) moved [`Ctx::map_band`] up and down: the lesser
+    /// of the two ([`HORIZON`] with a band of 0).
+    /// The controller breaks ties between candidates equally safe on the map
+    /// by it, preferring a stride whose next apex a map error does not throw
+    /// outside every domain: a platform mapped 10 cm off ends a stride onto
+    /// it far from its goal, and some goals have no domain around them.
+    pub fn reach_in_band(&self, cx: &Ctx, measured: Apex, u: &[f64; 3], sel: &Selection) -> usize {
+        let mut worst = HORIZON;
+        let sd = self.estimate.deviation();
+        if sd > WIND_BAND_MIN {
+            for d in [-sd, sd] {
+                let p = Predictor {
+                    estimate: self.estimate.shifted(d),
+                    ..*self
+                };
+                worst = worst.min(p.reach_within(cx, measured, u, sel, HORIZON));
+            }
+        }
+        let dh = cx.map_band;
+        if dh <= 0.0 {
+            return worst;
+        }
+        let (a, b) = cx.policies.foothold(sel).window;
+        let under = |r: &Region| r.from < b && r.to > a;
+        for d in [-dh, dh] {
+            let moved = cx.known.terrain.with_heights_perturbed(|_, r| {
+                if under(r) {
+                    r.height + d
+                } else {
+                    r.height
+                }
+            });
+            let Some((t, g)) = moved.ok().and_then(|t| {
+                let g = TerrainGeometry::new(&t, *cx.known.geometry.params()).ok()?;
+                Some((t, g))
+            }) else {
+                return 0;
+            };
+            let alt = Ctx {
+                known: World {
+                    terrain: &t,
+                    geometry: &g,
+                    ..cx.known
+                },
+                level: None,
+                map_band: 0.0,
+                ..*cx
+            };
+            worst = worst.min(self.reach_within(&alt, measured, u, sel, HORIZON));
+        }
+        worst
+    }
+
     fn reach_within(&self, cx: &Ctx, from: Apex, u: &[f64; 3], sel: &Selection, h: usize) -> usize {
-        let Some(next) = Self::fly(cx, from, u, sel, self.wind) else {
+        let Some(next) = Self::fly(cx, from, u, sel, self.wind()) else {
             return 0;
         };
         let cfg = cx.known.config;
@@ -157,7 +322,7 @@ impl Predictor {
         let mut best = 0;
         for s in &all {
             let foothold = cx.policies.foothold(s);
-            if let Ok(v) = cx.model.control(next, s.goal, &foothold) {
+            if let Ok(v) = self.steer(cx, next, s.goal, &foothold, s) {
                 best = best.max(self.reach_within(cx, next, &v, s, h - 1));
                 if best == h - 1 {
                     break;

@@ -9,7 +9,7 @@
 use crate::felt::FeltGround;
 use crate::noise::{Noise, NoiseError};
 use crate::outcome::{Failure, RunResult};
-use crate::predict::{Ctx, Predictor, HORIZON};
+use crate::predict::{Ctx, Flown, Predictor, HORIZON};
 use rand_chacha::ChaCha8Rng;
 use stride_core::collision::TerrainGeometry;
 use stride_core::control::{ControlError, Selection, StrideController};
@@ -53,7 +53,16 @@ pub struct SimConfig {
     /// (`crate::felt`): each stride's control uses the height felt on its
     /// platform, if any, rather than the planner's. `false`: the map's, always.
     pub feel_ground: bool,
+    /// With `predict`: break ties between candidates equally safe on the map by
+    /// their safety with the platform each lands on moved this fraction of the
+    /// map's rated height error (the ground noise's bound) up and down
+    /// (`crate::predict`); 0: off. [`DEFAULT_MAP_BAND`] in the CLI's runs.
+    pub map_band: f64,
 }
+
+/// [`SimConfig::map_band`] of the CLI's runs: about one standard deviation of
+/// a height error uniform within the map's rating (0.58 of it).
+pub const DEFAULT_MAP_BAND: f64 = 0.5;
 
 impl Default for SimConfig {
     fn default() -> Self {
@@ -65,6 +74,7 @@ impl Default for SimConfig {
             compensation: 0.0,
             predict: false,
             feel_ground: false,
+            map_band: 0.0,
         }
     }
 }
@@ -221,6 +231,8 @@ pub fn run_with(
         aim: Compensation::new(setup.config.compensation),
         predictor: Predictor::default(),
         felt: FeltGround::default(),
+        touchdown: None,
+        last_rank: None,
     };
     let mut z = start;
     loop {
@@ -278,6 +290,11 @@ struct Loop<'a> {
     aim: Compensation,
     predictor: Predictor,
     felt: FeltGround,
+    /// The ground height felt under the last stride's touchdown, for the
+    /// predictor (`None` without `feel_ground`).
+    touchdown: Option<f64>,
+    /// The list position of the last stride's policy.
+    last_rank: Option<u32>,
 }
 
 impl Loop<'_> {
@@ -303,9 +320,13 @@ impl Loop<'_> {
             .map_err(|e| failed(Failure::Setup, e.to_string()))?;
         self.aim.learn(measured);
         self.policies.at_apex(z, measured);
+        let flown = Flown {
+            touchdown: self.touchdown.take(),
+            sensor: self.world.noise.sensor,
+        };
         if let (true, Some(cx)) = (cfg.predict, self.ctx()) {
             let mut p = self.predictor;
-            p.learn(&cx, measured);
+            p.learn(&cx, measured, flown);
             self.predictor = p;
         }
         let Some((sel, u)) = self.choose(measured) else {
@@ -344,43 +365,93 @@ impl Loop<'_> {
     /// a deployed domain (or completes a goal policy) without a collision.
     fn choose(&mut self, measured: Apex) -> Option<(Selection, Result<[f64; 3], ControlError>)> {
         let cfg = self.world.config;
+        // Empty unless `feel_ground`: nothing is learnt without it.
+        let foothold = |l: &Self, sel: &Selection| l.felt.correct(l.policies.foothold(sel));
+        let cx = cfg.predict.then(|| self.ctx()).flatten();
         let control = |l: &Self, sel: &Selection| {
             let aim = l.aim.peek(sel.goal);
-            // Empty unless `feel_ground`: nothing is learnt without it.
-            let foothold = l.felt.correct(l.policies.foothold(sel));
-            l.model.control(measured, aim, &foothold)
+            let f = foothold(l, sel);
+            match &cx {
+                Some(cx) => l.predictor.steer(cx, measured, aim, &f, sel),
+                None => l.model.control(measured, aim, &f),
+            }
         };
-        let cx = cfg.predict.then(|| self.ctx()).flatten();
         let predicting = cx.is_some();
-        let chosen = match cx {
+        let chosen = match &cx {
             Some(cx) => {
                 let all = self.policies.candidates(measured, cfg.recovery);
-                // The first candidate predicted safe furthest ahead; with none
-                // safe even for one stride, Fig. 8's choice.
-                let mut pick: Option<(usize, (Selection, _))> = None;
-                for sel in &all {
-                    let u = control(self, sel);
-                    let r = (u.as_ref()).map_or(0, |u| self.predictor.reach(&cx, measured, u, sel));
-                    if r > 0 && pick.as_ref().is_none_or(|(best, _)| r > *best) {
-                        pick = Some((r, (*sel, u)));
-                        if r == HORIZON {
-                            break;
-                        }
-                    }
-                }
-                (pick.map(|(_, p)| p)).or_else(|| all.first().map(|s| (*s, control(self, s))))
+                self.pick(cx, measured, &all, &|s| control(self, s))
             }
             None => (self.policies.select(measured, cfg.recovery)).map(|s| (s, control(self, &s))),
         };
+        let height = (chosen.as_ref()).map(|(sel, _)| foothold(self, sel).height);
+        drop(cx);
         if predicting {
             self.res.wind_estimates.push(self.predictor.wind());
         }
         let chosen = chosen?;
+        self.last_rank = Some(chosen.0.rank);
         self.aim.aim_at(chosen.0.goal);
-        if let (true, Ok(u)) = (predicting, &chosen.1) {
-            self.predictor.remember(measured, *u, chosen.0);
+        if let (true, Ok(u), Some(h)) = (predicting, &chosen.1, height) {
+            self.predictor.remember(measured, *u, chosen.0, h);
         }
         Some(chosen)
+    }
+
+    /// With prediction: the first of the candidates `all` predicted safe
+    /// furthest ahead (Fig. 8's choice where none is safe even for one stride).
+    /// Where that one is not safe within the map's error band
+    /// ([`Predictor::reach_in_band`]), a later candidate as safe ahead and
+    /// safer in the band may replace it, but only one ranked before the last
+    /// stride's policy: the list position then still falls at every stride, so
+    /// the tie-break cannot cycle.
+    fn pick(
+        &self,
+        cx: &Ctx,
+        measured: Apex,
+        all: &[Selection],
+        control: &dyn Fn(&Selection) -> Result<[f64; 3], ControlError>,
+    ) -> Option<(Selection, Result<[f64; 3], ControlError>)> {
+        let p = &self.predictor;
+        let reach = |s: &Selection, u: &Result<[f64; 3], ControlError>| {
+            (u.as_ref()).map_or(0, |u| p.reach(cx, measured, u, s))
+        };
+        let band = |s: &Selection, u: &Result<[f64; 3], ControlError>| {
+            (u.as_ref()).map_or(0, |u| p.reach_in_band(cx, measured, u, s))
+        };
+        let mut nominal: Option<(usize, usize)> = None;
+        for (k, s) in all.iter().enumerate() {
+            let u = control(s);
+            let r = reach(s, &u);
+            if r > 0 && nominal.is_none_or(|(best, _)| r > best) {
+                nominal = Some((r, k));
+                if r == HORIZON {
+                    break;
+                }
+            }
+        }
+        let Some((r, k)) = nominal else {
+            return all.first().map(|s| (*s, control(s)));
+        };
+        let mut best = (band(&all[k], &control(&all[k])), k);
+        let ratchet = |s: &Selection| self.last_rank.is_none_or(|last| s.rank < last);
+        for (j, s) in all.iter().enumerate().skip(k + 1) {
+            if best.0 == HORIZON {
+                break;
+            }
+            if !ratchet(s) {
+                continue;
+            }
+            let u = control(s);
+            if reach(s, &u) == r {
+                let b = band(s, &u);
+                if b > best.0 {
+                    best = (b, j);
+                }
+            }
+        }
+        let s = all[best.1];
+        Some((s, control(&s)))
     }
 
     /// Learns the ground height under the stride's touchdown (the last foothold),
@@ -392,15 +463,19 @@ impl Loop<'_> {
         };
         let felt = self.world.noise.measure(Apex::new(y, h, 0.0), rng)?;
         let rated = self.world.noise.sensor.map_or(0.0, |(p, _)| p);
-        self.felt
-            .learn(&self.policies.foothold(sel), y, felt.z, rated);
+        // Off the platform aimed at nothing is learnt for it, but the stride
+        // still touched down on what the foot felt.
+        let held = (self.felt).learn(&self.policies.foothold(sel), y, felt.z, rated);
+        self.touchdown = Some(held.unwrap_or(felt.z));
         Ok(())
     }
 
     /// What the predictor needs of the loop; `None` where the policies have no
     /// map to predict on.
     fn ctx(&self) -> Option<Ctx<'_>> {
-        Ctx::new(self.model, &*self.policies, self.world.config, self.goal)
+        let w = &self.world;
+        let band = w.noise.ground * w.config.map_band;
+        Ctx::new(self.model, &*self.policies, w.config, self.goal, band)
     }
 }
 
