@@ -88,11 +88,12 @@ pub struct ExperimentArgs {
     /// Max-norm distance to the goal apex that counts as reaching it.
     #[arg(long, allow_hyphen_values = true, value_parser = tolerance, default_value = "0.05")]
     pub goal_tolerance: f64,
-    /// Take Fig. 8's policy as it is. By default the controller of a static or
-    /// online plan first flies the stride on the planner's map (from the measured
-    /// apex, with the wind it has learnt from its strides) and, if it would strike
-    /// the ground or end outside every domain, takes the next candidate policy
-    /// whose stride would not: the SLIP on BHop plans and headwinds need it.
+    /// Take Fig. 8's policy and its deadbeat control as they are. By default the
+    /// controller of a static or online plan first flies the stride on the
+    /// planner's map (from the measured apex, with the wind it has learnt from its
+    /// strides) and, if it would strike the ground or end outside every domain,
+    /// takes the next candidate policy whose stride would not, and steers against
+    /// the learnt wind: the SLIP on BHop plans, headwinds and map errors need it.
     #[arg(long)]
     pub no_predict: bool,
     /// Control with the map's ground height, always. By default, once the foot
