@@ -6,7 +6,7 @@
 //! need, which ask what a stride does, not whether the map lets it land.
 
 use crate::noise::Noise;
-use crate::runner::{started_at, stride, Hopper, SimConfig, World};
+use crate::runner::{fly, Hopper, SimConfig, World};
 use stride_core::collision::{CollisionParams, TerrainGeometry};
 use stride_core::control::Selection;
 use stride_core::model::Apex;
@@ -47,14 +47,11 @@ impl Level {
         let world = World {
             terrain: &self.terrain,
             geometry: &self.geometry,
-            noise: Noise {
-                wind,
-                ..Noise::default()
-            },
+            noise: Noise::default(),
             config,
         };
         let start = Apex::new(0.0, from.z - height, from.ydot);
-        let end = stride(model, &world, &mut started_at(start), start, u, sel).ok()?;
+        let end = fly(model, &world, wind, start, u, sel)?;
         Some(Apex::new(end.y + from.y, end.z + height, end.ydot))
     }
 }

@@ -29,7 +29,7 @@
 
 use crate::level::Level;
 use crate::noise::Noise;
-use crate::runner::{started_at, stride, Hopper, Policies, SimConfig, World};
+use crate::runner::{fly, Hopper, Policies, SimConfig, World};
 use crate::wind::{speed_variance, WindEstimate};
 use stride_core::collision::TerrainGeometry;
 use stride_core::control::{ControlError, Foothold, Selection};
@@ -97,7 +97,7 @@ pub(crate) struct Ctx<'a> {
     pub goal: Apex,
     /// Level ground for the strides' own dynamics (`None`: none could be built,
     /// and nothing is learnt or steered).
-    pub level: Option<Level>,
+    pub level: Option<&'a Level>,
     /// How far the tie-break moves a platform, m ([`SimConfig::map_band`] of
     /// the map's rated error, the bound of `--ground-noise`: the controller is
     /// told it as it is told the sensor's rating).
@@ -106,13 +106,14 @@ pub(crate) struct Ctx<'a> {
 
 impl<'a> Ctx<'a> {
     /// The context over `policies`' map, or `None` where they have none;
-    /// `map_band` is [`Ctx::map_band`].
+    /// `map_band` and `level` are [`Ctx::map_band`] and [`Ctx::level`].
     pub fn new(
         model: &'a dyn Hopper,
         policies: &'a dyn Policies,
         config: SimConfig,
         goal: Apex,
         map_band: f64,
+        level: Option<&'a Level>,
     ) -> Option<Self> {
         let (terrain, geometry) = policies.known_world()?;
         let known = World {
@@ -129,7 +130,7 @@ impl<'a> Ctx<'a> {
             policies,
             known,
             goal,
-            level: Level::new(*geometry.params()),
+            level,
             map_band,
         })
     }
@@ -145,21 +146,14 @@ impl Predictor {
     /// planner's map with horizontal disturbance `wind`; `None` if it strikes the
     /// ground or falls.
     fn fly(cx: &Ctx, from: Apex, u: &[f64; 3], sel: &Selection, wind: f64) -> Option<Apex> {
-        let world = World {
-            noise: Noise {
-                wind,
-                ..cx.known.noise
-            },
-            ..cx.known
-        };
-        stride(cx.model, &world, &mut started_at(from), from, u, sel).ok()
+        fly(cx.model, &cx.known, wind, from, u, sel)
     }
 
     /// Folds in the stride flown since the last call, which ended at `measured`:
     /// one measurement of the disturbance, of the variance the sensor's rated
     /// error gives it.
     pub fn learn(&mut self, cx: &Ctx, measured: Apex, flown: Flown) {
-        let (Some(r), Some(level)) = (self.last.take(), &cx.level) else {
+        let (Some(r), Some(level)) = (self.last.take(), cx.level) else {
             return;
         };
         let height = flown.touchdown.unwrap_or(r.height);
@@ -206,7 +200,7 @@ impl Predictor {
         sel: &Selection,
     ) -> Result<[f64; 3], ControlError> {
         let u = cx.model.control(from, goal, foothold)?;
-        let (w, Some(level)) = (self.wind(), &cx.level) else {
+        let (w, Some(level)) = (self.wind(), cx.level) else {
             return Ok(u);
         };
         if !self.estimate.significant() {
@@ -250,10 +244,11 @@ impl Predictor {
         self.reach_within(cx, measured, u, sel, HORIZON)
     }
 
-    /// [`Predictor::reach`] with the platform the stride lands on (the flat
-    /// stretch of its foothold) moved [`Ctx::map_band`] up and down: the lesser
-    /// of the two ([`HORIZON`] with a band of 0).
-    /// The controller breaks ties between candidates equally safe on the map
+    /// [`Predictor::reach`] at the edges of what is not yet known, the least
+    /// of them: the wind one standard deviation either side of the estimate
+    /// (while that is above [`WIND_BAND_MIN`]), and the platform the stride
+    /// lands on (the flat stretch of its foothold) moved [`Ctx::map_band`] up
+    /// and down ([`HORIZON`] with neither). The controller breaks ties between candidates equally safe on the map
     /// by it, preferring a stride whose next apex a map error does not throw
     /// outside every domain: a platform mapped 10 cm off ends a stride onto
     /// it far from its goal, and some goals have no domain around them.
@@ -295,7 +290,6 @@ impl Predictor {
                     geometry: &g,
                     ..cx.known
                 },
-                level: None,
                 map_band: 0.0,
                 ..*cx
             };

@@ -7,10 +7,12 @@
 //! a riser, or falls into a hole (`stride_core::flight::first_contact`).
 
 use crate::felt::FeltGround;
+use crate::level::Level;
 use crate::noise::{Noise, NoiseError};
 use crate::outcome::{Failure, RunResult};
 use crate::predict::{Ctx, Flown, Predictor, HORIZON};
 use rand_chacha::ChaCha8Rng;
+use std::cell::OnceCell;
 use stride_core::collision::TerrainGeometry;
 use stride_core::control::{ControlError, Selection, StrideController};
 pub use stride_core::control::{Foothold, FOOTHOLD_MARGIN};
@@ -233,6 +235,7 @@ pub fn run_with(
         felt: FeltGround::default(),
         touchdown: None,
         last_rank: None,
+        level: OnceCell::new(),
     };
     let mut z = start;
     loop {
@@ -295,6 +298,8 @@ struct Loop<'a> {
     touchdown: Option<f64>,
     /// The list position of the last stride's policy.
     last_rank: Option<u32>,
+    /// Level ground for prediction, built once the policies have a map.
+    level: OnceCell<Option<Level>>,
 }
 
 impl Loop<'_> {
@@ -385,7 +390,6 @@ impl Loop<'_> {
             None => (self.policies.select(measured, cfg.recovery)).map(|s| (s, control(self, &s))),
         };
         let height = (chosen.as_ref()).map(|(sel, _)| foothold(self, sel).height);
-        drop(cx);
         if predicting {
             self.res.wind_estimates.push(self.predictor.wind());
         }
@@ -419,10 +423,13 @@ impl Loop<'_> {
         let band = |s: &Selection, u: &Result<[f64; 3], ControlError>| {
             (u.as_ref()).map_or(0, |u| p.reach_in_band(cx, measured, u, s))
         };
+        // Each candidate's control is computed once: steering flies strides.
+        let mut tried = Vec::new();
         let mut nominal: Option<(usize, usize)> = None;
         for (k, s) in all.iter().enumerate() {
             let u = control(s);
             let r = reach(s, &u);
+            tried.push(u);
             if r > 0 && nominal.is_none_or(|(best, _)| r > best) {
                 nominal = Some((r, k));
                 if r == HORIZON {
@@ -431,9 +438,12 @@ impl Loop<'_> {
             }
         }
         let Some((r, k)) = nominal else {
-            return all.first().map(|s| (*s, control(s)));
+            return all
+                .first()
+                .zip(tried.into_iter().next())
+                .map(|(s, u)| (*s, u));
         };
-        let mut best = (band(&all[k], &control(&all[k])), k);
+        let mut best = (band(&all[k], &tried[k]), k, None);
         let ratchet = |s: &Selection| self.last_rank.is_none_or(|last| s.rank < last);
         for (j, s) in all.iter().enumerate().skip(k + 1) {
             if best.0 == HORIZON {
@@ -446,12 +456,12 @@ impl Loop<'_> {
             if reach(s, &u) == r {
                 let b = band(s, &u);
                 if b > best.0 {
-                    best = (b, j);
+                    best = (b, j, Some(u));
                 }
             }
         }
-        let s = all[best.1];
-        Some((s, control(&s)))
+        let (_, j, u) = best;
+        Some((all[j], u.unwrap_or_else(|| tried.swap_remove(k))))
     }
 
     /// Learns the ground height under the stride's touchdown (the last foothold),
@@ -475,7 +485,23 @@ impl Loop<'_> {
     fn ctx(&self) -> Option<Ctx<'_>> {
         let w = &self.world;
         let band = w.noise.ground * w.config.map_band;
-        Ctx::new(self.model, &*self.policies, w.config, self.goal, band)
+        // The map's collision settings do not change; only whether there is a
+        // map yet (an online planner's may come later).
+        let level = match self.level.get() {
+            Some(l) => l.as_ref(),
+            None => {
+                let (_, g) = self.policies.known_world()?;
+                self.level.get_or_init(|| Level::new(*g.params())).as_ref()
+            }
+        };
+        Ctx::new(
+            self.model,
+            &*self.policies,
+            w.config,
+            self.goal,
+            band,
+            level,
+        )
     }
 }
 
@@ -517,6 +543,27 @@ impl Compensation {
         self.last_goal = Some(goal);
         self.peek(goal)
     }
+}
+
+/// The apex the stride `u` from `from` towards `sel` ends at in `world` with
+/// horizontal disturbance `wind`, nothing recorded; `None` if it strikes the
+/// ground or falls. What prediction, the wind estimate and steering fly.
+pub(crate) fn fly(
+    model: &dyn Hopper,
+    world: &World,
+    wind: f64,
+    from: Apex,
+    u: &[f64; 3],
+    sel: &Selection,
+) -> Option<Apex> {
+    let world = World {
+        noise: Noise {
+            wind,
+            ..world.noise
+        },
+        ..*world
+    };
+    stride(model, &world, &mut started_at(from), from, u, sel).ok()
 }
 
 /// One stride from the true apex `z`: descent, stance, ascent.
