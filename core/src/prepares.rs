@@ -24,6 +24,12 @@ use crate::policy::{PolicyId, SituatedId};
 use petgraph::stable_graph::{NodeIndex, StableDiGraph};
 use petgraph::Direction;
 use slotmap::SecondaryMap;
+use smallvec::SmallVec;
+
+/// The domains one instance's goal lies in: nearly always one or two, kept inline
+/// so that the cost repair's scan of a policy's instances reads their domains
+/// from the map's own (contiguous) slots instead of one heap block each.
+type Domains = SmallVec<[SituatedId; 2]>;
 
 /// A node of the prepares graph.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -50,7 +56,7 @@ pub struct PreparesGraph {
     preparers: SecondaryMap<SituatedId, Vec<PolicyId>>,
     /// `a → s` by source: the domains each instance's goal lies in, once per edge,
     /// and the instance's situated policy (while it is in the graph).
-    prepared: SecondaryMap<PolicyId, (Option<SituatedId>, Vec<SituatedId>)>,
+    prepared: SecondaryMap<PolicyId, (Option<SituatedId>, Domains)>,
     situated: SecondaryMap<SituatedId, NodeIndex>,
     instantiated: SecondaryMap<PolicyId, NodeIndex>,
 }
@@ -82,7 +88,7 @@ impl PreparesGraph {
         if let Some(s) = owner {
             self.instances[s].push(a);
         }
-        self.prepared.insert(a, (owner, Vec::new()));
+        self.prepared.insert(a, (owner, Domains::new()));
     }
 
     /// Records `goal(a) ∈ D(s)`: `a` prepares every instance of `s` (Def. 2).
@@ -94,8 +100,7 @@ impl PreparesGraph {
         }
     }
 
-    /// [`PreparesGraph::add_prepares`] for each domain of `domains` (an instance
-    /// that prepares none yet takes the list as it is, without copying it).
+    /// [`PreparesGraph::add_prepares`] for each domain of `domains`.
     pub fn add_prepares_all(&mut self, a: PolicyId, domains: Vec<SituatedId>) {
         let Some(&an) = self.instantiated.get(a) else {
             return;
@@ -111,12 +116,7 @@ impl PreparesGraph {
                 None => false,
             })
             .collect();
-        let list = &mut self.prepared[a].1;
-        if list.is_empty() {
-            *list = domains;
-        } else {
-            list.extend(domains);
-        }
+        self.prepared[a].1.extend(domains);
     }
 
     /// Withdraws `goal(a) ∈ D(s)` (the ground between changed). Returns whether it was there.
@@ -124,7 +124,7 @@ impl PreparesGraph {
         if let (Some(&an), Some(&sn)) = (self.instantiated.get(a), self.situated.get(s)) {
             if let Some(e) = self.graph.find_edge(an, sn) {
                 self.graph.remove_edge(e);
-                remove_one(&mut self.prepared[a].1, s);
+                remove_domain(&mut self.prepared[a].1, s);
                 remove_one(&mut self.preparers[s], a);
                 return true;
             }
@@ -160,7 +160,7 @@ impl PreparesGraph {
             }
             for a in self.preparers.remove(s).unwrap_or_default() {
                 if let Some(p) = self.prepared.get_mut(a) {
-                    remove_one(&mut p.1, s);
+                    remove_domain(&mut p.1, s);
                 }
             }
         }
@@ -286,6 +286,13 @@ impl PreparesGraph {
 
 /// Removes one occurrence of `x` from `v` (order is not kept).
 fn remove_one<T: PartialEq>(v: &mut Vec<T>, x: T) {
+    if let Some(i) = v.iter().position(|y| *y == x) {
+        v.swap_remove(i);
+    }
+}
+
+/// [`remove_one`] for an instance's domains.
+fn remove_domain(v: &mut Domains, x: SituatedId) {
     if let Some(i) = v.iter().position(|y| *y == x) {
         v.swap_remove(i);
     }
