@@ -2,6 +2,7 @@
 //! provisional goals.
 
 use super::par::par_map;
+use super::robust::CellsJob;
 use super::viable::HOLD;
 use super::Touched;
 use super::{FrontierMode, OnlinePlanner};
@@ -124,6 +125,13 @@ impl OnlinePlanner {
     /// Touches every node queued by the change, repairs the costs, and re-deploys
     /// the situated policies whose instances changed cost. Returns the nodes settled.
     pub(super) fn repair_costs(&mut self) -> usize {
+        self.repair_costs_beside(None)
+    }
+
+    /// [`OnlinePlanner::repair_costs`], with the cached cells of `job` computed
+    /// beside the repair of the costs: that repair runs on one thread, and the
+    /// cells read neither the costs nor anything it writes.
+    pub(super) fn repair_costs_beside(&mut self, job: Option<CellsJob>) -> usize {
         let fresh_costs = self.touch_queued();
         let starts = self.robot_domains();
         let starts = (!starts.is_empty()).then_some(&starts[..]);
@@ -133,9 +141,16 @@ impl OnlinePlanner {
             frontier: &self.frontier,
         };
         let mut changed_domains = Vec::new();
-        let settled = self
-            .costs
-            .repair(&view, starts, |t| changed_domains.push(t));
+        let costs = &mut self.costs;
+        let (slots, regions) = (&self.slots, &self.regions[..]);
+        let (situated, instantiated) = (&self.situated, &self.instantiated);
+        let (settled, cells) = rayon::join(
+            || costs.repair(&view, starts, |t| changed_domains.push(t)),
+            || job.map(|j| j.run(slots, regions, situated, instantiated)),
+        );
+        if let Some((ids, cells)) = cells {
+            self.store_cells(ids, cells);
+        }
         let changed = self.recost_instances(fresh_costs, changed_domains);
         self.redeploy_changed(changed);
         settled

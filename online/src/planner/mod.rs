@@ -560,7 +560,8 @@ impl OnlinePlanner {
     fn finish(&mut self, report: &mut UpdateReport) {
         let t = Instant::now();
         self.refresh_viability();
-        report.settled += self.repair_costs();
+        let cells = self.cells_job();
+        report.settled += self.repair_costs_beside(cells);
         self.refresh_robust();
         report.repair_seconds += t.elapsed().as_secs_f64();
         self.version += 1;

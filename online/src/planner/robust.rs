@@ -39,11 +39,14 @@ use super::par::par_map;
 use super::situate::y_band;
 use super::viable::HOLD;
 use super::{union, OnlinePlanner, Slot};
-use slotmap::SecondaryMap;
+use slotmap::{SecondaryMap, SlotMap};
 use std::cmp::Reverse;
 use std::collections::{BTreeMap, BinaryHeap};
-use stride_core::policy::{PolicyId, SituatedId};
-use stride_core::robust::{CoverageMap, SlotLookup};
+use std::sync::Arc;
+use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
+use stride_core::region::TemplateRegions;
+use stride_core::robust::{Cells, CoverageMap, Disturbance, SlotLookup};
+use stride_core::terrain::Terrain;
 
 /// What a stride whose δ-box is not wholly in its cells' domains (or whose flight
 /// does not clear the edges under δ) adds to the robust cost: a robust way up to
@@ -74,7 +77,21 @@ struct SlotTable<'a> {
     slots: &'a BTreeMap<i64, Slot>,
 }
 
-impl SlotTable<'_> {
+impl<'a> SlotTable<'a> {
+    /// The table of slots `k0..=k1` (rows for slot numbers, not slots: none when
+    /// the goals lie far apart, and every lookup reads the tree).
+    fn new(slots: &'a BTreeMap<i64, Slot>, k0: i64, k1: i64) -> Self {
+        let mut rows: Vec<&[SituatedId]> = Vec::new();
+        let width = k1.saturating_sub(k0);
+        if k0 <= k1 && width <= 4 * slots.len() as i64 + 64 {
+            for (&k, slot) in slots.range(k0..=k1) {
+                rows.resize((k - k0) as usize, &[]);
+                rows.push(&slot.situated);
+            }
+        }
+        SlotTable { k0, rows, slots }
+    }
+
     fn get(&self, k: i64, t: usize) -> Option<SituatedId> {
         let row = k
             .checked_sub(self.k0)
@@ -84,6 +101,42 @@ impl SlotTable<'_> {
             Some(row) => row.get(t).copied(),
             None => self.slots.get(&k).and_then(|s| s.situated.get(t)).copied(),
         }
+    }
+}
+
+/// Cached cells to recompute, with what computing them reads besides the
+/// policies and slots ([`OnlinePlanner::cells_job`]).
+pub(super) struct CellsJob {
+    ids: Vec<PolicyId>,
+    terrain: Arc<Terrain>,
+    /// The slots the cells can look up.
+    k0: i64,
+    k1: i64,
+    span: Option<(f64, f64)>,
+    delta: Disturbance,
+}
+
+impl CellsJob {
+    /// Computes the cells, as the static robust order reads them; returns the
+    /// instances with theirs.
+    pub(super) fn run(
+        self,
+        slots: &BTreeMap<i64, Slot>,
+        regions: &[TemplateRegions],
+        situated: &SlotMap<SituatedId, SituatedPolicy>,
+        instantiated: &SlotMap<PolicyId, InstantiatedPolicy>,
+    ) -> (Vec<PolicyId>, Vec<Cells>) {
+        let table = SlotTable::new(slots, self.k0, self.k1);
+        let lookup = |k: i64, t: usize| table.get(k, t);
+        let lookup: SlotLookup = &lookup;
+        let mut map = CoverageMap::with_lookup(&self.terrain, regions, lookup);
+        if let Some((lo, hi)) = self.span {
+            map = map.with_known_span(lo, hi);
+        }
+        let cells = par_map(&self.ids, 256, 64, |&a| {
+            map.instance_cells(situated, &instantiated[a], &self.delta)
+        });
+        (self.ids, cells)
     }
 }
 
@@ -174,32 +227,37 @@ impl OnlinePlanner {
         ids
     }
 
-    /// Recomputes the cached cells of new instances and of those a change reads.
-    fn refresh_cells(&mut self) {
-        let ids = self.stale_cells();
-        let Some(terrain) = self.terrain.clone() else {
-            return;
-        };
-        let table = self.slot_table(&ids);
-        let lookup = |k: i64, t: usize| table.get(k, t);
-        let lookup: SlotLookup = &lookup;
-        let mut map = CoverageMap::with_lookup(&terrain, &self.regions, lookup);
-        if let Some((lo, hi)) = self.known.span() {
-            map = map.with_known_span(lo, hi);
+    /// The cells to recompute (new instances and those a change reads) as a job
+    /// that borrows nothing of the planner: [`OnlinePlanner::finish`] runs it beside
+    /// the cost repair, which it neither reads nor writes. `None` when robust
+    /// costs are off or nothing is sensed.
+    pub(super) fn cells_job(&mut self) -> Option<CellsJob> {
+        if !self.config.robust {
+            return None;
         }
-        let delta = self.config.plan.disturbance;
-        let fresh = par_map(&ids, 256, 64, |&a| {
-            // As the static robust order reads it.
-            map.instance_cells(&self.situated, &self.instantiated[a], &delta)
-        });
-        for (a, c) in ids.into_iter().zip(fresh) {
+        let ids = self.stale_cells();
+        let terrain = self.terrain.clone()?;
+        let (k0, k1) = self.slot_range(&ids);
+        Some(CellsJob {
+            ids,
+            terrain,
+            k0,
+            k1,
+            span: self.known.span(),
+            delta: self.config.plan.disturbance,
+        })
+    }
+
+    /// Stores the cells a [`CellsJob`] computed.
+    pub(super) fn store_cells(&mut self, ids: Vec<PolicyId>, cells: Vec<Cells>) {
+        for (a, c) in ids.into_iter().zip(cells) {
             self.inst_cells.insert(a, c);
         }
     }
 
     /// The slots the cells of `ids` can look up: those within
-    /// [`OnlinePlanner::cell_reach`] of their goals.
-    fn slot_table(&self, ids: &[PolicyId]) -> SlotTable<'_> {
+    /// [`OnlinePlanner::cell_reach`] of their goals (empty: `k0 > k1`).
+    fn slot_range(&self, ids: &[PolicyId]) -> (i64, i64) {
         let (lo, hi) = ids
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &a| {
@@ -207,24 +265,10 @@ impl OnlinePlanner {
                 (lo.min(y), hi.max(y))
             });
         let d = self.cell_reach();
-        let (k0, k1) = if lo <= hi {
+        if lo <= hi {
             (self.slot_of(lo - d), self.slot_of(hi + d))
         } else {
             (0, -1)
-        };
-        let mut rows: Vec<&[SituatedId]> = Vec::new();
-        // Rows for slot numbers, not slots: none when the goals lie far apart.
-        let width = k1.saturating_sub(k0);
-        if k0 <= k1 && width <= 4 * self.slots.len() as i64 + 64 {
-            for (&k, slot) in self.slots.range(k0..=k1) {
-                rows.resize((k - k0) as usize, &[]);
-                rows.push(&slot.situated);
-            }
-        }
-        SlotTable {
-            k0,
-            rows,
-            slots: &self.slots,
         }
     }
 
@@ -401,13 +445,13 @@ impl OnlinePlanner {
         }
     }
 
-    /// Refreshes cells, solves `R` over the window and re-deploys the window's
-    /// policies by the robust key. Off ([`super::OnlineConfig::robust`]): nothing.
+    /// Solves `R` over the window (the cells refreshed beside the cost repair) and
+    /// re-deploys the window's policies by the robust key. Off
+    /// ([`super::OnlineConfig::robust`]): nothing.
     pub(super) fn refresh_robust(&mut self) {
         if !self.config.robust {
             return;
         }
-        self.refresh_cells();
         let members = self.robust_window();
         let mut scratch = std::mem::take(&mut self.inst_robust.scratch);
         let fresh = self.solve_robust(&members, &mut scratch);
