@@ -105,6 +105,9 @@ pub struct Cells {
     /// situated policies wholly outside it leaves the answer as it is, so an
     /// incremental planner recomputes only the cells whose span a change meets.
     pub reads: (f64, f64),
+    /// Whether one of the missing parts is the instance's stride, which does not
+    /// clear the edges it passes under `δ` ([`CoverageMap::instance_cells`]).
+    pub struck: bool,
 }
 
 impl Default for Cells {
@@ -114,6 +117,7 @@ impl Default for Cells {
             missing: 0,
             unknown: 0,
             reads: (f64::INFINITY, f64::NEG_INFINITY),
+            struck: false,
         }
     }
 }
@@ -336,6 +340,7 @@ impl<'a> CoverageMap<'a> {
             self.flight_clears(&arc, span, delta)
         });
         cells.missing += u32::from(!clear);
+        cells.struck = !clear;
         cells
     }
 

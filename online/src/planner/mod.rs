@@ -96,8 +96,7 @@ pub struct OnlineConfig {
     /// must reach it on sensed ground first.
     pub frontier_depth: f64,
     /// Retire policies behind the robot (default on): those whose segment lies more
-    /// than [`OnlineConfig::keep_behind`] behind its apex, and those behind it that
-    /// forward chaining shows it can no longer reach.
+    /// than [`OnlineConfig::keep_behind`] behind its apex.
     pub retire: bool,
     /// How far behind the robot's apex policies are kept, m (default 1).
     pub keep_behind: f64,

@@ -37,8 +37,7 @@ impl OnlinePlanner {
 
     /// The robot reached apex `z`. With [`super::OnlineConfig::retire`], retires
     /// the segments (and every policy on them) whose right end lies more than
-    /// `keep_behind` behind `z`, and those behind `z` of which forward chaining
-    /// reaches no policy; the known terrain well behind them is forgotten.
+    /// `keep_behind` behind `z`; the known terrain well behind them is forgotten.
     /// Retirement is not a change of the ground: nothing else is recomputed.
     ///
     /// An apex the robot cannot have reached (a sensor glitch) is refused before it
@@ -59,16 +58,14 @@ impl OnlinePlanner {
             report.seconds = start.elapsed().as_secs_f64();
             return Ok(report);
         }
+        // Only what lies past `keep_behind` goes: ground behind the robot that no
+        // nominal chain reaches is where a disturbed stride lands (a map error in
+        // a well sends the robot back), and the static plan keeps it.
         let cut = z.y - self.config.keep_behind;
-        let reachable = self.forward_reachable(z);
         let doomed: Vec<i64> = self
             .slots
             .iter()
-            .filter(|(_, slot)| {
-                let right = slot.segment.right();
-                right < cut
-                    || (right < z.y && !slot.situated.iter().any(|s| reachable.contains_key(*s)))
-            })
+            .filter(|(_, slot)| slot.segment.right() < cut)
             .map(|(k, _)| *k)
             .collect();
         if doomed.is_empty() {

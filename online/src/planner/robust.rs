@@ -9,7 +9,8 @@
 //! its arrival is off by δ ([`CoverageMap::stride_is_robust`]),
 //! `R(a) = 1 + max { R(t) : t a cell of a }`; otherwise the same plus
 //! [`OPEN_PENALTY`], or [`UNKNOWN_PENALTY`] when every part of the box that lies in
-//! no domain reaches ground not sensed yet (it may close once sensed; a part over
+//! no domain reaches ground not sensed yet, times the share of the box's parts
+//! (cells and missing parts, as the static order counts them) that lie in no domain (it may close once sensed; a part over
 //! a known hole or off known ground will not); for a goal policy 0; ∞ if it has no cells (or one behind the
 //! robot's window). A situated policy's `R(s)` is the least over its
 //! instances, or its provisional cost at the frontier. It is a min-max
@@ -364,7 +365,10 @@ impl OnlinePlanner {
                 *left -= 1;
                 if *left == 0 {
                     // Cells settle in increasing R: the last is the largest. A box
-                    // not wholly in the cells pays the open penalty.
+                    // not wholly in the cells pays the open penalty, in proportion
+                    // to the share of its parts in no domain (the static robust
+                    // order's coverage share): a box mostly over a hole is not
+                    // worth a stride less than one that only grazes an edge.
                     let c = &self.inst_cells[*a];
                     let open = if c.closed() {
                         0.0
@@ -372,6 +376,13 @@ impl OnlinePlanner {
                         UNKNOWN_PENALTY
                     } else {
                         OPEN_PENALTY
+                    };
+                    // A stride that does not clear an edge under δ pays in full.
+                    let need = c.cells.len() as f64 + f64::from(c.missing);
+                    let open = if c.struck {
+                        open
+                    } else {
+                        open * f64::from(c.missing) / need
                     };
                     solved.push((*a, 1.0 + r + open));
                     let s = self.instantiated[*a].situated;
