@@ -7,12 +7,15 @@
 //! union of the domains of its *cells* (exact-conservative,
 //! [`CoverageMap::cells_of`]) and whose stride clears every edge it passes when
 //! its arrival is off by δ ([`CoverageMap::stride_is_robust`]),
-//! `R(a) = 1 + max { R(t) : t a cell of a }`; otherwise the same plus
+//! `R(a) = 1 + max { R(t) : t a cell of a }`; otherwise the same plus a penalty:
 //! [`OPEN_PENALTY`], or [`UNKNOWN_PENALTY`] when every part of the box that lies in
-//! no domain reaches ground not sensed yet, times the share of the box's parts
-//! (cells and missing parts, as the static order counts them) that lie in no domain (it may close once sensed; a part over
-//! a known hole or off known ground will not); for a goal policy 0; ∞ if it has no cells (or one behind the
-//! robot's window). A situated policy's `R(s)` is the least over its
+//! no domain reaches ground not sensed yet (it may close once sensed; a part over
+//! a known hole or off known ground will not), times the share of the box's parts
+//! that lie in no domain (of its cells and missing parts, the static order's
+//! coverage share), so that a box mostly over a hole costs more than one that only
+//! grazes an edge; in full when the stride itself does not clear an edge under δ
+//! ([`stride_core::robust::Cells::struck`]). For a goal policy 0; ∞ if it has no
+//! cells (or one behind the robot's window). A situated policy's `R(s)` is the least over its
 //! instances, or its provisional cost at the frontier. It is a min-max
 //! shortest path (an AND–OR graph), solved like Knuth's generalisation of
 //! Dijkstra's algorithm: situated policies are settled in increasing `R`, and an
