@@ -410,7 +410,10 @@ impl OnlineOptions {
         Sensor::new(config, truth)
     }
 
-    /// The planner and the sensor of one rolling-horizon run on `base`.
+    /// The planner and the sensor of one rolling-horizon run on `base`. Under
+    /// ground noise the sensor reads the map the static planner is given for the
+    /// same seed ([`Noise::planner_terrain`]), so that the two planners are
+    /// compared on the same map errors.
     pub fn policies(
         &self,
         plan: &PlanOptions,
@@ -418,9 +421,10 @@ impl OnlineOptions {
         goal: Apex,
         seed: u64,
     ) -> Result<OnlinePolicies, PrepareError> {
+        let map = base.noise.planner_terrain(&base.truth, seed)?;
         Ok(OnlinePolicies::new(
             self.planner(plan, base.slip, goal)?,
-            self.sensor(&base.truth, base.noise.ground, seed)?,
+            self.sensor(&map, 0.0, seed)?,
         ))
     }
 
