@@ -88,9 +88,8 @@ pub fn prepare(
         ),
     };
     let plan = if b.noise.ground > 0.0 {
-        let map = b.noise.planner_terrain(&b.truth, run.seed).or_invalid()?;
         Arc::new(
-            py.detach(|| options.build(map, asked, b.slip))
+            py.detach(|| options.build(b.map.clone(), asked, b.slip))
                 .or_invalid()?,
         )
     } else {

@@ -223,6 +223,10 @@ pub enum PrepareError {
 pub struct Base {
     /// The true terrain.
     pub truth: Terrain,
+    /// The planners' map of it: the truth with the ground noise of the run's seed
+    /// ([`Noise::planner_terrain`]); the static controller plan is built on it and
+    /// the online sensor reads it, so both meet the same map errors.
+    pub map: Terrain,
     /// Its solid geometry, for the simulator's collision checks.
     pub geometry: TerrainGeometry,
     /// Disturbances.
@@ -305,8 +309,10 @@ impl RunOptions {
         };
         let collision = CollisionParams::default().with_body_radius(plan.body_radius);
         let geometry = TerrainGeometry::new(&truth, collision)?;
+        let map = noise.planner_terrain(&truth, self.seed)?;
         Ok(Base {
             truth,
+            map,
             geometry,
             noise,
             config,
@@ -328,8 +334,7 @@ impl RunOptions {
         let base = self.prepare_world(plan, truth, path_samples)?;
         let ideal = plan.build(base.truth.clone(), goal, base.slip)?;
         let controller = if base.noise.ground > 0.0 {
-            let map = base.noise.planner_terrain(&base.truth, self.seed)?;
-            plan.build(map, goal, base.slip)?
+            plan.build(base.map.clone(), goal, base.slip)?
         } else {
             ideal.clone()
         };
@@ -410,10 +415,9 @@ impl OnlineOptions {
         Sensor::new(config, truth)
     }
 
-    /// The planner and the sensor of one rolling-horizon run on `base`. Under
-    /// ground noise the sensor reads the map the static planner is given for the
-    /// same seed ([`Noise::planner_terrain`]), so that the two planners are
-    /// compared on the same map errors.
+    /// The planner and the sensor of one rolling-horizon run on `base`. The
+    /// sensor reads `base.map`, the map the static planner is given, so that the
+    /// two planners are compared on the same map errors.
     pub fn policies(
         &self,
         plan: &PlanOptions,
@@ -421,10 +425,9 @@ impl OnlineOptions {
         goal: Apex,
         seed: u64,
     ) -> Result<OnlinePolicies, PrepareError> {
-        let map = base.noise.planner_terrain(&base.truth, seed)?;
         Ok(OnlinePolicies::new(
             self.planner(plan, base.slip, goal)?,
-            self.sensor(&map, 0.0, seed)?,
+            self.sensor(&base.map, 0.0, seed)?,
         ))
     }
 
