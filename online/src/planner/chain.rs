@@ -1,8 +1,9 @@
 //! The cost graph the repair runs on, the deployment keys, and the frontier's
 //! provisional goals.
 
+use super::deploy::Keys;
 use super::par::par_map;
-use super::robust::CellsJob;
+use super::robust::{CellsJob, RobustTable};
 use super::viable::HOLD;
 use super::Touched;
 use super::{FrontierMode, OnlinePlanner};
@@ -121,17 +122,49 @@ fn map_all<I: Sync, T: Send>(items: &[I], f: impl Fn(&I) -> T + Sync) -> Vec<T> 
     par_map(items, PARALLEL_ITEMS, PARALLEL_ITEMS / 4, f)
 }
 
+/// The instances whose goal lies in a domain whose cost changed, and those whose
+/// facts changed: their costs, kept in `inst_key` for the deployment keys.
+/// Returns them.
+fn recost_instances(
+    view: &View,
+    costs: &Costs,
+    inst_key: &mut SecondaryMap<PolicyId, DeployKey>,
+    fresh_costs: Vec<PolicyId>,
+    mut changed_domains: Vec<SituatedId>,
+) -> Vec<PolicyId> {
+    changed_domains.sort_unstable();
+    changed_domains.dedup();
+    let mut changed = fresh_costs;
+    for &t in &changed_domains {
+        view.graph.for_each_preparer(t, |a| changed.push(a));
+    }
+    // (Repeats are cheaper to recompute than to sort away.)
+    let cs = map_all(&changed, |&a| view.instance_rhs(a, costs).0);
+    for (&a, c) in changed.iter().zip(cs) {
+        if let Some(k) = inst_key.get_mut(a) {
+            k.cost = c.to_bits();
+        }
+    }
+    changed
+}
+
 impl OnlinePlanner {
     /// Touches every node queued by the change, repairs the costs, and re-deploys
     /// the situated policies whose instances changed cost. Returns the nodes settled.
     pub(super) fn repair_costs(&mut self) -> usize {
-        self.repair_costs_beside(None)
+        self.repair_costs_beside(None, None).0
     }
 
     /// [`OnlinePlanner::repair_costs`], with the cached cells of `job` computed
-    /// beside the repair of the costs: that repair runs on one thread, and the
-    /// cells read neither the costs nor anything it writes.
-    pub(super) fn repair_costs_beside(&mut self, job: Option<CellsJob>) -> usize {
+    /// beside the repair of the costs, and the robust solve's table of `window`
+    /// built beside the re-deployment. The repair runs on one thread, and the
+    /// cells read neither the costs nor anything it writes; the table reads the
+    /// cells and the graph, which the re-deployment does not write.
+    pub(super) fn repair_costs_beside(
+        &mut self,
+        job: Option<CellsJob>,
+        window: Option<&[SituatedId]>,
+    ) -> (usize, Option<RobustTable>) {
         let fresh_costs = self.touch_queued();
         let starts = self.robot_domains();
         let starts = (!starts.is_empty()).then_some(&starts[..]);
@@ -148,12 +181,34 @@ impl OnlinePlanner {
             || costs.repair(&view, starts, |t| changed_domains.push(t)),
             || job.map(|j| j.run(slots, regions, situated, instantiated)),
         );
-        if let Some((ids, cells)) = cells {
-            self.store_cells(ids, cells);
+        for (a, c) in cells
+            .into_iter()
+            .flat_map(|(ids, cells)| ids.into_iter().zip(cells))
+        {
+            self.inst_cells.insert(a, c);
         }
-        let changed = self.recost_instances(fresh_costs, changed_domains);
-        self.redeploy_changed(changed);
-        settled
+        let scratch = window.map(|_| std::mem::take(&mut self.inst_robust.scratch));
+        let (graph, inst_cells) = (&self.graph, &self.inst_cells);
+        let (costs, inst_key, deployment) = (&self.costs, &mut self.inst_key, &mut self.deployment);
+        let ((), table) = rayon::join(
+            || {
+                let changed =
+                    recost_instances(&view, costs, inst_key, fresh_costs, changed_domains);
+                let keys = Keys {
+                    graph,
+                    situated,
+                    instantiated,
+                    inst_key,
+                };
+                deployment.redeploy_changed(&keys, changed);
+            },
+            || {
+                window
+                    .zip(scratch)
+                    .map(|(w, local)| RobustTable::build(graph, inst_cells, w, local))
+            },
+        );
+        (settled, table)
     }
 
     /// Touches the nodes queued by the change; returns the instances touched (an
@@ -207,82 +262,9 @@ impl OnlinePlanner {
         starts
     }
 
-    /// The instances whose goal lies in a domain whose cost changed, and those
-    /// whose facts changed: their costs, kept for the deployment keys. Returns them.
-    fn recost_instances(
-        &mut self,
-        fresh_costs: Vec<PolicyId>,
-        mut changed_domains: Vec<SituatedId>,
-    ) -> Vec<PolicyId> {
-        changed_domains.sort_unstable();
-        changed_domains.dedup();
-        let mut changed = fresh_costs;
-        for &t in &changed_domains {
-            self.graph.for_each_preparer(t, |a| changed.push(a));
-        }
-        let view = View {
-            graph: &self.graph,
-            instantiated: &self.instantiated,
-            frontier: &self.frontier,
-        };
-        // (Repeats are cheaper to recompute than to sort away.)
-        let cs = map_all(&changed, |&a| view.instance_rhs(a, &self.costs).0);
-        for (&a, c) in changed.iter().zip(cs) {
-            if let Some(k) = self.inst_key.get_mut(a) {
-                k.cost = c.to_bits();
-            }
-        }
-        changed
-    }
-
-    /// Policies whose instances were added, removed or changed safety are
-    /// re-deployed in full; for an instance whose cost alone changed, comparing
-    /// it with the deployed first instance suffices, unless it was that one and
-    /// got worse. The keys depend on the instance costs, fixed from here on.
-    fn redeploy_changed(&mut self, changed: Vec<PolicyId>) {
-        let keys = map_all(&changed, |&a| {
-            let s = self.instantiated.get(a).map(|i| i.situated)?;
-            Some((s, self.deployable_key(a)))
-        });
-        for (a, sk) in changed.into_iter().zip(keys) {
-            let Some((s, k)) = sk else {
-                continue;
-            };
-            if self.dirty.contains_key(s) {
-                continue;
-            }
-            match (self.first_instance.get(s).copied(), k) {
-                (Some((fk, b)), Some(k)) if b == a && k <= fk => self.deploy_first(s, Some((k, a))),
-                (Some((_, b)), _) if b == a => {
-                    self.dirty.insert(s, ());
-                }
-                (first, Some(k)) if first.is_none_or(|(fk, _)| k < fk) => {
-                    self.deploy_first(s, Some((k, a)))
-                }
-                _ => {}
-            }
-        }
-        let dirty: Vec<SituatedId> = self.dirty.keys().collect();
-        self.dirty.clear();
-        let best = map_all(&dirty, |&s| self.first_of(s));
-        for (s, b) in dirty.into_iter().zip(best) {
-            if self.situated.contains_key(s) {
-                self.deploy_first(s, b);
-            }
-        }
-    }
-
     /// The cost-to-goal of instance `a` (strides), as of the last repair.
     pub(super) fn instance_cost(&self, a: PolicyId) -> f64 {
         self.inst_key.get(a).map_or(f64::INFINITY, DeployKey::cost)
-    }
-
-    /// The kept key of instance `a`, if its cost is finite (it can be deployed).
-    fn deployable_key(&self, a: PolicyId) -> Option<DeployKey> {
-        self.inst_key
-            .get(a)
-            .copied()
-            .filter(|k| k.cost().is_finite())
     }
 
     /// The key of instance `a` at `cost`, from its safety and content.
@@ -302,40 +284,24 @@ impl OnlinePlanner {
         }
     }
 
+    /// What choosing a first instance reads.
+    pub(super) fn keys(&self) -> Keys<'_> {
+        Keys {
+            graph: &self.graph,
+            situated: &self.situated,
+            instantiated: &self.instantiated,
+            inst_key: &self.inst_key,
+        }
+    }
+
     /// The first instance of `s`: the lowest key of finite cost.
     pub(super) fn first_of(&self, s: SituatedId) -> Option<(DeployKey, PolicyId)> {
-        if !self.situated.contains_key(s) {
-            return None;
-        }
-        let mut best: Option<(DeployKey, PolicyId)> = None;
-        self.graph.for_each_instance(s, |a| {
-            if let Some(k) = self.deployable_key(a) {
-                if best.is_none_or(|b| (k, a) < b) {
-                    best = Some((k, a));
-                }
-            }
-        });
-        best
+        self.keys().first_of(s)
     }
 
     /// Makes `best` the deployed first instance of `s` (none: `s` is not deployed).
     pub(super) fn deploy_first(&mut self, s: SituatedId, best: Option<(DeployKey, PolicyId)>) {
-        let old = self.first_instance.get(s).copied();
-        if old == best {
-            return;
-        }
-        if let Some((k, _)) = old {
-            self.deployed.remove(&k);
-        }
-        match best {
-            Some((k, a)) => {
-                self.deployed.insert(k, a);
-                self.first_instance.insert(s, (k, a));
-            }
-            None => {
-                self.first_instance.remove(s);
-            }
-        }
+        self.deployment.set_first(s, best);
     }
 
     /// The provisional cost-to-go of `s`, if any ([`super::viable`] says which

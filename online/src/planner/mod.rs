@@ -32,6 +32,7 @@
 //! `tests/online.rs` checks both.
 
 mod chain;
+mod deploy;
 mod par;
 mod retire;
 mod robust;
@@ -368,12 +369,10 @@ pub struct OnlinePlanner {
     viable: SecondaryMap<SituatedId, ()>,
     /// The walls over unsensed ground in the collision geometry.
     walls: viable::Walls,
-    first_instance: SecondaryMap<SituatedId, (DeployKey, PolicyId)>,
-    deployed: BTreeMap<DeployKey, PolicyId>,
+    /// Each situated policy's first instance, in deployed order.
+    deployment: deploy::Deployment,
     /// Policies whose costs' inputs may have changed, to touch before the repair.
     touched: Vec<Touched>,
-    /// Situated policies whose instances changed, to re-deploy after the repair.
-    dirty: SecondaryMap<SituatedId, ()>,
     robot: Option<Apex>,
     /// An apex refused as a jump, which the next apex may confirm ([`OnlinePlanner::apex`]).
     pending_apex: Option<Apex>,
@@ -432,10 +431,8 @@ impl OnlinePlanner {
             inst_robust: robust::Solved::default(),
             viable: SecondaryMap::new(),
             walls: viable::Walls::default(),
-            first_instance: SecondaryMap::new(),
-            deployed: BTreeMap::new(),
+            deployment: deploy::Deployment::default(),
             touched: Vec::new(),
-            dirty: SecondaryMap::new(),
             robot: None,
             pending_apex: None,
             focus: true,
@@ -560,8 +557,12 @@ impl OnlinePlanner {
         let t = Instant::now();
         self.refresh_viability();
         let cells = self.cells_job();
-        report.settled += self.repair_costs_beside(cells);
-        self.refresh_robust();
+        let window = self.config.robust.then(|| self.robust_window());
+        let (settled, table) = self.repair_costs_beside(cells, window.as_deref());
+        report.settled += settled;
+        if let (Some(members), Some(table)) = (window, table) {
+            self.refresh_robust(members, table);
+        }
         report.repair_seconds += t.elapsed().as_secs_f64();
         self.version += 1;
         self.peak_policies = self.peak_policies.max(self.live_policies());
@@ -649,7 +650,7 @@ impl OnlinePlanner {
 
     /// Deployed instances in deployed order (each situated policy's first instance).
     pub fn deployed(&self) -> impl Iterator<Item = (&DeployKey, PolicyId)> + '_ {
-        self.deployed.iter().map(|(k, &a)| (k, a))
+        self.deployment.iter()
     }
 
     /// The list version: one more after every update that changed something.
@@ -675,7 +676,7 @@ impl OnlinePlanner {
             instantiated: self.instantiated.len(),
             goal_policies: self.goal_instance.len(),
             facts: self.graph.goal_in_domain_count(),
-            deployed: self.deployed.len(),
+            deployed: self.deployment.len(),
             provisional: self.frontier.len(),
             known_pieces: self.known.pieces(),
             viable: self.viable.len(),
@@ -688,9 +689,9 @@ impl OnlinePlanner {
     /// `O(deployed)`: one entry per deployed situated policy.
     pub fn snapshot(&self) -> PolicyList {
         let entries = self
-            .deployed
+            .deployment
             .iter()
-            .map(|(k, &a)| {
+            .map(|(k, a)| {
                 let inst = &self.instantiated[a];
                 ListEntry {
                     policy: a,

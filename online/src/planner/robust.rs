@@ -39,6 +39,7 @@
 //!
 //! [`PlanConfig::disturbance`]: stride_core::plan::PlanConfig::disturbance
 
+use super::chain::DeployKey;
 use super::par::par_map;
 use super::situate::y_band;
 use super::viable::HOLD;
@@ -48,6 +49,7 @@ use std::cmp::Reverse;
 use std::collections::{BTreeMap, BinaryHeap};
 use std::sync::Arc;
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
+use stride_core::prepares::PreparesGraph;
 use stride_core::region::TemplateRegions;
 use stride_core::robust::{Cells, CoverageMap, Disturbance, SlotLookup};
 use stride_core::terrain::Terrain;
@@ -66,11 +68,104 @@ pub const OPEN_PENALTY: f64 = 20.0;
 pub const UNKNOWN_PENALTY: f64 = 10.0;
 
 /// The window's AND–OR graph in compressed rows: cell `t`'s instances are
-/// `by_cell[start[t]..start[t + 1]]`, indices into `insts` (instance, cells left).
+/// `by_cell[start[t]..start[t + 1]]`, indices into `insts` (instance, cells left),
+/// whose owners are `owner` (local numbers); `outside` lists the window's
+/// instances left out of the graph (no cells, or one outside the window), with
+/// their owners.
 struct CellRows {
     insts: Vec<(PolicyId, u32)>,
+    owner: Vec<u32>,
     start: Vec<u32>,
     by_cell: Vec<u32>,
+    outside: Vec<(PolicyId, u32)>,
+}
+
+/// The window's solve table: its situated policies numbered in `local` (a scratch
+/// map kept between solves, indexed by id: no hashing, and a solve does not grow
+/// a map to the largest policy id), and its AND–OR graph over those numbers.
+pub(super) struct RobustTable {
+    local: SecondaryMap<SituatedId, u32>,
+    rows: CellRows,
+}
+
+impl RobustTable {
+    /// Numbers the window's `members` in `local` (which comes empty) and builds
+    /// their rows: the instances whose cells all lie in the window, each with its
+    /// count of cells, and for each cell (by local number) the instances it has.
+    pub(super) fn build(
+        graph: &PreparesGraph,
+        inst_cells: &SecondaryMap<PolicyId, Cells>,
+        members: &[SituatedId],
+        mut local: SecondaryMap<SituatedId, u32>,
+    ) -> Self {
+        for (i, &s) in (0u32..).zip(members) {
+            local.insert(s, i);
+        }
+        let mut insts: Vec<(PolicyId, u32)> = Vec::new();
+        let mut owner: Vec<u32> = Vec::new();
+        let mut outside: Vec<(PolicyId, u32)> = Vec::new();
+        let mut edges: Vec<(u32, u32)> = Vec::new();
+        for (i, &s) in (0u32..).zip(members) {
+            graph.for_each_instance(s, |a| {
+                // Goal policies have no cells, and keep their 0.
+                let Some(c) = inst_cells.get(a) else {
+                    return;
+                };
+                let cells = &c.cells[..];
+                let k = insts.len() as u32;
+                let mark = edges.len();
+                for &t in cells {
+                    match local.get(t) {
+                        Some(&t) => edges.push((t, k)),
+                        None => {
+                            // A cell outside the window: the instance is left out.
+                            edges.truncate(mark);
+                            outside.push((a, i));
+                            return;
+                        }
+                    }
+                }
+                if cells.is_empty() {
+                    outside.push((a, i));
+                } else {
+                    insts.push((a, cells.len() as u32));
+                    owner.push(i);
+                }
+            });
+        }
+        let mut start = vec![0u32; members.len() + 1];
+        for &(t, _) in &edges {
+            start[t as usize + 1] += 1;
+        }
+        for t in 0..members.len() {
+            start[t + 1] += start[t];
+        }
+        let mut fill = start.clone();
+        let mut by_cell = vec![0u32; edges.len()];
+        for &(t, k) in &edges {
+            by_cell[fill[t as usize] as usize] = k;
+            fill[t as usize] += 1;
+        }
+        RobustTable {
+            local,
+            rows: CellRows {
+                insts,
+                owner,
+                start,
+                by_cell,
+                outside,
+            },
+        }
+    }
+
+    /// The scratch map, emptied of `members`.
+    fn into_scratch(self, members: &[SituatedId]) -> SecondaryMap<SituatedId, u32> {
+        let mut local = self.local;
+        for &s in members {
+            local.remove(s);
+        }
+        local
+    }
 }
 
 /// The situated policies of the slots from `k0` on, one row per slot, for the
@@ -144,50 +239,25 @@ impl CellsJob {
     }
 }
 
-/// The robust costs as last solved, by instance, with the instances listed: a new
-/// solve finds the costs that moved by one direct lookup per instance, old or new.
+/// What the next solve needs of the last one. `R` itself is kept in each
+/// instance's deployment key ([`super::chain::DeployKey::robust`]): a solve
+/// rewrites the keys of the window's instances, and of the instances of the
+/// policies that left the window since, whose `R` is no longer solved (∞).
 #[derive(Debug, Default)]
 pub(super) struct Solved {
-    /// `R` and the number of the solve that set it.
-    by_instance: SecondaryMap<PolicyId, (f64, u64)>,
-    /// The instances of the last solve.
-    ids: Vec<PolicyId>,
-    solve: u64,
+    /// The window of the last solve.
+    members: Vec<SituatedId>,
     /// Empty between solves: numbers the window's policies during one.
-    scratch: SecondaryMap<SituatedId, u32>,
+    pub(super) scratch: SecondaryMap<SituatedId, u32>,
 }
 
-impl Solved {
-    /// The robust cost of `a` as last solved, if it was.
-    pub(super) fn get(&self, a: PolicyId) -> Option<f64> {
-        self.by_instance.get(a).map(|&(r, _)| r)
-    }
-
-    /// Forgets `a` (a removed instance).
-    pub(super) fn remove(&mut self, a: PolicyId) {
-        self.by_instance.remove(a);
-    }
-
-    /// Replaces the costs by `fresh` (each instance once); returns the instances
-    /// whose cost is new, changed or gone, each once.
-    fn replace(&mut self, fresh: Vec<(PolicyId, f64)>) -> Vec<PolicyId> {
-        self.solve += 1;
-        let solve = self.solve;
-        let mut moved = Vec::new();
-        for &(a, r) in &fresh {
-            if self.by_instance.insert(a, (r, solve)).map(|(old, _)| old) != Some(r) {
-                moved.push(a);
-            }
-        }
-        for a in std::mem::replace(&mut self.ids, fresh.into_iter().map(|(a, _)| a).collect()) {
-            // Absent: removed with its instance, so not among the old costs.
-            if self.by_instance.get(a).is_some_and(|&(_, k)| k != solve) {
-                self.by_instance.remove(a);
-                moved.push(a);
-            }
-        }
-        moved
-    }
+/// Writes `r` as the robust cost in the key of instance `a`; returns whether the
+/// key changed.
+fn set_robust(inst_key: &mut SecondaryMap<PolicyId, DeployKey>, a: PolicyId, r: f64) -> bool {
+    inst_key.get_mut(a).is_some_and(|k| {
+        let fresh = k.with_robust(r);
+        std::mem::replace(k, fresh) != fresh
+    })
 }
 
 impl OnlinePlanner {
@@ -252,13 +322,6 @@ impl OnlinePlanner {
         })
     }
 
-    /// Stores the cells a [`CellsJob`] computed.
-    pub(super) fn store_cells(&mut self, ids: Vec<PolicyId>, cells: Vec<Cells>) {
-        for (a, c) in ids.into_iter().zip(cells) {
-            self.inst_cells.insert(a, c);
-        }
-    }
-
     /// The slots the cells of `ids` can look up: those within
     /// [`OnlinePlanner::cell_reach`] of their goals (empty: `k0 > k1`).
     fn slot_range(&self, ids: &[PolicyId]) -> (i64, i64) {
@@ -278,7 +341,7 @@ impl OnlinePlanner {
 
     /// The situated policies the robust costs are solved over: those ahead of the
     /// robot (towards the goal), less what it keeps behind; all without a robot.
-    fn robust_window(&self) -> Vec<SituatedId> {
+    pub(super) fn robust_window(&self) -> Vec<SituatedId> {
         let w = 2.0 * self.config.plan.policy.half_length;
         let back = self.config.keep_behind + w;
         let Some(z) = self.robot else {
@@ -293,41 +356,17 @@ impl OnlinePlanner {
         }
     }
 
-    /// Solves `R` over the window (module docs): each solved instance with its `R`.
-    ///
-    /// The window's situated policies and instances are numbered locally, so the
-    /// solve runs over vectors and one compressed cell → instances table; the cells'
-    /// local numbers are read from `local`, a map indexed by id (no hashing).
-    ///
-    /// `local` comes empty and is left empty (a scratch map kept between solves, so
-    /// that a solve does not grow a map to the largest policy id).
-    fn solve_robust(
-        &self,
-        members: &[SituatedId],
-        local: &mut SecondaryMap<SituatedId, u32>,
-    ) -> Vec<(PolicyId, f64)> {
-        for (i, &s) in (0u32..).zip(members) {
-            local.insert(s, i);
-        }
-        let solved = self.solve_numbered(members, local);
-        for &s in members {
-            local.remove(s);
-        }
-        solved
-    }
-
-    /// [`OnlinePlanner::solve_robust`] once `local` numbers the members.
-    fn solve_numbered(
-        &self,
-        members: &[SituatedId],
-        local: &SecondaryMap<SituatedId, u32>,
-    ) -> Vec<(PolicyId, f64)> {
+    /// Solves `R` over the window of `table` (module docs): the `R` of each of
+    /// the table's instances, in its order (∞: not settled).
+    fn solve_robust(&self, members: &[SituatedId], table: &mut RobustTable) -> Vec<f64> {
         let n = members.len();
         let CellRows {
-            mut insts,
+            insts,
+            owner,
             start,
             by_cell,
-        } = self.cell_rows(members, local);
+            ..
+        } = &mut table.rows;
         let mut best = vec![f64::INFINITY; n];
         let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
         let offer =
@@ -355,7 +394,7 @@ impl OnlinePlanner {
                 offer(&mut best, &mut heap, i, h);
             }
         }
-        let mut solved: Vec<(PolicyId, f64)> = Vec::with_capacity(insts.len());
+        let mut solved = vec![f64::INFINITY; insts.len()];
         let mut done = vec![false; n];
         while let Some(Reverse((bits, t))) = heap.pop() {
             if std::mem::replace(&mut done[t as usize], true) {
@@ -387,62 +426,12 @@ impl OnlinePlanner {
                     } else {
                         open * f64::from(c.missing) / need
                     };
-                    solved.push((*a, 1.0 + r + open));
-                    let s = self.instantiated[*a].situated;
-                    offer(&mut best, &mut heap, local[s], 1.0 + r + open);
+                    solved[k as usize] = 1.0 + r + open;
+                    offer(&mut best, &mut heap, owner[k as usize], 1.0 + r + open);
                 }
             }
         }
         solved
-    }
-
-    /// The window's instances whose cells all lie in the window, each with its
-    /// count of cells, and for each cell (by local number) the instances it has.
-    fn cell_rows(&self, members: &[SituatedId], local: &SecondaryMap<SituatedId, u32>) -> CellRows {
-        // Sized as the last solve's: the window moves by a little per update.
-        let mut insts: Vec<(PolicyId, u32)> = Vec::with_capacity(self.inst_robust.ids.len());
-        let mut edges: Vec<(u32, u32)> = Vec::new();
-        for &s in members {
-            self.graph.for_each_instance(s, |a| {
-                let Some(c) = self.inst_cells.get(a) else {
-                    return;
-                };
-                if c.cells.is_empty() {
-                    return;
-                }
-                let k = insts.len() as u32;
-                let mark = edges.len();
-                for &t in &c.cells {
-                    match local.get(t) {
-                        Some(&t) => edges.push((t, k)),
-                        None => {
-                            // A cell outside the window: the instance is left out.
-                            edges.truncate(mark);
-                            return;
-                        }
-                    }
-                }
-                insts.push((a, c.cells.len() as u32));
-            });
-        }
-        let mut start = vec![0u32; members.len() + 1];
-        for &(t, _) in &edges {
-            start[t as usize + 1] += 1;
-        }
-        for t in 0..members.len() {
-            start[t + 1] += start[t];
-        }
-        let mut fill = start.clone();
-        let mut by_cell = vec![0u32; edges.len()];
-        for &(t, k) in &edges {
-            by_cell[fill[t as usize] as usize] = k;
-            fill[t as usize] += 1;
-        }
-        CellRows {
-            insts,
-            start,
-            by_cell,
-        }
     }
 
     /// Whether a segment centre lies within [`super::OnlineConfig::frontier_depth`]
@@ -459,40 +448,52 @@ impl OnlinePlanner {
         }
     }
 
-    /// Solves `R` over the window (the cells refreshed beside the cost repair) and
-    /// re-deploys the window's policies by the robust key. Off
-    /// ([`super::OnlineConfig::robust`]): nothing.
-    pub(super) fn refresh_robust(&mut self) {
-        if !self.config.robust {
-            return;
-        }
-        let members = self.robust_window();
-        let mut scratch = std::mem::take(&mut self.inst_robust.scratch);
-        let fresh = self.solve_robust(&members, &mut scratch);
-        let mut touched: Vec<SituatedId> = Vec::new();
-        // Each policy once; the re-deployments commute (keys differ by policy).
-        let seen = &mut scratch;
-        // The keys read `R` as last solved: only an instance whose `R` moved (each
-        // once) has a key to change.
-        let again = self.inst_robust.replace(fresh);
-        for a in again {
-            if let Some(k) = self.inst_key.get(a).copied() {
-                // Only the robust part of the key reads `R`.
-                let fresh = k.with_robust(self.robust_cost(a));
-                if fresh != k {
-                    self.inst_key.insert(a, fresh);
-                    let s = self.instantiated[a].situated;
-                    if seen.insert(s, 0).is_none() {
-                        touched.push(s);
-                    }
-                }
+    /// Solves `R` over `members`, the window, on its `table` (built beside the
+    /// re-deployment of the costs), writes it into the keys, and re-deploys the
+    /// policies whose keys moved.
+    pub(super) fn refresh_robust(&mut self, members: Vec<SituatedId>, mut table: RobustTable) {
+        let solved = self.solve_robust(&members, &mut table);
+        let mut touched: Vec<u32> = Vec::new();
+        let rows = &table.rows;
+        let fresh = rows
+            .insts
+            .iter()
+            .map(|&(a, _)| a)
+            .zip(&rows.owner)
+            .zip(solved);
+        let outside = rows.outside.iter().map(|(a, i)| ((*a, i), f64::INFINITY));
+        for ((a, &i), r) in fresh.chain(outside) {
+            if set_robust(&mut self.inst_key, a, r) {
+                touched.push(i);
             }
         }
-        for &s in &touched {
-            scratch.remove(s);
+        let mut moved: Vec<SituatedId> = touched.into_iter().map(|i| members[i as usize]).collect();
+        // The policies that left the window: their `R` is no longer solved.
+        let left: Vec<SituatedId> = self
+            .inst_robust
+            .members
+            .iter()
+            .copied()
+            .filter(|&s| !table.local.contains_key(s))
+            .collect();
+        for s in left {
+            let mut gone = false;
+            let (inst_key, inst_cells) = (&mut self.inst_key, &self.inst_cells);
+            self.graph.for_each_instance(s, |a| {
+                // As in the table: goal policies keep their 0.
+                if inst_cells.contains_key(a) {
+                    gone |= set_robust(inst_key, a, f64::INFINITY);
+                }
+            });
+            if gone {
+                moved.push(s);
+            }
         }
-        self.inst_robust.scratch = scratch;
-        for s in touched {
+        moved.sort_unstable();
+        moved.dedup();
+        self.inst_robust.scratch = table.into_scratch(&members);
+        self.inst_robust.members = members;
+        for s in moved {
             let b = self.first_of(s);
             self.deploy_first(s, b);
         }
@@ -502,7 +503,7 @@ impl OnlinePlanner {
     pub(super) fn robust_cost(&self, a: PolicyId) -> f64 {
         match self.instantiated.get(a) {
             Some(i) if i.target.is_none() => 0.0,
-            _ => self.inst_robust.get(a).unwrap_or(f64::INFINITY),
+            _ => self.inst_key.get(a).map_or(f64::INFINITY, |k| k.robust()),
         }
     }
 }

@@ -197,7 +197,7 @@ impl OnlinePlanner {
                     let k = self.fresh_key(a, self.instance_cost(a));
                     self.inst_key.insert(a, k);
                 }
-                self.dirty.insert(s, ());
+                self.deployment.mark(s);
             }
         }
     }
@@ -457,12 +457,9 @@ impl OnlinePlanner {
         self.pair_reads.remove(s);
         self.goal_instance.remove(s);
         self.frontier.remove(s);
-        if let Some((k, _)) = self.first_instance.remove(s) {
-            self.deployed.remove(&k);
-        }
+        self.deployment.forget(s);
         self.costs.remove(s);
         self.situated.remove(s);
-        self.dirty.remove(s);
         for a in preparers {
             if self.instantiated.contains_key(a) {
                 self.touched.push(Touched::Instance(a));
@@ -490,10 +487,9 @@ impl OnlinePlanner {
         }
         self.inst_key.remove(a);
         self.inst_cells.remove(a);
-        self.inst_robust.remove(a);
         if self.situated.contains_key(inst.situated) {
             self.touched.push(Touched::Situated(inst.situated));
-            self.dirty.insert(inst.situated, ());
+            self.deployment.mark(inst.situated);
         }
         report.instances_removed += 1;
     }
