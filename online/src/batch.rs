@@ -10,6 +10,7 @@ use crate::limits::{
 };
 use crate::patch::{PatchError, TerrainPatch};
 use crate::planner::{OnlineError, OnlinePlanner, UpdateReport};
+use stride_core::model::Apex;
 use thiserror::Error;
 
 /// Why one patch of a batch was refused.
@@ -156,6 +157,35 @@ fn known_hull(planner: &OnlinePlanner) -> Option<(f64, f64)> {
 /// planner knows for the next), and merges the accepted ones in one
 /// [`OnlinePlanner::update`]. See the [module docs](self).
 pub fn apply_patches(planner: &mut OnlinePlanner, patches: &[TerrainPatch]) -> BatchOutcome {
+    let (good, mut out) = accepted(planner, patches);
+    if !good.is_empty() {
+        out.update = Some(planner.update(&good));
+    }
+    out
+}
+
+/// [`apply_patches`] with the robot's newest apex `z` taken in the same update
+/// ([`OnlinePlanner::update_at`]: one repair for both); with no patch accepted,
+/// the apex alone ([`OnlinePlanner::apex`]), whose result is then `update`.
+pub fn apply_patches_at(
+    planner: &mut OnlinePlanner,
+    patches: &[TerrainPatch],
+    z: Apex,
+) -> BatchOutcome {
+    let (good, mut out) = accepted(planner, patches);
+    out.update = Some(if good.is_empty() {
+        planner.apex(z)
+    } else {
+        planner.update_at(&good, z)
+    });
+    out
+}
+
+/// The patches of `patches` that pass [`check_patch`], and the outcome so far.
+fn accepted(
+    planner: &OnlinePlanner,
+    patches: &[TerrainPatch],
+) -> (Vec<TerrainPatch>, BatchOutcome) {
     let mut out = BatchOutcome::default();
     let mut known = known_hull(planner);
     let mut good = Vec::with_capacity(patches.len());
@@ -169,10 +199,7 @@ pub fn apply_patches(planner: &mut OnlinePlanner, patches: &[TerrainPatch]) -> B
         }
     }
     out.applied = good.len();
-    if !good.is_empty() {
-        out.update = Some(planner.update(&good));
-    }
-    out
+    (good, out)
 }
 
 #[cfg(test)]

@@ -288,7 +288,8 @@ impl Runtime {
     }
 
     /// Applies a batch: every patch in one update, then the newest goal, then the
-    /// newest apex. Returns whether a shutdown was asked for.
+    /// newest apex; without a goal, the patches and the apex in one update
+    /// ([`OnlinePlanner::update_at`]). Returns whether a shutdown was asked for.
     fn apply(&mut self, batch: Vec<Event>, stats: &mut RuntimeStats) -> bool {
         let mut patches = Vec::new();
         let (mut goal, mut apex, mut stop) = (None, None, false);
@@ -300,16 +301,23 @@ impl Runtime {
                 Event::Shutdown => stop = true,
             }
         }
+        // Ground and apex without a goal change between them: one repair for both.
+        let together = if goal.is_none() { apex.take() } else { None };
         if !patches.is_empty() {
             stats.terrain_updates += 1;
             // One malformed patch must not cost the others (crate::batch).
-            let out = crate::batch::apply_patches(&mut self.planner, &patches);
+            let out = match together {
+                Some(z) => crate::batch::apply_patches_at(&mut self.planner, &patches, z),
+                None => crate::batch::apply_patches(&mut self.planner, &patches),
+            };
             stats
                 .errors
                 .extend(out.refused.iter().map(|(_, e)| e.to_string()));
             if let Some(r) = out.update {
                 record(stats, r);
             }
+        } else if let Some(z) = together {
+            record(stats, self.planner.apex(z));
         }
         if let Some(g) = goal {
             record(stats, self.planner.set_goal(g));

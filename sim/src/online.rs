@@ -81,10 +81,8 @@ impl Policies for OnlinePolicies {
         let t = Instant::now();
         let patches = self.sensor.sense(truth.y);
         let sensed: f64 = patches.iter().map(|p| p.to - p.from).sum();
-        let r = self
-            .planner
-            .update(&patches)
-            .and_then(|_| self.planner.apex(measured));
+        // The stride's ground and its apex in one repair.
+        let r = self.planner.update_at(&patches, measured);
         if let Err(e) = r {
             self.error.get_or_insert(e);
         }

@@ -454,6 +454,62 @@ impl OnlinePlanner {
         for p in patches {
             p.validate()?;
         }
+        let mut report = UpdateReport::default();
+        if self.merge_patches(patches, &mut report)? {
+            self.finish(&mut report);
+        }
+        report.seconds = start.elapsed().as_secs_f64();
+        Ok(report)
+    }
+
+    /// [`OnlinePlanner::update`] and then [`OnlinePlanner::apex`] in one update:
+    /// the policies behind `z` are retired, the patches merged, and the costs,
+    /// robust costs and deployment repaired once for both, where the two calls
+    /// repair twice. A stride's sensing and its apex arrive together; the
+    /// rolling-horizon runs, the runtime and the planner process take them so.
+    ///
+    /// A malformed patch refuses the whole call before anything changes. A
+    /// refused apex ([`OnlineError::ApexJump`], a non-finite state) is returned
+    /// after the patches are merged and repaired, with the robot left where it
+    /// was: the ground is not lost to a glitch.
+    pub fn update_at(
+        &mut self,
+        patches: &[TerrainPatch],
+        z: Apex,
+    ) -> Result<UpdateReport, OnlineError> {
+        on_pool(|| self.update_at_here(patches, z))
+    }
+
+    fn update_at_here(
+        &mut self,
+        patches: &[TerrainPatch],
+        z: Apex,
+    ) -> Result<UpdateReport, OnlineError> {
+        let start = Instant::now();
+        for p in patches {
+            p.validate()?;
+        }
+        let mut report = UpdateReport::default();
+        let apex = self.take_apex(z, &mut report);
+        let retired = apex.as_ref().is_ok_and(|&r| r);
+        let merged = self.merge_patches(patches, &mut report);
+        if retired || merged.as_ref().is_ok_and(|&m| m) {
+            self.finish(&mut report);
+        } else {
+            self.settle_at_robot(&mut report);
+        }
+        report.seconds = start.elapsed().as_secs_f64();
+        merged?;
+        apex.map(|_| report)
+    }
+
+    /// Merges validated `patches` and recomputes what the change reaches, up to
+    /// the repair ([`OnlinePlanner::finish`]). Returns whether anything changed.
+    fn merge_patches(
+        &mut self,
+        patches: &[TerrainPatch],
+        report: &mut UpdateReport,
+    ) -> Result<bool, OnlineError> {
         let mut changed: Vec<(f64, f64)> = Vec::new();
         let mut span_changed = false;
         let span_before = self.known.span();
@@ -462,10 +518,8 @@ impl OnlinePlanner {
             changed.extend(m.changed);
             span_changed |= m.span_changed;
         }
-        let mut report = UpdateReport::default();
         if changed.is_empty() && !span_changed {
-            report.seconds = start.elapsed().as_secs_f64();
-            return Ok(report);
+            return Ok(false);
         }
         changed = union(changed);
         report.changed_metres = changed.iter().map(|(a, b)| b - a).sum();
@@ -484,11 +538,9 @@ impl OnlinePlanner {
             changed = union(changed);
         }
         self.rebuild_terrain()?;
-        self.apply_changes(&changed, &mut report);
+        self.apply_changes(&changed, report);
         self.refresh_frontier(span_before);
-        self.finish(&mut report);
-        report.seconds = start.elapsed().as_secs_f64();
-        Ok(report)
+        Ok(true)
     }
 
     /// Changes the goal: goal policies and frontier costs are recomputed for all

@@ -49,14 +49,29 @@ impl OnlinePlanner {
 
     fn apex_here(&mut self, z: Apex) -> Result<UpdateReport, OnlineError> {
         let start = Instant::now();
+        let mut report = UpdateReport::default();
+        if self.take_apex(z, &mut report)? {
+            self.finish(&mut report);
+        } else {
+            self.settle_at_robot(&mut report);
+        }
+        report.seconds = start.elapsed().as_secs_f64();
+        Ok(report)
+    }
+
+    /// Admits apex `z` ([`OnlinePlanner::admit_apex`]), moves the robot there
+    /// and retires what lies past `keep_behind` behind it, up to the repair.
+    /// Returns whether anything was retired (the repair then has work).
+    pub(super) fn take_apex(
+        &mut self,
+        z: Apex,
+        report: &mut UpdateReport,
+    ) -> Result<bool, OnlineError> {
         z.check_finite().map_err(OnlineError::Apex)?;
         self.admit_apex(z)?;
         self.robot = Some(z);
-        let mut report = UpdateReport::default();
         if !self.config.retire {
-            self.settle_at_robot(&mut report);
-            report.seconds = start.elapsed().as_secs_f64();
-            return Ok(report);
+            return Ok(false);
         }
         // Only what lies past `keep_behind` goes: ground behind the robot that no
         // nominal chain reaches is where a disturbed stride lands (a map error in
@@ -69,14 +84,12 @@ impl OnlinePlanner {
             .map(|(k, _)| *k)
             .collect();
         if doomed.is_empty() {
-            self.settle_at_robot(&mut report);
-            report.seconds = start.elapsed().as_secs_f64();
-            return Ok(report);
+            return Ok(false);
         }
         for k in doomed {
             if let Some(slot) = self.slots.remove(&k) {
                 for s in slot.situated {
-                    self.remove_situated(s, &mut report);
+                    self.remove_situated(s, report);
                 }
             }
         }
@@ -94,9 +107,7 @@ impl OnlinePlanner {
             self.known.retire_below(floor);
             self.rebuild_terrain()?;
         }
-        self.finish(&mut report);
-        report.seconds = start.elapsed().as_secs_f64();
-        Ok(report)
+        Ok(true)
     }
 
     /// Refuses an apex the robot cannot have reached, before it retires anything:
@@ -141,7 +152,7 @@ impl OnlinePlanner {
     }
 
     /// Costs queued while the robot was elsewhere may be needed where it is now.
-    fn settle_at_robot(&mut self, report: &mut UpdateReport) {
+    pub(super) fn settle_at_robot(&mut self, report: &mut UpdateReport) {
         if self.costs.inconsistent() > 0 {
             report.settled += self.repair_costs();
             if report.settled > 0 {

@@ -20,6 +20,7 @@ use stride_ipc::service::{
     quiet_logs, Inbound, IpcOptions, PlannerInbox, PlannerLink, PolicyPublisher, PolicySubscriber,
 };
 use stride_ipc::wire::{config_fingerprint, prepare_list, ListController};
+use stride_online::OnlineError;
 use stride_online::{OnlinePlanner, TerrainPatch};
 use stride_sim::bhop::Bhop;
 use stride_sim::ipc_link::{IpcPolicies, LinkStats};
@@ -173,21 +174,26 @@ fn apply_burst(planner: &mut OnlinePlanner, inb: &Inbound) {
             Err(e) => stderr_line(format_args!("planner: refused a terrain patch: {e}")),
         }
     }
-    // One rule with the in-process runtime: a refused patch costs only itself.
-    let out = stride_online::batch::apply_patches(planner, &patches);
+    // One rule with the in-process runtime: a refused patch costs only itself;
+    // the patches and the newest apex are one update.
+    let out = match inb.apexes.last() {
+        Some(a) => stride_online::batch::apply_patches_at(planner, &patches, a.apex()),
+        None => stride_online::batch::apply_patches(planner, &patches),
+    };
     for (_, e) in &out.refused {
         stderr_line(format_args!("planner: refused a terrain patch: {e}"));
     }
-    if let Some(Err(e)) = out.update {
-        stderr_line(format_args!(
+    match out.update {
+        Some(Err(
+            e @ (OnlineError::Apex(_)
+            | OnlineError::ApexJump { .. }
+            | OnlineError::ApexRange { .. }),
+        )) => stderr_line(format_args!("planner: bad apex: {e}")),
+        Some(Err(e)) => stderr_line(format_args!(
             "planner: update of {} patches failed: {e}",
             out.applied
-        ));
-    }
-    if let Some(a) = inb.apexes.last() {
-        if let Err(e) = planner.apex(a.apex()) {
-            stderr_line(format_args!("planner: bad apex: {e}"));
-        }
+        )),
+        _ => {}
     }
 }
 
