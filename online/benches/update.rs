@@ -79,7 +79,8 @@ impl<'a> Reveal<'a> {
         self.edge - self.course.terrain.span().0
     }
 
-    /// The robot's apex `RANGE` behind the edge, then the next `STEP` of ground.
+    /// The robot's apex `RANGE` behind the edge and the next `STEP` of ground, in
+    /// one update (`update_at`, as the runs take a stride).
     fn update(&mut self) {
         let t = &self.course.terrain;
         let y = self.edge - RANGE;
@@ -87,9 +88,8 @@ impl<'a> Reveal<'a> {
             .height_at(y)
             .map(|h| Apex::new(y, h + 1.3, 0.5))
             .unwrap_or(Apex::new(y, 1.5, 0.5));
-        self.planner.apex(robot).expect("apex");
         let patch = patch_of(t, self.edge, self.edge + STEP, 1);
-        self.planner.update(&[patch]).expect("update");
+        self.planner.update_at(&[patch], robot).expect("update");
         self.edge += STEP;
     }
 }

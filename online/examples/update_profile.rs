@@ -1,5 +1,6 @@
 //! Profiling harness for the incremental update: reveals a generated course in
-//! 0.5 m steps with the robot 3 m behind the sensed edge, and prints where the
+//! 0.5 m steps with the robot 3 m behind the sensed edge (each step one
+//! `update_at`, the robot's apex and the new ground), and prints where the
 //! time of the last `--samples` updates went, phase by phase.
 //!
 //! `cargo run --release -p stride-online --example update_profile -- [known_m] [samples]`
@@ -22,28 +23,24 @@ fn measured_step(
     o: &mut OnlinePlanner,
     robot: Apex,
     patch: &stride_online::TerrainPatch,
-) -> Result<(f64, stride_online::UpdateReport), stride_online::OnlineError> {
-    let t0 = Instant::now();
-    o.apex(robot)?;
-    let apex_s = t0.elapsed().as_secs_f64();
-    Ok((apex_s, o.update(std::slice::from_ref(patch))?))
+) -> Result<stride_online::UpdateReport, stride_online::OnlineError> {
+    o.update_at(std::slice::from_ref(patch), robot)
 }
 
 /// The measured updates: each one's wall time and its phases, ms.
 #[derive(Default)]
 struct Profile {
-    /// apex, choose, facts, repair, other, and `settled` (a count, /1e3).
-    phases: [Vec<f64>; 6],
+    /// choose, facts, repair, other, and `settled` (a count, /1e3).
+    phases: [Vec<f64>; 5],
     totals: Vec<f64>,
 }
 
 impl Profile {
-    /// Records one update of `all` seconds in all, `apex_s` of them in `apex`.
-    fn record(&mut self, all: f64, apex_s: f64, r: &stride_online::UpdateReport) {
+    /// Records one update of `all` seconds in all.
+    fn record(&mut self, all: f64, r: &stride_online::UpdateReport) {
         self.totals.push(all * 1e3);
         let other = r.seconds - r.choose_seconds - r.facts_seconds - r.repair_seconds;
         for (v, x) in self.phases.iter_mut().zip([
-            apex_s,
             r.choose_seconds,
             r.facts_seconds,
             r.repair_seconds,
@@ -69,7 +66,7 @@ impl Profile {
             median(&mut self.totals),
             mean(&self.totals)
         );
-        for (name, v) in ["apex", "choose", "facts", "repair", "other", "settled"]
+        for (name, v) in ["choose", "facts", "repair", "other", "settled"]
             .iter()
             .zip(self.phases.iter_mut())
         {
@@ -114,15 +111,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let measuring = edge - start >= known;
         let t0 = Instant::now();
         let patch = patch_of(t, edge, edge + step, 1);
-        let (apex_s, r) = if measuring {
+        let r = if measuring {
             measured_step(&mut o, robot(edge - range), &patch)?
         } else {
-            o.apex(robot(edge - range))?;
-            (0.0, o.update(&[patch])?)
+            o.update_at(&[patch], robot(edge - range))?
         };
         edge += step;
         if measuring {
-            profile.record(t0.elapsed().as_secs_f64(), apex_s, &r);
+            profile.record(t0.elapsed().as_secs_f64(), &r);
             if std::env::var_os("STRIDE_PROFILE_REPORTS").is_some() {
                 eprintln!("{r:?}");
             }

@@ -257,13 +257,13 @@ impl<'a> Reveal<'a> {
         (self.start, self.edge)
     }
 
-    /// One timed update: the robot's apex, then the next `step` of ground; seconds.
+    /// One timed update: the robot's apex and the next `step` of ground, taken
+    /// together as the runs take a stride (`update_at`); seconds.
     fn update(&mut self) -> anyhow::Result<f64> {
         let t0 = Instant::now();
-        self.planner
-            .apex(robot(self.terrain, self.edge - self.range))?;
         let patch = patch_of(self.terrain, self.edge, self.edge + self.step, 1);
-        self.planner.update(&[patch])?;
+        self.planner
+            .update_at(&[patch], robot(self.terrain, self.edge - self.range))?;
         self.edge += self.step;
         Ok(t0.elapsed().as_secs_f64())
     }
