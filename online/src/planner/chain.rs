@@ -10,7 +10,7 @@ use super::{FrontierMode, OnlinePlanner};
 use crate::cost::{Chain, Costs, Node};
 use slotmap::{SecondaryMap, SlotMap};
 use std::cmp::Reverse;
-use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId};
+use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use stride_core::prepares::PreparesGraph;
 
 /// The order of the deployment: the robust cost (`planner::robust`), then fewest
@@ -148,6 +148,36 @@ fn recost_instances(
     changed
 }
 
+/// Touches the nodes `touched` by the change; returns the instances touched (an
+/// instance's facts or existence feed its situated policy's lookahead).
+fn touch_queued(
+    touched: Vec<Touched>,
+    situated: &SlotMap<SituatedId, SituatedPolicy>,
+    instantiated: &SlotMap<PolicyId, InstantiatedPolicy>,
+    view: &View,
+    costs: &mut Costs,
+) -> Vec<PolicyId> {
+    let mut fresh_costs: Vec<PolicyId> = Vec::new();
+    let mut owners: Vec<Node> = touched
+        .into_iter()
+        .filter_map(|n| match n {
+            Touched::Situated(s) => situated.contains_key(s).then_some(s),
+            Touched::Instance(a) => instantiated.get(a).map(|i| {
+                fresh_costs.push(a);
+                i.situated
+            }),
+        })
+        .collect();
+    owners.sort_unstable();
+    owners.dedup();
+    // Touches change no g: their lookaheads can be read in parallel first.
+    let las = map_all(&owners, |&n| view.lookahead(n, costs));
+    for (n, la) in owners.into_iter().zip(las) {
+        costs.touch_with(n, la);
+    }
+    fresh_costs
+}
+
 impl OnlinePlanner {
     /// Touches every node queued by the change, repairs the costs, and re-deploys
     /// the situated policies whose instances changed cost. Returns the nodes settled.
@@ -156,7 +186,7 @@ impl OnlinePlanner {
     }
 
     /// [`OnlinePlanner::repair_costs`], with the cached cells of `job` computed
-    /// beside the repair of the costs, and the robust solve's table of `window`
+    /// beside the touches and the repair of the costs, and the robust solve's table of `window`
     /// built beside the re-deployment. The repair runs on one thread, and the
     /// cells read neither the costs nor anything it writes; the table reads the
     /// cells and the graph, which the re-deployment does not write.
@@ -165,7 +195,7 @@ impl OnlinePlanner {
         job: Option<CellsJob>,
         window: Option<&[SituatedId]>,
     ) -> (usize, Option<RobustTable>) {
-        let fresh_costs = self.touch_queued();
+        let touched = std::mem::take(&mut self.touched);
         let starts = self.robot_domains();
         let starts = (!starts.is_empty()).then_some(&starts[..]);
         let view = View {
@@ -177,8 +207,14 @@ impl OnlinePlanner {
         let costs = &mut self.costs;
         let (slots, regions) = (&self.slots, &self.regions[..]);
         let (situated, instantiated) = (&self.situated, &self.instantiated);
-        let (settled, cells) = rayon::join(
-            || costs.repair(&view, starts, |t| changed_domains.push(t)),
+        let ((settled, fresh_costs), cells) = rayon::join(
+            || {
+                let fresh = touch_queued(touched, situated, instantiated, &view, costs);
+                (
+                    costs.repair(&view, starts, |t| changed_domains.push(t)),
+                    fresh,
+                )
+            },
             || job.map(|j| j.run(slots, regions, situated, instantiated)),
         );
         for (a, c) in cells
@@ -209,36 +245,6 @@ impl OnlinePlanner {
             },
         );
         (settled, table)
-    }
-
-    /// Touches the nodes queued by the change; returns the instances touched (an
-    /// instance's facts or existence feed its situated policy's lookahead).
-    fn touch_queued(&mut self) -> Vec<PolicyId> {
-        let touched = std::mem::take(&mut self.touched);
-        let view = View {
-            graph: &self.graph,
-            instantiated: &self.instantiated,
-            frontier: &self.frontier,
-        };
-        let mut fresh_costs: Vec<PolicyId> = Vec::new();
-        let mut owners: Vec<Node> = touched
-            .into_iter()
-            .filter_map(|n| match n {
-                Touched::Situated(s) => self.situated.contains_key(s).then_some(s),
-                Touched::Instance(a) => self.instantiated.get(a).map(|i| {
-                    fresh_costs.push(a);
-                    i.situated
-                }),
-            })
-            .collect();
-        owners.sort_unstable();
-        owners.dedup();
-        // Touches change no g: their lookaheads can be read in parallel first.
-        let las = map_all(&owners, |&n| view.lookahead(n, &self.costs));
-        for (n, la) in owners.into_iter().zip(las) {
-            self.costs.touch_with(n, la);
-        }
-        fresh_costs
     }
 
     /// The domains the controller would select from at the robot's apex (exact
