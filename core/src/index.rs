@@ -145,6 +145,41 @@ impl<K: Copy + PartialEq> BoxIndex<K> {
         self.len += 1;
     }
 
+    /// Removes, in one pass over each bucket, every entry whose key is `doomed`,
+    /// given the boxes of those entries as inserted (`boxes`: every doomed entry's
+    /// box must be among them, or it is left in buckets they do not cover).
+    /// [`BoxIndex::remove`] scans a bucket once per entry; retiring thousands of
+    /// entries from a few buckets this way scans each bucket once. Returns how
+    /// many entries were removed.
+    pub fn remove_all(&mut self, boxes: &[Box3], doomed: impl Fn(K) -> bool) -> usize {
+        let mut cells: Vec<Cell> = Vec::new();
+        for b in boxes {
+            let (v0, v1) = (self.ydot_bucket(b.ydot.lo), self.ydot_bucket(b.ydot.hi));
+            for k in self.bucket(b.y.lo)..=self.bucket(b.y.hi) {
+                cells.extend((v0..=v1).map(|v| (k, v)));
+            }
+        }
+        cells.sort_unstable();
+        cells.dedup();
+        let mut removed = 0;
+        for c in cells {
+            let Some(e) = self.buckets.get_mut(&c) else {
+                continue;
+            };
+            // An entry lies in every bucket its box covers: count it at its own.
+            e.retain(|(x, _, home)| {
+                let gone = doomed(*x);
+                removed += usize::from(gone && *home == c);
+                !gone
+            });
+            if e.is_empty() {
+                self.buckets.remove(&c);
+            }
+        }
+        self.len -= removed;
+        removed
+    }
+
     /// Removes the entry `key` whose box is `b` (as inserted). Returns whether it was there.
     pub fn remove(&mut self, key: K, b: &Box3) -> bool {
         let mut found = false;
@@ -330,6 +365,54 @@ mod tests {
         let mut got = vec![];
         idx.for_each_containing(Apex::new(0.5, 0.5, 0.0), |k, _| got.push(k));
         assert!(!got.contains(&5) && got.contains(&4));
+    }
+
+    /// Removing a set at once leaves what removing its entries one by one leaves:
+    /// the same answers to box queries over every bucket, and the same count.
+    #[test]
+    fn removing_many_at_once_equals_removing_them_one_by_one() {
+        let (mut all, mut one) = (
+            BoxIndex::with_ydot_buckets(0.3, 0.25),
+            BoxIndex::with_ydot_buckets(0.3, 0.25),
+        );
+        let boxes: Vec<Box3> = (0..300)
+            .map(|i| {
+                let f = i as f64;
+                let y0 = (f * 0.037) % 6.0;
+                let v0 = -1.0 + (f * 0.13) % 1.5;
+                Box3 {
+                    y: Interval::new(y0, y0 + (f * 0.011) % 0.8),
+                    z: Interval::new(0.0, 1.0),
+                    ydot: Interval::new(v0, v0 + (f * 0.07) % 0.6),
+                }
+            })
+            .collect();
+        for (i, b) in boxes.iter().enumerate() {
+            all.insert(i, *b);
+            one.insert(i, *b);
+        }
+        let doomed = |i: usize| i.is_multiple_of(3) || (100..140).contains(&i);
+        let gone: Vec<Box3> = (0..300).filter(|&i| doomed(i)).map(|i| boxes[i]).collect();
+        for i in (0..300).filter(|&i| doomed(i)) {
+            assert!(one.remove(i, &boxes[i]));
+        }
+        assert_eq!(all.remove_all(&gone, doomed), gone.len());
+        assert_eq!((all.len(), one.len()), (300 - gone.len(), 300 - gone.len()));
+        for q in 0..60 {
+            let y = q as f64 * 0.1;
+            let b = Box3 {
+                y: Interval::new(y, y + 0.5),
+                z: Interval::new(0.0, 1.0),
+                ydot: Interval::new(-1.0, 1.0),
+            };
+            let (mut a, mut o) = (vec![], vec![]);
+            all.for_each_intersecting(&b, |k, _| a.push(k));
+            one.for_each_intersecting(&b, |k, _| o.push(k));
+            a.sort();
+            o.sort();
+            assert!(a.iter().all(|&i| !doomed(i)));
+            assert_eq!(a, o, "query {b:?}");
+        }
     }
 
     #[test]

@@ -86,13 +86,16 @@ impl OnlinePlanner {
         if doomed.is_empty() {
             return Ok(false);
         }
+        let mut ss = Vec::new();
         for k in doomed {
-            if let Some(slot) = self.slots.remove(&k) {
-                for s in slot.situated {
-                    self.remove_situated(s, report);
-                }
-            }
+            ss.extend(
+                self.slots
+                    .remove(&k)
+                    .into_iter()
+                    .flat_map(|slot| slot.situated),
+            );
         }
+        self.remove_situated_all(&ss, report);
         // Keep the ground any live policy may read.
         let margin = self.reach.pair
             + self.config.plan.edge_distance_cap.unwrap_or(0.0)

@@ -165,9 +165,7 @@ impl OnlinePlanner {
                 (o, n) => {
                     if o.is_some() {
                         let slot = self.slots.remove(&k).expect("slot exists");
-                        for s in slot.situated {
-                            self.remove_situated(s, report);
-                        }
+                        self.remove_situated_all(&slot.situated, report);
                     }
                     if let Some(seg) = n {
                         fresh_situated.extend(self.add_slot(seg, report));
@@ -435,45 +433,74 @@ impl OnlinePlanner {
         ids
     }
 
-    /// Removes situated policy `s`, its instances and the instances aimed at it.
-    pub(super) fn remove_situated(&mut self, s: SituatedId, report: &mut UpdateReport) {
-        let Some(sp) = self.situated.get(s).copied() else {
-            return;
-        };
+    /// Removes the situated policies `ss`, their instances and the instances aimed
+    /// at them. Retirement and a re-sensed slot remove a slot's worth or more at
+    /// once, so the work is ordered for that: the
+    /// graph's nodes of `ss` go first (their instances' edges are then unlinked
+    /// from short lists), and the instances' goal points leave their buckets in
+    /// one pass over each.
+    pub(super) fn remove_situated_all(&mut self, ss: &[SituatedId], report: &mut UpdateReport) {
+        let ss: Vec<(SituatedId, SituatedPolicy)> = ss
+            .iter()
+            .filter_map(|&s| self.situated.get(s).map(|sp| (s, *sp)))
+            .collect();
         let mut doomed: Vec<PolicyId> = Vec::new();
-        self.graph.for_each_instance(s, |a| doomed.push(a));
-        doomed.extend(self.targeted_by.remove(s).unwrap_or_default());
         let mut preparers: Vec<PolicyId> = Vec::new();
-        self.graph.for_each_preparer(s, |a| preparers.push(a));
-        for a in doomed {
-            self.remove_instance(a, report);
+        for &(s, _) in &ss {
+            self.graph.for_each_instance(s, |a| doomed.push(a));
+            doomed.extend(self.targeted_by.remove(s).unwrap_or_default());
+            self.graph.for_each_preparer(s, |a| preparers.push(a));
         }
-        self.graph.remove_situated(s);
-        self.cells_stale_around(sp.segment().left(), sp.segment().right());
-        self.domains.remove(s, &sp.domain_box());
-        self.domain_points
-            .remove(s, self.template_band[sp.template()], &sp.domain_box());
-        self.goal_boxes.remove(s, &sp.goal_box());
-        self.pair_reads.remove(s);
-        self.goal_instance.remove(s);
-        self.frontier.remove(s);
-        self.deployment.forget(s);
-        self.costs.remove(s);
-        self.situated.remove(s);
+        for &(s, _) in &ss {
+            self.graph.remove_situated(s);
+        }
+        doomed.sort_unstable();
+        doomed.dedup();
+        doomed.retain(|&a| self.instantiated.contains_key(a));
+        let goals: Vec<Box3> = doomed
+            .iter()
+            .map(|&a| point_box(self.instantiated[a].goal))
+            .collect();
+        self.goal_points
+            .remove_all(&goals, |a| doomed.binary_search(&a).is_ok());
+        for a in doomed {
+            self.forget_instance(a, report);
+        }
+        for (s, sp) in ss {
+            self.cells_stale_around(sp.segment().left(), sp.segment().right());
+            self.domains.remove(s, &sp.domain_box());
+            self.domain_points
+                .remove(s, self.template_band[sp.template()], &sp.domain_box());
+            self.goal_boxes.remove(s, &sp.goal_box());
+            self.pair_reads.remove(s);
+            self.goal_instance.remove(s);
+            self.frontier.remove(s);
+            self.deployment.forget(s);
+            self.costs.remove(s);
+            self.situated.remove(s);
+            report.situated_removed += 1;
+        }
         for a in preparers {
             if self.instantiated.contains_key(a) {
                 self.touched.push(Touched::Instance(a));
             }
         }
-        report.situated_removed += 1;
     }
 
     fn remove_instance(&mut self, a: PolicyId, report: &mut UpdateReport) {
-        let Some(inst) = self.instantiated.remove(a) else {
-            return;
-        };
+        if let Some(inst) = self.forget_instance(a, report) {
+            self.goal_points.remove(a, &point_box(inst.goal));
+        }
+    }
+
+    /// Removes instance `a` from everything but the goal points; returns it.
+    fn forget_instance(
+        &mut self,
+        a: PolicyId,
+        report: &mut UpdateReport,
+    ) -> Option<InstantiatedPolicy> {
+        let inst = self.instantiated.remove(a)?;
         self.graph.remove_instantiated(a);
-        self.goal_points.remove(a, &point_box(inst.goal));
         match inst.target {
             Some(j) => {
                 self.pair_instance.remove(&(inst.situated, j));
@@ -492,6 +519,7 @@ impl OnlinePlanner {
             self.deployment.mark(inst.situated);
         }
         report.instances_removed += 1;
+        Some(inst)
     }
 
     fn add_instance(&mut self, inst: InstantiatedPolicy, report: &mut UpdateReport) -> PolicyId {
