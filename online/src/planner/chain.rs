@@ -117,8 +117,8 @@ impl Chain for View<'_> {
 /// at least a quarter of it.
 const PARALLEL_ITEMS: usize = 512;
 
-/// [`par_map`] with the repair's thresholds.
-fn map_all<I: Sync, T: Send>(items: &[I], f: impl Fn(&I) -> T + Sync) -> Vec<T> {
+/// [`par_map`] with the repair's thresholds (the re-deployment's too).
+pub(super) fn map_all<I: Sync, T: Send>(items: &[I], f: impl Fn(&I) -> T + Sync) -> Vec<T> {
     par_map(items, PARALLEL_ITEMS, PARALLEL_ITEMS / 4, f)
 }
 
@@ -153,7 +153,6 @@ fn recost_instances(
 fn touch_queued(
     touched: Vec<Touched>,
     situated: &SlotMap<SituatedId, SituatedPolicy>,
-    instantiated: &SlotMap<PolicyId, InstantiatedPolicy>,
     view: &View,
     costs: &mut Costs,
 ) -> Vec<PolicyId> {
@@ -162,7 +161,7 @@ fn touch_queued(
         .into_iter()
         .filter_map(|n| match n {
             Touched::Situated(s) => situated.contains_key(s).then_some(s),
-            Touched::Instance(a) => instantiated.get(a).map(|i| {
+            Touched::Instance(a) => view.instantiated.get(a).map(|i| {
                 fresh_costs.push(a);
                 i.situated
             }),
@@ -209,7 +208,7 @@ impl OnlinePlanner {
         let (situated, instantiated) = (&self.situated, &self.instantiated);
         let ((settled, fresh_costs), cells) = rayon::join(
             || {
-                let fresh = touch_queued(touched, situated, instantiated, &view, costs);
+                let fresh = touch_queued(touched, situated, &view, costs);
                 (
                     costs.repair(&view, starts, |t| changed_domains.push(t)),
                     fresh,
@@ -290,19 +289,15 @@ impl OnlinePlanner {
         }
     }
 
-    /// What choosing a first instance reads.
-    pub(super) fn keys(&self) -> Keys<'_> {
-        Keys {
+    /// The first instance of `s`: the lowest key of finite cost.
+    pub(super) fn first_of(&self, s: SituatedId) -> Option<(DeployKey, PolicyId)> {
+        let keys = Keys {
             graph: &self.graph,
             situated: &self.situated,
             instantiated: &self.instantiated,
             inst_key: &self.inst_key,
-        }
-    }
-
-    /// The first instance of `s`: the lowest key of finite cost.
-    pub(super) fn first_of(&self, s: SituatedId) -> Option<(DeployKey, PolicyId)> {
-        self.keys().first_of(s)
+        };
+        keys.first_of(s)
     }
 
     /// Makes `best` the deployed first instance of `s` (none: `s` is not deployed).

@@ -3,15 +3,11 @@
 //! can run beside the robust solve's table ([`super::robust`]), which reads none
 //! of it.
 
-use super::chain::DeployKey;
-use super::par::par_map;
+use super::chain::{map_all, DeployKey};
 use slotmap::{SecondaryMap, SlotMap};
 use std::collections::BTreeMap;
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use stride_core::prepares::PreparesGraph;
-
-/// Below this many items a re-deployment's maps run on the calling thread.
-const PARALLEL_ITEMS: usize = 512;
 
 /// What choosing a first instance reads: the kept keys, and whose instance is whose.
 pub(super) struct Keys<'a> {
@@ -105,7 +101,7 @@ impl Deployment {
     /// it with the deployed first instance suffices, unless it was that one and
     /// got worse. The keys depend on the instance costs, fixed from here on.
     pub fn redeploy_changed(&mut self, keys: &Keys, changed: Vec<PolicyId>) {
-        let ks = par_map(&changed, PARALLEL_ITEMS, PARALLEL_ITEMS / 4, |&a| {
+        let ks = map_all(&changed, |&a| {
             let s = keys.instantiated.get(a).map(|i| i.situated)?;
             Some((s, keys.deployable(a)))
         });
@@ -129,9 +125,7 @@ impl Deployment {
         }
         let dirty: Vec<SituatedId> = self.dirty.keys().collect();
         self.dirty.clear();
-        let best = par_map(&dirty, PARALLEL_ITEMS, PARALLEL_ITEMS / 4, |&s| {
-            keys.first_of(s)
-        });
+        let best = map_all(&dirty, |&s| keys.first_of(s));
         for (s, b) in dirty.into_iter().zip(best) {
             if keys.situated.contains_key(s) {
                 self.set_first(s, b);

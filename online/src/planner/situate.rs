@@ -435,10 +435,9 @@ impl OnlinePlanner {
 
     /// Removes the situated policies `ss`, their instances and the instances aimed
     /// at them. Retirement and a re-sensed slot remove a slot's worth or more at
-    /// once, so the work is ordered for that: the
-    /// graph's nodes of `ss` go first (their instances' edges are then unlinked
-    /// from short lists), and the instances' goal points leave their buckets in
-    /// one pass over each.
+    /// once, so the work is ordered for that: the graph's nodes of `ss` go first
+    /// (their instances' edges are then unlinked from short lists), and the
+    /// instances' goal points leave their buckets in one pass over each.
     pub(super) fn remove_situated_all(&mut self, ss: &[SituatedId], report: &mut UpdateReport) {
         let ss: Vec<(SituatedId, SituatedPolicy)> = ss
             .iter()
