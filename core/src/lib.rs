@@ -54,6 +54,7 @@
 pub mod collision;
 pub mod control;
 pub mod deploy;
+pub mod descent;
 pub mod flight;
 pub mod goal_set;
 pub mod index;

@@ -101,6 +101,8 @@ impl PyOnlinePlanner {
             collision_pruning,
             min_goal_margin,
             goal_box,
+            // The online planner has no robust start domain to bound.
+            wind_bound: stride_core::plan::PlanConfig::default().wind_bound,
             all_pairs: false,
         }
         .options()?;

@@ -61,6 +61,7 @@ pub struct PlanKw<'a> {
     pub collision_pruning: bool,
     pub min_goal_margin: f64,
     pub goal_box: f64,
+    pub wind_bound: f64,
     pub all_pairs: bool,
 }
 
@@ -96,6 +97,12 @@ impl PlanKw<'_> {
             collision_pruning: self.collision_pruning,
             min_goal_margin: within("min_goal_margin", self.min_goal_margin, 0.0, MAX_TOLERANCE)?,
             goal_box: within("goal_box", self.goal_box, 0.0, MAX_TOLERANCE)?,
+            wind_bound: within(
+                "wind_bound",
+                self.wind_bound,
+                0.0,
+                stride_sim::noise::MAX_WIND,
+            )?,
         })
     }
 }

@@ -37,6 +37,9 @@ use stride_sim::slip::Slip;
 ///     min_goal_margin: do not instantiate pairs whose goal is nearer than this to
 ///         the prepared domain's boundary (`d_g` of (34)).
 ///     goal_box: half-width of the success box around the goal (max-norm).
+///     wind_bound: bound on a horizontal push in flight, m/s², in [0, 10]: starts
+///         whose first descent it can move off their platform are outside the
+///         robust domain, and sweeps leave them out (0: every start).
 ///     all_pairs: plan without the bounding-box broad phase (quadratic).
 ///
 /// Raises:
@@ -56,12 +59,12 @@ impl PyPlan {
     #[pyo3(
         text_signature = "(terrain, goal=None, *, pick_best='robust', depth_weight=0.02, \
         disturbance=(0.1, 0.05, 0.15), body_radius=0.1, collision_pruning=True, \
-        min_goal_margin=0.01, goal_box=0.05, all_pairs=False)"
+        min_goal_margin=0.01, goal_box=0.05, wind_bound=0.2, all_pairs=False)"
     )]
     #[pyo3(signature = (
         terrain, goal = None, *, pick_best = "robust", depth_weight = 0.02,
         disturbance = [0.1, 0.05, 0.15], body_radius = 0.1, collision_pruning = true,
-        min_goal_margin = 0.01, goal_box = 0.05, all_pairs = false
+        min_goal_margin = 0.01, goal_box = 0.05, wind_bound = 0.2, all_pairs = false
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -75,6 +78,7 @@ impl PyPlan {
         collision_pruning: bool,
         min_goal_margin: f64,
         goal_box: f64,
+        wind_bound: f64,
         all_pairs: bool,
     ) -> PyResult<Self> {
         let options = PlanKw {
@@ -85,6 +89,7 @@ impl PyPlan {
             collision_pruning,
             min_goal_margin,
             goal_box,
+            wind_bound,
             all_pairs,
         }
         .options()?;

@@ -126,10 +126,16 @@ impl PySweepResult {
         self.report.grid_points
     }
 
-    /// Grid points in the noiseless deployment's domain: the sweep's starts.
+    /// Grid points in the noiseless deployment's robust domain: the sweep's starts.
     #[getter]
     fn initial_conditions(&self) -> usize {
         self.report.initial_conditions
+    }
+
+    /// Grid points in the noiseless deployment's domain, robust or not.
+    #[getter]
+    fn domain_points(&self) -> usize {
+        self.report.domain_points
     }
 
     /// Mean strides over the runs that reached the goal.

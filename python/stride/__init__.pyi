@@ -69,6 +69,7 @@ class Plan:
         collision_pruning: bool = True,
         min_goal_margin: float = 0.01,
         goal_box: float = 0.05,
+        wind_bound: float = 0.2,
         all_pairs: bool = False,
     ) -> None: ...
     @property
@@ -176,6 +177,8 @@ class SweepResult:
     def grid_points(self) -> int: ...
     @property
     def initial_conditions(self) -> int: ...
+    @property
+    def domain_points(self) -> int: ...
     @property
     def mean_steps(self) -> float: ...
     @property

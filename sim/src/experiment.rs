@@ -43,6 +43,10 @@ pub struct PlanOptions {
     pub min_goal_margin: f64,
     /// Half-width of the goal policies' success box (max-norm).
     pub goal_box: f64,
+    /// Bound on a horizontal push in flight, m/s²: starts whose first descent it
+    /// can move off its stretch are outside the robust domain
+    /// ([`PlanConfig::wind_bound`]).
+    pub wind_bound: f64,
 }
 
 impl Default for PlanOptions {
@@ -55,6 +59,7 @@ impl Default for PlanOptions {
             collision_pruning: true,
             min_goal_margin: 0.01,
             goal_box: 0.05,
+            wind_bound: PlanConfig::default().wind_bound,
         }
     }
 }
@@ -83,6 +88,7 @@ impl PlanOptions {
             pick_best: self.pick_best,
             disturbance: self.disturbance,
             goal_tolerance: self.goal_box,
+            wind_bound: self.wind_bound,
             min_goal_margin: self.min_goal_margin,
             policy: self.policy(slip),
             ..PlanConfig::default()
@@ -485,6 +491,7 @@ pub fn sweep_options(
         keep_behind: online.map(|o| o.keep_behind),
         predict: base.config.predict,
         feel_ground: base.config.feel_ground,
+        wind_bound: plan.wind_bound,
     }
 }
 

@@ -126,7 +126,8 @@ fn merge_names_the_differing_option_and_refuses_foreign_outcomes() {
         .map(|k| small_sweep(Noise::default(), 1, Some((k, 2))))
         .collect();
     assert!(merge(parts.clone()).is_ok());
-    let changes: [Change; 9] = [
+    let changes: [Change; 10] = [
+        ("spec.options.wind_bound", |s| s.options.wind_bound = 0.1),
         ("spec.options.recovery", |s| s.options.recovery = 0.3),
         ("spec.options.compensation", |s| {
             s.options.compensation = 0.5

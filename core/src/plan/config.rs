@@ -50,6 +50,13 @@ pub struct PlanConfig {
     /// (the runner's goal tolerance): situated policies whose feasible goal region
     /// meets it are goal policies ([`crate::goal_set`]). 0 is the paper's test.
     pub goal_tolerance: f64,
+    /// Bound on the horizontal acceleration a disturbance applies in flight,
+    /// m/s² either way. The first descent from a start is beyond any control, so
+    /// the robust domain ([`super::Plan::descent_is_robust`]) leaves out the
+    /// starts whose fall a push this large moves off its flat stretch. The default,
+    /// 0.2, is the paper's wind (Section VI-C); 0 keeps every start of the
+    /// deployed domains.
+    pub wind_bound: f64,
 }
 
 /// How the planner finds the pairs of regions to compare.
@@ -75,6 +82,7 @@ impl Default for PlanConfig {
             edge_distance_cap: None,
             disturbance: Disturbance::default(),
             goal_tolerance: 0.05,
+            wind_bound: 0.2,
         }
     }
 }
@@ -105,6 +113,7 @@ impl PlanConfig {
         nonneg("the minimum goal margin", self.min_goal_margin)?;
         nonneg("the safety weight w_e", self.weights.edge)?;
         nonneg("the safety weight w_g", self.weights.goal)?;
+        nonneg("the wind bound", self.wind_bound)?;
         if let PickBest::SafetyLessDepth(w) = self.pick_best {
             if !w.is_finite() {
                 return Err(ConfigError::DepthWeight(w));

@@ -233,4 +233,18 @@ impl Plan {
         use crate::control::DeployedList;
         s.domain_holds(&self.regions[s.template], self.descent_ground(), z)
     }
+
+    /// Whether the fall from `z` lands on the flat stretch it lands on in still air
+    /// under every horizontal push up to [`PlanConfig::wind_bound`]
+    /// ([`crate::descent`]). The robust domain is the deployed domains' apexes for
+    /// which this holds: no controller acts on the first descent, so a start
+    /// outside it is lost to a gust within the bound whatever is deployed.
+    pub fn descent_is_robust(&self, z: Apex) -> bool {
+        crate::descent::descent_is_robust(
+            &self.terrain,
+            &self.config.policy.params,
+            z,
+            self.config.wind_bound,
+        )
+    }
 }

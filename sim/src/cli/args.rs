@@ -7,7 +7,7 @@ use stride_core::robust::Disturbance;
 use stride_core::terrain::Terrain;
 use stride_sim::experiment::PlanOptions;
 
-use super::bounds::{body_radius, depth_weight, tolerance};
+use super::bounds::{body_radius, depth_weight, tolerance, wind_bound};
 
 /// Parses `a,b,c` into three finite numbers.
 pub fn triple(s: &str) -> Result<[f64; 3], String> {
@@ -151,6 +151,12 @@ pub struct PlanArgs {
     /// `--goal-tolerance`.
     #[arg(long, allow_hyphen_values = true, value_parser = tolerance, default_value = "0.05")]
     pub goal_box: f64,
+    /// Bound on a horizontal push in flight (m/s², either way; the paper's wind is
+    /// 0.2): a start whose first descent such a push moves off its platform is
+    /// outside the robust domain, and sweeps do not count it. 0: every start in a
+    /// deployed domain.
+    #[arg(long, allow_hyphen_values = true, value_parser = wind_bound, default_value = "0.2")]
+    pub wind_bound: f64,
     /// With `--pick-best blend`: safety (34) lost per stride to the goal.
     #[arg(long, value_parser = depth_weight, allow_hyphen_values = true, default_value = "0.02")]
     pub depth_weight: f64,
@@ -192,6 +198,7 @@ impl PlanArgs {
             collision_pruning: !self.no_collision_pruning,
             min_goal_margin: self.min_goal_margin,
             goal_box: self.goal_box,
+            wind_bound: self.wind_bound,
         }
     }
 

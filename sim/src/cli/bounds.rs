@@ -34,6 +34,11 @@ pub fn tolerance(s: &str) -> Result<f64, String> {
     within(s, 0.0, MAX_TOLERANCE)
 }
 
+/// `--wind-bound`: `[0, MAX_WIND]` m/s², the largest wind a run takes.
+pub fn wind_bound(s: &str) -> Result<f64, String> {
+    within(s, 0.0, stride_sim::noise::MAX_WIND)
+}
+
 /// A gain in `[0, 1]`.
 pub fn unit(s: &str) -> Result<f64, String> {
     within(s, 0.0, 1.0)

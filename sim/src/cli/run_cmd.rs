@@ -117,6 +117,9 @@ struct RunOut<'a> {
     #[serde(flatten)]
     run: &'a RunResult,
     deployed: usize,
+    /// Whether the start's first descent stays on its platform under every push
+    /// within the plan's wind bound ([`stride_core::plan::Plan::descent_is_robust`]).
+    robust_start: bool,
     build_seconds: f64,
     svg: Option<String>,
 }
@@ -135,6 +138,7 @@ impl RunCmd {
             &mut run_rng(self.exp.seed, self.stream),
         );
         let summary = summary(&r);
+        let robust_start = e.plan.descent_is_robust(self.start);
         if let Some(path) = &self.svg {
             let g = e.plan.goal;
             let title = format!(
@@ -162,9 +166,16 @@ impl RunCmd {
                 seed: self.exp.seed,
                 run: &r,
                 deployed: e.plan.stats.deployed,
+                robust_start,
                 build_seconds: e.plan.stats.build_seconds,
                 svg: self.svg.as_ref().map(|p| p.display().to_string()),
             });
+        }
+        if !robust_start {
+            outln!(
+                "note: the start is outside the robust domain: a push of {} m/s² in its first descent can move its touchdown off its platform (--wind-bound)",
+                e.plan.config.wind_bound
+            );
         }
         outln!(
             "planned {} policies on {} ({} segments) in {:.3} s",

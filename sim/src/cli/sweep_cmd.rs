@@ -181,9 +181,10 @@ fn print_summary(r: &SweepReport, seconds: f64) {
         .map(|(k, n)| format!(" (shard {k}/{n}: {} runs)", r.runs))
         .unwrap_or_default();
     outln!(
-        "{} of {} grid points lie in the deployment's domain{part}; {} of {} runs reached the goal ({:.2} %), mean {:.1} strides, final error ≤ {:.3}",
+        "{} of {} grid points lie in the deployment's robust domain ({} in its domain){part}; {} of {} runs reached the goal ({:.2} %), mean {:.1} strides, final error ≤ {:.3}",
         r.initial_conditions,
         r.grid_points,
+        r.domain_points,
         r.reached,
         r.runs,
         100.0 * r.success_rate,

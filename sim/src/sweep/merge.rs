@@ -98,6 +98,7 @@ fn option_of(field: &str) -> Option<&'static str> {
             "sensor_behind" => "--sensor-behind",
             "keep_behind" => "--keep-behind",
             "predict" => "--no-predict",
+            "wind_bound" => "--wind-bound",
             "feel_ground" => "--no-feel-ground",
             _ => return None,
         },
@@ -130,6 +131,7 @@ fn identity(r: &SweepReport) -> Value {
     serde_json::json!({
         "spec": r.spec,
         "grid_points": r.grid_points,
+        "domain_points": r.domain_points,
         "initial_conditions": r.initial_conditions,
         "cell": r.cell,
         "shard_count": r.shard.map(|(_, n)| n),
@@ -147,7 +149,7 @@ fn check_part(i: usize, p: &SweepReport) -> Result<(), MergeError> {
             p.outcomes.len()
         ));
     }
-    if p.initial_conditions > p.grid_points {
+    if p.initial_conditions > p.grid_points || p.domain_points > p.grid_points {
         return bad(format!(
             "{} starts of a grid of {} points",
             p.initial_conditions, p.grid_points
@@ -206,7 +208,7 @@ pub fn merge(parts: Vec<SweepReport>) -> Result<SweepReport, MergeError> {
     Ok(summarize(
         first.spec,
         None,
-        first.grid_points,
+        (first.grid_points, first.domain_points),
         first.cell,
         total,
         all,

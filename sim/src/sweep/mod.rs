@@ -117,6 +117,11 @@ pub struct SweepOptions {
     /// existed.
     #[serde(default)]
     pub feel_ground: bool,
+    /// The plan's wind bound, m/s², that chose the starts
+    /// ([`stride_core::plan::PlanConfig::wind_bound`]); 0 in parts written before
+    /// it existed, whose starts were every point of a deployed domain.
+    #[serde(default)]
+    pub wind_bound: f64,
 }
 
 /// A digest of `terrain`'s ground (FNV-1a over its regions' bits, hex): equal for
@@ -161,7 +166,11 @@ pub struct SweepReport {
     pub grid_points: usize,
     /// Grid cell size `(dy, dz)`, m.
     pub cell: (f64, f64),
-    /// Grid points inside the noiseless deployment's domain: the sweep's starts.
+    /// Grid points inside the noiseless deployment's domain, robust or not.
+    #[serde(default)]
+    pub domain_points: usize,
+    /// Of those, the points in its robust domain
+    /// ([`stride_core::plan::Plan::descent_is_robust`]): the sweep's starts.
     pub initial_conditions: usize,
     /// Starts run in this report (all of them unless sharded).
     pub runs: usize,
@@ -186,21 +195,31 @@ pub struct Starts {
     pub starts: Vec<Apex>,
     /// Points of the whole grid.
     pub grid_points: usize,
+    /// Grid points in a deployed domain, robust or not.
+    pub domain_points: usize,
     /// The grid's cell `(dy, dz)`, m.
     pub cell: (f64, f64),
 }
 
-/// The starts of a grid that lie in the (noiseless) deployment's domain.
+/// The starts of a grid in the (noiseless) deployment's robust domain: in a
+/// deployed domain, with a first descent that a push within the plan's wind bound
+/// keeps on its flat stretch ([`Plan::descent_is_robust`]).
 pub fn initial_conditions(ideal: &Plan, grid: &Grid, ydot0: f64) -> Result<Starts, GridError> {
     let ctl = StrideController::new(ideal);
     let (pts, cell) = grid.points(ideal, ydot0)?;
     let grid_points = pts.len();
+    let in_domain: Vec<Apex> = pts
+        .into_iter()
+        .filter(|z| ctl.select(*z).is_some())
+        .collect();
+    let domain_points = in_domain.len();
     Ok(Starts {
-        starts: pts
+        starts: in_domain
             .into_iter()
-            .filter(|z| ctl.select(*z).is_some())
+            .filter(|z| ideal.descent_is_robust(*z))
             .collect(),
         grid_points,
+        domain_points,
         cell,
     })
 }
@@ -239,6 +258,7 @@ pub fn sweep_with<'p>(
     let Starts {
         starts,
         grid_points,
+        domain_points,
         cell,
     } = initial_conditions(ideal, &spec.grid, spec.ydot0)?;
     let mine: Vec<(usize, Apex)> = starts
@@ -282,7 +302,7 @@ pub fn sweep_with<'p>(
     Ok(summarize(
         spec,
         shard,
-        grid_points,
+        (grid_points, domain_points),
         cell,
         starts.len(),
         outcomes,
@@ -292,7 +312,7 @@ pub fn sweep_with<'p>(
 fn summarize(
     spec: SweepSpec,
     shard: Option<(usize, usize)>,
-    grid_points: usize,
+    (grid_points, domain_points): (usize, usize),
     cell: (f64, f64),
     initial_conditions: usize,
     mut outcomes: Vec<StartOutcome>,
@@ -309,6 +329,7 @@ fn summarize(
         spec,
         shard,
         grid_points,
+        domain_points,
         cell,
         initial_conditions,
         runs,
