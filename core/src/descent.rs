@@ -7,7 +7,7 @@
 //! Section VI-C) moves the touchdown by `½at² = aζ/g` for a fall of height `ζ`,
 //! and no controller can act on that first descent: a start whose touchdown lies
 //! within that distance of a hole's edge or a riser fails whatever is deployed.
-//! [`descent_is_robust`] tells those starts apart; [`crate::plan::Plan::robust_start`]
+//! [`descent_is_robust`] tells those starts apart; [`crate::plan::Plan::descent_is_robust`]
 //! is the planner's robust domain: deployed domains minus those starts.
 //!
 //! Why testing the two extreme pushes is exact. The height `z(t)` of the foot does
