@@ -2,7 +2,7 @@
 
 A virtual range sensor walks with the robot along ``stride.course(...)``: at every
 apex the ground within ``range`` ahead (and 0.5 m behind) is sent as a terrain
-patch (``planner.patch``), the apex is reported (``planner.apex``), and the stride
+patch together with the apex (``planner.update_at``: one repair for both), and the stride
 controller picks a policy from the live list (``planner.select``). The robot then
 hops to that policy's goal with the BHop deadbeat control (``stride.bhop``).
 Plots the live policy count and the update times along the course.
@@ -51,11 +51,10 @@ def main():
     for stamp in range(1, 2000):
         lo, hi = z[0] - 0.5, z[0] + a.range
         seen = window_regions(regions, lo, hi)
-        r = planner.patch(seen, (lo, hi), stamp)
-        r2 = planner.apex(z)
+        r = planner.update_at(seen, (lo, hi), stamp, tuple(z))
         ys.append(z[0])
-        live.append(r2["policies"])
-        update_ms.append(1e3 * (r["seconds"] + r2["seconds"]))
+        live.append(r["policies"])
+        update_ms.append(1e3 * r["seconds"])
         sel = planner.select(z, recovery=0.1)
         if sel is None:
             break

@@ -144,8 +144,9 @@ pub fn check_patch(p: &TerrainPatch, known: Option<(f64, f64)>) -> Result<(), Pa
     Ok(())
 }
 
-/// What `planner` knows: the hull of its known ground and its robot's last apex.
-fn known_hull(planner: &OnlinePlanner) -> Option<(f64, f64)> {
+/// What `planner` knows: the hull of its known ground and its robot's last apex
+/// (what [`check_patch`] measures a patch's reach from).
+pub fn known_hull(planner: &OnlinePlanner) -> Option<(f64, f64)> {
     let robot = planner.robot().map(|z| (z.y, z.y));
     match (planner.known().span(), robot) {
         (Some((a, b)), Some((y, _))) => Some((a.min(y), b.max(y))),

@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use stride_core::control::StrideController;
 use stride_core::terrain::Region;
-use stride_online::batch::apply_patches;
+use stride_online::batch::{apply_patches, apply_patches_at, check_patch, known_hull};
 use stride_online::snapshot::PolicyList;
 use stride_online::{OnlinePlanner, TerrainPatch, UpdateReport};
 
@@ -157,6 +157,52 @@ impl PyOnlinePlanner {
         };
         let planner = &mut self.planner;
         let out = py.detach(|| apply_patches(planner, std::slice::from_ref(&patch)));
+        if let Some((_, why)) = out.refused.first() {
+            return Err(invalid(why));
+        }
+        let r = match out.update {
+            Some(r) => r.or_invalid()?,
+            None => UpdateReport::default(),
+        };
+        self.after(py, &r)
+    }
+
+    /// A stride's sensing and the apex it ended at, in one update: `patch` then
+    /// `apex` repair the costs and the deployment twice, this once (the CLI's
+    /// rolling-horizon runs and the planner process update so).
+    ///
+    /// Args:
+    ///     regions, window, stamp: the patch, as `patch`'s.
+    ///     state: the robot's (measured) apex `(y, z, ydot)`, as `apex`'s.
+    ///
+    /// Returns:
+    ///     dict: the update's report, as `patch`'s.
+    ///
+    /// Raises:
+    ///     InvalidInput: a malformed patch or one beyond the planner's limits
+    ///         (nothing changes), or an apex `apex` refuses (the patch is merged
+    ///         all the same, and the robot stays where it was).
+    fn update_at<'py>(
+        &mut self,
+        py: Python<'py>,
+        regions: Vec<(f64, f64, f64)>,
+        window: (f64, f64),
+        stamp: u64,
+        state: [f64; 3],
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let z = options::apex("state", state)?;
+        let patch = TerrainPatch {
+            from: window.0,
+            to: window.1,
+            stamp,
+            regions: regions
+                .into_iter()
+                .map(|(from, to, height)| Region { from, to, height })
+                .collect(),
+        };
+        check_patch(&patch, known_hull(&self.planner)).or_invalid()?;
+        let planner = &mut self.planner;
+        let out = py.detach(|| apply_patches_at(planner, std::slice::from_ref(&patch), z));
         if let Some((_, why)) = out.refused.first() {
             return Err(invalid(why));
         }

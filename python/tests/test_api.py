@@ -72,6 +72,32 @@ def test_online_planner_knowing_the_whole_terrain_selects_as_the_static_plan(pla
     assert p.version == v
 
 
+def test_online_update_at_plans_what_patch_then_apex_plans():
+    t = stride.Terrain.load("rough-10m")
+    regions = [tuple(x) for x in t.regions]
+    one = stride.OnlinePlanner(t.default_goal())
+    two = stride.OnlinePlanner(t.default_goal())
+    (a, b) = t.span
+    edge, stamp = a + 3.0, 1
+    for p in (one, two):
+        p.patch(regions, (a, edge), stamp)
+    while edge < b:
+        stamp += 1
+        to = min(edge + 0.9, b)
+        y = to - 3.0
+        h = max((r[2] for r in regions if r[0] <= y <= r[1]), default=0.0)
+        z = (y, h + 1.3, 0.8)
+        r = one.update_at(regions, (edge, to), stamp, z)
+        two.patch(regions, (edge, to), stamp)
+        two.apex(z)
+        assert r["policies"] == one.live_policies == two.live_policies
+        s1, s2 = one.select(z), two.select(z)
+        assert (s1 is None) == (s2 is None)
+        if s1 is not None:
+            assert (s1.segment, s1.template, s1.goal) == (s2.segment, s2.template, s2.goal)
+        edge = to
+
+
 def test_every_argument_is_documented():
     for fn in (stride.run, stride.sweep, stride.course, stride.Plan, stride.OnlinePlanner):
         doc = fn.__doc__

@@ -49,6 +49,8 @@ def test_online_planner_refusals_merge_nothing():
     raises(lambda: p.patch([(0.0, 1.0, 0.0)], (1.0, 0.0), 1), "from < to")
     raises(lambda: p.patch([(0.0, 100.0, 0.0)], (0.0, 100.0), 1), "at most 50")
     raises(lambda: p.apex((float("nan"), 1.0, 0.0)), "state")
+    raises(lambda: p.update_at([(0.0, 100.0, 0.0)], (0.0, 100.0), 1, (0.3, 1.5, 0.5)), "at most 50")
+    raises(lambda: p.update_at([(0.0, 1.0, 0.0)], (0.0, 1.0), 1, (0.3, float("inf"), 0.5)), "state")
     assert p.version == 0 and len(p.policies()) == 0
 
 
