@@ -8,7 +8,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use stride_core::control::StrideController;
 use stride_core::terrain::Region;
-use stride_online::batch::{apply_patches, apply_patches_at, check_patch, known_hull};
+use stride_online::batch::{
+    apply_patches, apply_patches_at, check_patch, known_hull, BatchOutcome,
+};
 use stride_online::snapshot::PolicyList;
 use stride_online::{OnlinePlanner, TerrainPatch, UpdateReport};
 
@@ -55,7 +57,37 @@ fn report<'py>(
     Ok(d)
 }
 
+/// The patch of `regions` `(from, to, height)` measured over `window` at `stamp`.
+fn terrain_patch(regions: Vec<(f64, f64, f64)>, window: (f64, f64), stamp: u64) -> TerrainPatch {
+    TerrainPatch {
+        from: window.0,
+        to: window.1,
+        stamp,
+        regions: regions
+            .into_iter()
+            .map(|(from, to, height)| Region { from, to, height })
+            .collect(),
+    }
+}
+
 impl PyOnlinePlanner {
+    /// A batch's outcome: its refusal as an error, else the update's report
+    /// (an empty one if nothing was merged), as [`PyOnlinePlanner::after`].
+    fn after_batch<'py>(
+        &mut self,
+        py: Python<'py>,
+        out: BatchOutcome,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        if let Some((_, why)) = out.refused.first() {
+            return Err(invalid(why));
+        }
+        let r = match out.update {
+            Some(r) => r.or_invalid()?,
+            None => UpdateReport::default(),
+        };
+        self.after(py, &r)
+    }
+
     /// Takes a new snapshot if the planner moved on, and the report as a dict.
     fn after<'py>(&mut self, py: Python<'py>, r: &UpdateReport) -> PyResult<Bound<'py, PyDict>> {
         if self.planner.version() != self.list.version {
@@ -146,25 +178,10 @@ impl PyOnlinePlanner {
         window: (f64, f64),
         stamp: u64,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let patch = TerrainPatch {
-            from: window.0,
-            to: window.1,
-            stamp,
-            regions: regions
-                .into_iter()
-                .map(|(from, to, height)| Region { from, to, height })
-                .collect(),
-        };
+        let patch = terrain_patch(regions, window, stamp);
         let planner = &mut self.planner;
         let out = py.detach(|| apply_patches(planner, std::slice::from_ref(&patch)));
-        if let Some((_, why)) = out.refused.first() {
-            return Err(invalid(why));
-        }
-        let r = match out.update {
-            Some(r) => r.or_invalid()?,
-            None => UpdateReport::default(),
-        };
-        self.after(py, &r)
+        self.after_batch(py, out)
     }
 
     /// A stride's sensing and the apex it ended at, in one update: `patch` then
@@ -191,26 +208,11 @@ impl PyOnlinePlanner {
         state: [f64; 3],
     ) -> PyResult<Bound<'py, PyDict>> {
         let z = options::apex("state", state)?;
-        let patch = TerrainPatch {
-            from: window.0,
-            to: window.1,
-            stamp,
-            regions: regions
-                .into_iter()
-                .map(|(from, to, height)| Region { from, to, height })
-                .collect(),
-        };
+        let patch = terrain_patch(regions, window, stamp);
         check_patch(&patch, known_hull(&self.planner)).or_invalid()?;
         let planner = &mut self.planner;
         let out = py.detach(|| apply_patches_at(planner, std::slice::from_ref(&patch), z));
-        if let Some((_, why)) = out.refused.first() {
-            return Err(invalid(why));
-        }
-        let r = match out.update {
-            Some(r) => r.or_invalid()?,
-            None => UpdateReport::default(),
-        };
-        self.after(py, &r)
+        self.after_batch(py, out)
     }
 
     /// The robot's (measured) apex `(y, z, ydot)`: focuses the cost repair there
