@@ -39,7 +39,9 @@ fn a_nan_or_negative_plan_setting_is_refused_before_planning() {
         what: "the minimum goal margin",
         value,
     };
-    let bad: [Change; 9] = [
+    let bad: [Change; 11] = [
+        ("wind bound NaN", |c| c.wind_bound = f64::NAN, margin(0.0)),
+        ("wind bound < 0", |c| c.wind_bound = -0.2, margin(0.0)),
         (
             "δ too large",
             |c| c.disturbance.y = 1e6,
