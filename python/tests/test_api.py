@@ -98,6 +98,13 @@ def test_online_update_at_plans_what_patch_then_apex_plans():
         edge = to
 
 
+def test_sweeps_start_from_the_robust_domain_unless_the_wind_bound_is_zero():
+    every = stride.sweep(stride.Plan("rough-10m", wind_bound=0.0), n=(12, 10), y=(0.0, 3.0), z=(1.1, 2.3))
+    robust = stride.sweep(stride.Plan("rough-10m"), n=(12, 10), y=(0.0, 3.0), z=(1.1, 2.3))
+    assert every.initial_conditions == every.domain_points == robust.domain_points
+    assert 0 < robust.initial_conditions < robust.domain_points
+
+
 def test_every_argument_is_documented():
     for fn in (stride.run, stride.sweep, stride.course, stride.Plan, stride.OnlinePlanner):
         doc = fn.__doc__
