@@ -493,11 +493,7 @@ impl OnlinePlanner {
         let apex = self.take_apex(z, &mut report);
         let retired = apex.as_ref().is_ok_and(|&r| r);
         let merged = self.merge_patches(patches, &mut report);
-        if retired || merged.as_ref().is_ok_and(|&m| m) {
-            self.finish(&mut report);
-        } else {
-            self.settle_at_robot(&mut report);
-        }
+        self.finish_or_settle(retired || merged.as_ref().is_ok_and(|&m| m), &mut report);
         report.seconds = start.elapsed().as_secs_f64();
         merged?;
         apex.map(|_| report)

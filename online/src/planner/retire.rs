@@ -50,11 +50,8 @@ impl OnlinePlanner {
     fn apex_here(&mut self, z: Apex) -> Result<UpdateReport, OnlineError> {
         let start = Instant::now();
         let mut report = UpdateReport::default();
-        if self.take_apex(z, &mut report)? {
-            self.finish(&mut report);
-        } else {
-            self.settle_at_robot(&mut report);
-        }
+        let retired = self.take_apex(z, &mut report)?;
+        self.finish_or_settle(retired, &mut report);
         report.seconds = start.elapsed().as_secs_f64();
         Ok(report)
     }
@@ -152,6 +149,17 @@ impl OnlinePlanner {
             distance,
             limit,
         })
+    }
+
+    /// After an apex: the full [`OnlinePlanner::finish`] if something `changed`
+    /// (policies retired, ground merged), else only the costs the robot's new
+    /// place needs ([`OnlinePlanner::settle_at_robot`]).
+    pub(super) fn finish_or_settle(&mut self, changed: bool, report: &mut UpdateReport) {
+        if changed {
+            self.finish(report);
+        } else {
+            self.settle_at_robot(report);
+        }
     }
 
     /// Costs queued while the robot was elsewhere may be needed where it is now.
