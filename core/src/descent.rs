@@ -36,7 +36,7 @@ use crate::terrain::Terrain;
 pub fn descent_is_robust(terrain: &Terrain, p: &Params, apex: Apex, accel: f64) -> bool {
     let foot = |ay: f64| BallisticArc {
         ay,
-        ..BallisticArc::new(apex.y, apex.z, apex.ydot, 0.0, p.g).shifted(0.0, -p.rho0)
+        ..BallisticArc::foot_fall(p, apex)
     };
     let landing = |ay: f64| match first_contact(terrain, &foot(ay), 0.0) {
         Contact::Touchdown { y, height, t } => Some((terrain.flat_extent(y), height, t)),
@@ -89,7 +89,7 @@ mod tests {
                         let ay = -0.2 + 0.01 * k as f64;
                         let arc = BallisticArc {
                             ay,
-                            ..BallisticArc::new(z.y, z.z, z.ydot, 0.0, p.g).shifted(0.0, -p.rho0)
+                            ..BallisticArc::foot_fall(&p, z)
                         };
                         matches!(first_contact(&t, &arc, 0.0),
                             Contact::Touchdown { y, .. } if t.flat_extent(y) == t.flat_extent(z.y + z.ydot * (2.0 * (z.z - p.rho0) / p.g).sqrt()))

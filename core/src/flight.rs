@@ -11,6 +11,7 @@
 //! acceleration (wind) is allowed: `y(t)` is then monotone on at most two pieces,
 //! each walked region by region. Cost `O(log n + k)` for `k` regions passed over.
 
+use crate::model::{Apex, Params};
 use crate::terrain::Terrain;
 use serde::Serialize;
 
@@ -42,6 +43,12 @@ impl BallisticArc {
             ay: 0.0,
             g,
         }
+    }
+
+    /// The BHop's virtual foot, `ρ0` below the body, falling in still air from the
+    /// apex `z`: the fall the domain test (41) and the collision-aware planner read.
+    pub fn foot_fall(p: &Params, z: Apex) -> Self {
+        BallisticArc::new(z.y, z.z, z.ydot, 0.0, p.g).shifted(0.0, -p.rho0)
     }
 
     /// The same motion, of a point offset by `(dy, dz)` from this one.

@@ -184,8 +184,7 @@ impl SituatedPolicy {
     /// Where the virtual foot falling from apex `z` first touches down, if that is
     /// on ground of this segment's height.
     fn descent_touchdown(&self, p: &Params, terrain: &Terrain, z: Apex) -> Option<f64> {
-        let arc = BallisticArc::new(z.y, z.z, z.ydot, 0.0, p.g);
-        match first_contact(terrain, &arc.shifted(0.0, -p.rho0), 0.0) {
+        match first_contact(terrain, &BallisticArc::foot_fall(p, z), 0.0) {
             Contact::Touchdown { y, height, .. }
                 if (height - self.segment.height).abs() < 1e-12 =>
             {

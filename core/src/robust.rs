@@ -376,7 +376,7 @@ impl<'a> CoverageMap<'a> {
             0.5 * (b.z.lo + b.z.hi),
             0.5 * (v.lo + v.hi),
         );
-        let arc = BallisticArc::new(mid.y, mid.z, mid.ydot, 0.0, p.g).shifted(0.0, -p.rho0);
+        let arc = BallisticArc::foot_fall(p, mid);
         out.read(b.y.lo, b.y.hi);
         let Contact::Touchdown {
             y: y_mid,
