@@ -38,11 +38,12 @@ pub fn descent_is_robust(terrain: &Terrain, p: &Params, apex: Apex, accel: f64) 
         ay,
         ..BallisticArc::foot_fall(p, apex)
     };
+    // The flat stretch touched down on (one extent is one height), and when.
     let landing = |ay: f64| match first_contact(terrain, &foot(ay), 0.0) {
-        Contact::Touchdown { y, height, t } => Some((terrain.flat_extent(y), height, t)),
+        Contact::Touchdown { y, t, .. } => Some((terrain.flat_extent(y), t)),
         _ => None,
     };
-    let Some((Some(stretch), h, t)) = landing(0.0) else {
+    let Some((Some(stretch), t)) = landing(0.0) else {
         return false;
     };
     let a = accel.abs();
@@ -50,9 +51,9 @@ pub fn descent_is_robust(terrain: &Terrain, p: &Params, apex: Apex, accel: f64) 
         return true;
     }
     if apex.ydot.abs() >= a * t {
-        return [-a, a].iter().all(|&ay| {
-            landing(ay).is_some_and(|(s, hh, _)| s == Some(stretch) && (hh - h).abs() < 1e-9)
-        });
+        return [-a, a]
+            .iter()
+            .all(|&ay| landing(ay).is_some_and(|(s, _)| s == Some(stretch)));
     }
     let reach = apex.ydot.abs() * t + 0.5 * a * t * t;
     let (lo, hi) = (apex.y - reach, apex.y + reach);
