@@ -149,11 +149,13 @@ fn check_part(i: usize, p: &SweepReport) -> Result<(), MergeError> {
             p.outcomes.len()
         ));
     }
-    if p.initial_conditions > p.grid_points || p.domain_points > p.grid_points {
-        return bad(format!(
-            "{} starts of a grid of {} points",
-            p.initial_conditions, p.grid_points
-        ));
+    for (what, n) in [
+        ("starts", p.initial_conditions),
+        ("domain points", p.domain_points),
+    ] {
+        if n > p.grid_points {
+            return bad(format!("{n} {what} of a grid of {} points", p.grid_points));
+        }
     }
     for o in &p.outcomes {
         if o.index >= p.initial_conditions {
