@@ -3,7 +3,7 @@
 
 use super::deploy::Keys;
 use super::par::par_map;
-use super::robust::{CellsJob, RobustTable};
+use super::robust::{number_window, CellRows, CellsJob, RobustTable};
 use super::viable::HOLD;
 use super::Touched;
 use super::{FrontierMode, OnlinePlanner};
@@ -222,10 +222,10 @@ impl OnlinePlanner {
         {
             self.inst_cells.insert(a, c);
         }
-        let scratch = window.map(|_| std::mem::take(&mut self.inst_robust.scratch));
+        let local = window.map(|w| number_window(w, std::mem::take(&mut self.inst_robust.scratch)));
         let (graph, inst_cells) = (&self.graph, &self.inst_cells);
         let (costs, inst_key, deployment) = (&self.costs, &mut self.inst_key, &mut self.deployment);
-        let ((), table) = rayon::join(
+        let ((), rows) = rayon::join(
             || {
                 let changed =
                     recost_instances(&view, costs, inst_key, fresh_costs, changed_domains);
@@ -235,15 +235,19 @@ impl OnlinePlanner {
                     instantiated,
                     inst_key,
                 };
-                deployment.redeploy_changed(&keys, changed);
+                // The window's policies are re-deployed after the robust solve.
+                deployment.redeploy_changed(&keys, changed, local.as_ref());
             },
             || {
                 window
-                    .zip(scratch)
-                    .map(|(w, local)| RobustTable::build(graph, inst_cells, w, local))
+                    .zip(local.as_ref())
+                    .map(|(w, local)| CellRows::build(graph, inst_cells, w, local))
             },
         );
-        (settled, table)
+        (
+            settled,
+            local.zip(rows).map(|(l, r)| RobustTable::new(l, r)),
+        )
     }
 
     /// The domains the controller would select from at the robot's apex (exact

@@ -100,10 +100,19 @@ impl Deployment {
     /// re-deployed in full; for an instance whose cost alone changed, comparing
     /// it with the deployed first instance suffices, unless it was that one and
     /// got worse. The keys depend on the instance costs, fixed from here on.
-    pub fn redeploy_changed(&mut self, keys: &Keys, changed: Vec<PolicyId>) {
+    ///
+    /// The policies of `skip` (the robust solve's window, which re-deploys them
+    /// in full afterwards) are left alone, their marks cleared.
+    pub fn redeploy_changed(
+        &mut self,
+        keys: &Keys,
+        changed: Vec<PolicyId>,
+        skip: Option<&SecondaryMap<SituatedId, u32>>,
+    ) {
+        let skipped = |s: SituatedId| skip.is_some_and(|m| m.contains_key(s));
         let ks = map_all(&changed, |&a| {
             let s = keys.instantiated.get(a).map(|i| i.situated)?;
-            Some((s, keys.deployable(a)))
+            (!skipped(s)).then(|| (s, keys.deployable(a)))
         });
         for (a, sk) in changed.into_iter().zip(ks) {
             let Some((s, k)) = sk else {
@@ -123,7 +132,7 @@ impl Deployment {
                 _ => {}
             }
         }
-        let dirty: Vec<SituatedId> = self.dirty.keys().collect();
+        let dirty: Vec<SituatedId> = self.dirty.keys().filter(|&s| !skipped(s)).collect();
         self.dirty.clear();
         let best = map_all(&dirty, |&s| keys.first_of(s));
         for (s, b) in dirty.into_iter().zip(best) {

@@ -72,9 +72,11 @@ pub const UNKNOWN_PENALTY: f64 = 10.0;
 /// whose owners are `owner` (local numbers); `outside` lists the window's
 /// instances left out of the graph (no cells, or one outside the window), with
 /// their owners.
-struct CellRows {
+pub(super) struct CellRows {
     insts: Vec<(PolicyId, u32)>,
     owner: Vec<u32>,
+    /// What each instance's box adds for its parts in no domain ([`open_penalty`]).
+    penalty: Vec<f64>,
     start: Vec<u32>,
     by_cell: Vec<u32>,
     outside: Vec<(PolicyId, u32)>,
@@ -88,21 +90,69 @@ pub(super) struct RobustTable {
     rows: CellRows,
 }
 
+/// What an instance of cells `c` adds to `R` for the parts of its δ-box in no
+/// domain (module docs): the open penalty, in proportion to the share of its
+/// parts in no domain (the static robust order's coverage share), so that a box
+/// mostly over a hole is not worth a stride less than one that only grazes an
+/// edge; in full when the stride itself does not clear an edge under δ.
+fn open_penalty(c: &Cells) -> f64 {
+    let open = if c.closed() {
+        0.0
+    } else if c.open_only_at_unknown() {
+        UNKNOWN_PENALTY
+    } else {
+        OPEN_PENALTY
+    };
+    if c.struck {
+        open
+    } else {
+        open * f64::from(c.missing) / (c.cells.len() as f64 + f64::from(c.missing))
+    }
+}
+
+/// The window's situated policies numbered in order, in `local` (the scratch
+/// map, which comes empty): the table's numbering, and the membership test of
+/// the re-deployment, which leaves the window's policies to the robust solve.
+pub(super) fn number_window(
+    members: &[SituatedId],
+    mut local: SecondaryMap<SituatedId, u32>,
+) -> SecondaryMap<SituatedId, u32> {
+    for (i, &s) in (0u32..).zip(members) {
+        local.insert(s, i);
+    }
+    local
+}
+
 impl RobustTable {
-    /// Numbers the window's `members` in `local` (which comes empty) and builds
-    /// their rows: the instances whose cells all lie in the window, each with its
-    /// count of cells, and for each cell (by local number) the instances it has.
+    /// The table of the window numbered in `local` ([`number_window`]), whose
+    /// `rows` are [`CellRows::build`]'s.
+    pub(super) fn new(local: SecondaryMap<SituatedId, u32>, rows: CellRows) -> Self {
+        RobustTable { local, rows }
+    }
+
+    /// The scratch map, emptied of `members`.
+    fn into_scratch(self, members: &[SituatedId]) -> SecondaryMap<SituatedId, u32> {
+        let mut local = self.local;
+        for &s in members {
+            local.remove(s);
+        }
+        local
+    }
+}
+
+impl CellRows {
+    /// The rows of the window's `members`, numbered in `local`: the instances
+    /// whose cells all lie in the window, each with its count of cells, and for
+    /// each cell (by local number) the instances it has.
     pub(super) fn build(
         graph: &PreparesGraph,
         inst_cells: &SecondaryMap<PolicyId, Cells>,
         members: &[SituatedId],
-        mut local: SecondaryMap<SituatedId, u32>,
+        local: &SecondaryMap<SituatedId, u32>,
     ) -> Self {
-        for (i, &s) in (0u32..).zip(members) {
-            local.insert(s, i);
-        }
         let mut insts: Vec<(PolicyId, u32)> = Vec::new();
         let mut owner: Vec<u32> = Vec::new();
+        let mut penalty: Vec<f64> = Vec::new();
         let mut outside: Vec<(PolicyId, u32)> = Vec::new();
         let mut edges: Vec<(u32, u32)> = Vec::new();
         for (i, &s) in (0u32..).zip(members) {
@@ -130,6 +180,7 @@ impl RobustTable {
                 } else {
                     insts.push((a, cells.len() as u32));
                     owner.push(i);
+                    penalty.push(open_penalty(c));
                 }
             });
         }
@@ -146,25 +197,14 @@ impl RobustTable {
             by_cell[fill[t as usize] as usize] = k;
             fill[t as usize] += 1;
         }
-        RobustTable {
-            local,
-            rows: CellRows {
-                insts,
-                owner,
-                start,
-                by_cell,
-                outside,
-            },
+        CellRows {
+            insts,
+            owner,
+            penalty,
+            start,
+            by_cell,
+            outside,
         }
-    }
-
-    /// The scratch map, emptied of `members`.
-    fn into_scratch(self, members: &[SituatedId]) -> SecondaryMap<SituatedId, u32> {
-        let mut local = self.local;
-        for &s in members {
-            local.remove(s);
-        }
-        local
     }
 }
 
@@ -363,6 +403,7 @@ impl OnlinePlanner {
         let CellRows {
             insts,
             owner,
+            penalty,
             start,
             by_cell,
             ..
@@ -403,29 +444,11 @@ impl OnlinePlanner {
             let r = f64::from_bits(bits);
             let row = start[t as usize] as usize..start[t as usize + 1] as usize;
             for &k in &by_cell[row] {
-                let (a, left) = &mut insts[k as usize];
+                let (_, left) = &mut insts[k as usize];
                 *left -= 1;
                 if *left == 0 {
-                    // Cells settle in increasing R: the last is the largest. A box
-                    // not wholly in the cells pays the open penalty, in proportion
-                    // to the share of its parts in no domain (the static robust
-                    // order's coverage share): a box mostly over a hole is not
-                    // worth a stride less than one that only grazes an edge.
-                    let c = &self.inst_cells[*a];
-                    let open = if c.closed() {
-                        0.0
-                    } else if c.open_only_at_unknown() {
-                        UNKNOWN_PENALTY
-                    } else {
-                        OPEN_PENALTY
-                    };
-                    // A stride that does not clear an edge under δ pays in full.
-                    let need = c.cells.len() as f64 + f64::from(c.missing);
-                    let open = if c.struck {
-                        open
-                    } else {
-                        open * f64::from(c.missing) / need
-                    };
+                    // Cells settle in increasing R: the last is the largest.
+                    let open = penalty[k as usize];
                     solved[k as usize] = 1.0 + r + open;
                     offer(&mut best, &mut heap, owner[k as usize], 1.0 + r + open);
                 }
@@ -450,24 +473,17 @@ impl OnlinePlanner {
 
     /// Solves `R` over `members`, the window, on its `table` (built beside the
     /// re-deployment of the costs), writes it into the keys, and re-deploys the
-    /// policies whose keys moved.
+    /// window's policies (the re-deployment of the costs left them here: as the
+    /// sensed edge moves, the `R` of nearly all of them moves too) and those whose
+    /// keys moved as they left the window.
     pub(super) fn refresh_robust(&mut self, members: Vec<SituatedId>, mut table: RobustTable) {
         let solved = self.solve_robust(&members, &mut table);
-        let mut touched: Vec<u32> = Vec::new();
         let rows = &table.rows;
-        let fresh = rows
-            .insts
-            .iter()
-            .map(|&(a, _)| a)
-            .zip(&rows.owner)
-            .zip(solved);
-        let outside = rows.outside.iter().map(|(a, i)| ((*a, i), f64::INFINITY));
-        for ((a, &i), r) in fresh.chain(outside) {
-            if set_robust(&mut self.inst_key, a, r) {
-                touched.push(i);
-            }
+        let fresh = rows.insts.iter().map(|&(a, _)| a).zip(solved);
+        let outside = rows.outside.iter().map(|&(a, _)| (a, f64::INFINITY));
+        for (a, r) in fresh.chain(outside) {
+            set_robust(&mut self.inst_key, a, r);
         }
-        let mut moved: Vec<SituatedId> = touched.into_iter().map(|i| members[i as usize]).collect();
         // The policies that left the window: their `R` is no longer solved.
         let left: Vec<SituatedId> = self
             .inst_robust
@@ -476,6 +492,7 @@ impl OnlinePlanner {
             .copied()
             .filter(|&s| !table.local.contains_key(s))
             .collect();
+        let mut moved = Vec::new();
         for s in left {
             let mut gone = false;
             let (inst_key, inst_cells) = (&mut self.inst_key, &self.inst_cells);
@@ -489,14 +506,12 @@ impl OnlinePlanner {
                 moved.push(s);
             }
         }
-        moved.sort_unstable();
-        moved.dedup();
         self.inst_robust.scratch = table.into_scratch(&members);
-        self.inst_robust.members = members;
-        for s in moved {
+        for &s in members.iter().chain(&moved) {
             let b = self.first_of(s);
             self.deploy_first(s, b);
         }
+        self.inst_robust.members = members;
     }
 
     /// The robust cost of instance `a`: 0 for a goal policy, ∞ when not solved.
