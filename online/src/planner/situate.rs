@@ -13,7 +13,7 @@
 use super::par::{flat_map_par, par_map};
 use super::{OnlinePlanner, PairReads, Slot, Touched, UpdateReport};
 use rayon::prelude::*;
-use slotmap::Key;
+use slotmap::{Key, SecondaryMap};
 use std::collections::BTreeSet;
 use std::sync::Arc;
 use stride_core::goal_set::{goal_in_box, success_box};
@@ -66,12 +66,19 @@ fn point_box(z: Apex) -> Box3 {
     }
 }
 
-/// The situated policies an update created, sorted for membership tests.
-struct Fresh(Vec<SituatedId>);
+/// The situated policies an update created, sorted, and marked for membership
+/// tests: every pair an update chooses asks of both its policies.
+struct Fresh(Vec<SituatedId>, SecondaryMap<SituatedId, ()>);
 
 impl Fresh {
+    fn new(mut ids: Vec<SituatedId>) -> Self {
+        ids.sort();
+        let marks = ids.iter().map(|&s| (s, ())).collect();
+        Fresh(ids, marks)
+    }
+
     fn contains(&self, s: SituatedId) -> bool {
-        self.0.binary_search(&s).is_ok()
+        self.1.contains_key(s)
     }
 }
 
@@ -173,8 +180,7 @@ impl OnlinePlanner {
                 }
             }
         }
-        fresh_situated.sort();
-        (Fresh(fresh_situated), edge_changed)
+        (Fresh::new(fresh_situated), edge_changed)
     }
 
     /// `d_e` changed in place: the safety (34), hence the key, of every instance
@@ -371,7 +377,7 @@ impl OnlinePlanner {
         fresh: &Fresh,
         fresh_instances: &[PolicyId],
     ) -> Vec<(PolicyId, SituatedId)> {
-        let (lo, hi) = self.fall_band(a, b, &fresh.0);
+        let (lo, hi) = self.fall_band(a, b, fresh);
         let mut aa = Vec::new();
         self.goal_points
             .for_each_intersecting(&y_band(lo, hi), |x, _| aa.push(x));
@@ -726,13 +732,9 @@ impl OnlinePlanner {
     /// `a` needs a surviving segment reaching `a`, and one right of `b` a segment
     /// reaching back to `b`; a domain holds goals at most `dom_lo`/`dom_hi` from
     /// its segment's centre.
-    fn fall_band(&self, a: f64, b: f64, fresh: &[SituatedId]) -> (f64, f64) {
+    fn fall_band(&self, a: f64, b: f64, fresh: &Fresh) -> (f64, f64) {
         let w = 2.0 * self.config.plan.policy.half_length;
-        let survives = |slot: &&Slot| {
-            slot.situated
-                .first()
-                .is_some_and(|s| fresh.binary_search(s).is_err())
-        };
+        let survives = |slot: &&Slot| slot.situated.first().is_some_and(|&s| !fresh.contains(s));
         let reach = self.reach.dom_hi.max(-self.reach.dom_lo) + w;
         let k = |y: f64| (y / w).floor() as i64;
         // The leftmost surviving segment with right end ≥ a, within reach of a.
