@@ -101,22 +101,18 @@ impl PreparesGraph {
     }
 
     /// [`PreparesGraph::add_prepares`] for each domain of `domains`.
-    pub fn add_prepares_all(&mut self, a: PolicyId, domains: Vec<SituatedId>) {
-        let Some(&an) = self.instantiated.get(a) else {
+    pub fn add_prepares_all(&mut self, a: PolicyId, domains: impl IntoIterator<Item = SituatedId>) {
+        let (Some(&an), Some(prepared)) = (self.instantiated.get(a), self.prepared.get_mut(a))
+        else {
             return;
         };
-        let domains: Vec<SituatedId> = domains
-            .into_iter()
-            .filter(|&s| match self.situated.get(s) {
-                Some(&sn) => {
-                    self.graph.add_edge(an, sn, ());
-                    self.preparers[s].push(a);
-                    true
-                }
-                None => false,
-            })
-            .collect();
-        self.prepared[a].1.extend(domains);
+        for s in domains {
+            if let Some(&sn) = self.situated.get(s) {
+                self.graph.add_edge(an, sn, ());
+                self.preparers[s].push(a);
+                prepared.1.push(s);
+            }
+        }
     }
 
     /// Withdraws `goal(a) ∈ D(s)` (the ground between changed). Returns whether it was there.

@@ -14,6 +14,7 @@ use super::par::{flat_map_par, par_map};
 use super::{OnlinePlanner, PairReads, Slot, Touched, UpdateReport};
 use rayon::prelude::*;
 use slotmap::{Key, SecondaryMap};
+use smallvec::SmallVec;
 use std::collections::BTreeSet;
 use std::sync::Arc;
 use stride_core::goal_set::{goal_in_box, success_box};
@@ -712,10 +713,10 @@ impl OnlinePlanner {
     }
 
     /// The domains holding the goal of each of `instances`, in parallel.
-    fn facts_of_all(&self, instances: &[PolicyId]) -> Vec<Vec<SituatedId>> {
+    fn facts_of_all(&self, instances: &[PolicyId]) -> Vec<SmallVec<[SituatedId; 8]>> {
         let one = |&a: &PolicyId| {
-            // About five domains hold a goal.
-            let mut ss = Vec::with_capacity(8);
+            // About five domains hold a goal: inline, no allocation per instance.
+            let mut ss = SmallVec::new();
             self.domain_points
                 .for_each_containing(self.instantiated[a].goal, |s, _| {
                     if self.fact_holds(a, s) {
