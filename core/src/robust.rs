@@ -93,6 +93,10 @@ impl Disturbance {
 /// instance, and most boxes meet at most that many domains.
 pub type CellList = SmallVec<[SituatedId; CELLS_INLINE]>;
 
+/// The templates a box's falls can land in: inline for the paper's twenty, so that
+/// a box's cells (thousands an update online) cost no allocation for them.
+type TemplateList = SmallVec<[usize; 24]>;
+
 /// How many cells a [`CellList`] holds without an allocation: 84 % of the boxes
 /// of an online planner's instances (100 m of a generated course, 2026-12-21:
 /// 3 cells 23 %, 6 cells 33 %, 8 or 9 cells 12 %, 12 cells 8 %).
@@ -526,7 +530,7 @@ impl<'a> CoverageMap<'a> {
 
     /// The templates whose `R_E × R_V` meets the box's energies and speeds; one more
     /// missing part unless their union covers that `E × ẏ` rectangle.
-    fn templates_for(&self, zeta: Interval, v: Interval, out: &mut Cells) -> Vec<usize> {
+    fn templates_for(&self, zeta: Interval, v: Interval, out: &mut Cells) -> TemplateList {
         let p = &self.params;
         let (v2lo, v2hi) = if v.lo >= 0.0 {
             (v.lo * v.lo, v.hi * v.hi)
@@ -538,7 +542,7 @@ impl<'a> CoverageMap<'a> {
             p.mass * p.g * zeta.hi + 0.5 * p.mass * v2hi,
         );
         let meets = |a: Interval, b: Interval| a.lo <= b.hi && b.lo <= a.hi;
-        let mut ts: Vec<usize> = Vec::with_capacity(self.bands.len());
+        let mut ts = TemplateList::new();
         ts.extend(
             (0..self.bands.len())
                 .filter(|&t| meets(self.bands[t].0, energy) && meets(self.bands[t].1, v)),
