@@ -50,7 +50,7 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::time::Instant;
 use stride_core::collision::{CollisionError, TerrainGeometry};
-use stride_core::index::{BandIndex, BoxIndex, FastMap, DEFAULT_BUCKET, POINT_YDOT_BUCKET};
+use stride_core::index::{BandIndex, BoxIndex, DEFAULT_BUCKET, POINT_YDOT_BUCKET};
 use stride_core::instantiate::ChoiceTable;
 use stride_core::model::{Apex, ModelError};
 use stride_core::plan::{ConfigError, PlanConfig, PlanError, PolicyDefinition};
@@ -346,7 +346,9 @@ pub struct OnlinePlanner {
     /// Instances whose goal was chosen in the key's domain (31).
     targeted_by: SecondaryMap<SituatedId, Vec<PolicyId>>,
     /// The instance of each pair `(i, j)`.
-    pair_instance: FastMap<(SituatedId, SituatedId), PolicyId>,
+    /// (Per `i`, as `(j, instance)`: pairs are chosen sorted by `i`, so an update
+    /// reads and writes one short list at a time, not a map of every pair.)
+    pair_instance: SecondaryMap<SituatedId, Vec<(SituatedId, PolicyId)>>,
     /// For each `i`, the pairs `(i, j)` whose choice read terrain, and where.
     pair_reads: SecondaryMap<SituatedId, PairReads>,
     goal_instance: SecondaryMap<SituatedId, PolicyId>,
@@ -418,7 +420,7 @@ impl OnlinePlanner {
             goal_boxes: BoxIndex::default(),
             goal_points: BoxIndex::with_ydot_buckets(DEFAULT_BUCKET, POINT_YDOT_BUCKET),
             targeted_by: SecondaryMap::new(),
-            pair_instance: FastMap::default(),
+            pair_instance: SecondaryMap::new(),
             pair_reads: SecondaryMap::new(),
             goal_instance: SecondaryMap::new(),
             costs: Costs::default(),

@@ -479,6 +479,7 @@ impl OnlinePlanner {
                 .remove(s, self.template_band[sp.template()], &sp.domain_box());
             self.goal_boxes.remove(s, &sp.goal_box());
             self.pair_reads.remove(s);
+            self.pair_instance.remove(s);
             self.goal_instance.remove(s);
             self.frontier.remove(s);
             self.deployment.forget(s);
@@ -509,7 +510,9 @@ impl OnlinePlanner {
         self.graph.remove_instantiated(a);
         match inst.target {
             Some(j) => {
-                self.pair_instance.remove(&(inst.situated, j));
+                if let Some(v) = self.pair_instance.get_mut(inst.situated) {
+                    v.retain(|&(x, _)| x != j);
+                }
                 if let Some(v) = self.targeted_by.get_mut(j) {
                     v.retain(|&x| x != a);
                 }
@@ -539,7 +542,12 @@ impl OnlinePlanner {
                 if self.config.robust {
                     self.cells_fresh.push(a);
                 }
-                self.pair_instance.insert((inst.situated, j), a);
+                match self.pair_instance.get_mut(inst.situated) {
+                    Some(v) => v.push((j, a)),
+                    None => {
+                        self.pair_instance.insert(inst.situated, vec![(j, a)]);
+                    }
+                }
                 match self.targeted_by.get_mut(j) {
                     Some(v) => v.push(a),
                     None => {
@@ -666,7 +674,10 @@ impl OnlinePlanner {
         let old = if new {
             None
         } else {
-            self.pair_instance.get(&(i, j)).copied()
+            self.pair_instance
+                .get(i)
+                .and_then(|v| v.iter().find(|&&(x, _)| x == j))
+                .map(|&(_, a)| a)
         };
         if let (Some(a), Some(c)) = (old, choice) {
             let o = &self.instantiated[a];
