@@ -198,6 +198,12 @@ impl PreparesGraph {
                 PreparesNode::Instantiated(_) => None,
             })
     }
+    /// The situated policy instance `a` instantiates, while both are in the graph:
+    /// kept beside `a`'s domains, so that a walk reading those has it at hand.
+    pub fn owner(&self, a: PolicyId) -> Option<SituatedId> {
+        self.prepared.get(a).and_then(|p| p.0)
+    }
+
     /// Calls `f` for each situated policy whose domain holds `a`'s goal: the loop
     /// form of [`PreparesGraph::prepared_by`], for the cost repair's hot paths.
     pub fn for_each_prepared(&self, a: PolicyId, mut f: impl FnMut(SituatedId)) {

@@ -124,14 +124,14 @@ pub(super) fn map_all<I: Sync, T: Send>(items: &[I], f: impl Fn(&I) -> T + Sync)
 
 /// The instances whose goal lies in a domain whose cost changed, and those whose
 /// facts changed: their costs, kept in `inst_key` for the deployment keys.
-/// Returns them.
+/// Returns them with their situated policies (read beside their domains).
 fn recost_instances(
     view: &View,
     costs: &Costs,
     inst_key: &mut SecondaryMap<PolicyId, DeployKey>,
     fresh_costs: Vec<PolicyId>,
     mut changed_domains: Vec<SituatedId>,
-) -> Vec<PolicyId> {
+) -> Vec<(PolicyId, Option<SituatedId>)> {
     changed_domains.sort_unstable();
     changed_domains.dedup();
     let mut changed = fresh_costs;
@@ -139,13 +139,19 @@ fn recost_instances(
         view.graph.for_each_preparer(t, |a| changed.push(a));
     }
     // (Repeats are cheaper to recompute than to sort away.)
-    let cs = map_all(&changed, |&a| view.instance_rhs(a, costs).0);
-    for (&a, c) in changed.iter().zip(cs) {
-        if let Some(k) = inst_key.get_mut(a) {
-            k.cost = c.to_bits();
-        }
-    }
+    let cs = map_all(&changed, |&a| {
+        (view.instance_rhs(a, costs).0, view.graph.owner(a))
+    });
     changed
+        .into_iter()
+        .zip(cs)
+        .map(|(a, (c, s))| {
+            if let Some(k) = inst_key.get_mut(a) {
+                k.cost = c.to_bits();
+            }
+            (a, s)
+        })
+        .collect()
 }
 
 /// Touches the nodes `touched` by the change; returns the instances touched (an
@@ -232,7 +238,6 @@ impl OnlinePlanner {
                 let keys = Keys {
                     graph,
                     situated,
-                    instantiated,
                     inst_key,
                 };
                 // The window's policies are re-deployed after the robust solve.
@@ -298,7 +303,6 @@ impl OnlinePlanner {
         let keys = Keys {
             graph: &self.graph,
             situated: &self.situated,
-            instantiated: &self.instantiated,
             inst_key: &self.inst_key,
         };
         keys.first_of(s)

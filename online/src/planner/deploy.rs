@@ -6,14 +6,13 @@
 use super::chain::{map_all, DeployKey};
 use slotmap::{SecondaryMap, SlotMap};
 use std::collections::BTreeMap;
-use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
+use stride_core::policy::{PolicyId, SituatedId, SituatedPolicy};
 use stride_core::prepares::PreparesGraph;
 
 /// What choosing a first instance reads: the kept keys, and whose instance is whose.
 pub(super) struct Keys<'a> {
     pub graph: &'a PreparesGraph,
     pub situated: &'a SlotMap<SituatedId, SituatedPolicy>,
-    pub instantiated: &'a SlotMap<PolicyId, InstantiatedPolicy>,
     pub inst_key: &'a SecondaryMap<PolicyId, DeployKey>,
 }
 
@@ -96,6 +95,7 @@ impl Deployment {
         }
     }
 
+    /// `changed` pairs each instance with its situated policy (`None`: it left).
     /// Policies whose instances were added, removed or changed safety are
     /// re-deployed in full; for an instance whose cost alone changed, comparing
     /// it with the deployed first instance suffices, unless it was that one and
@@ -106,15 +106,15 @@ impl Deployment {
     pub fn redeploy_changed(
         &mut self,
         keys: &Keys,
-        changed: Vec<PolicyId>,
+        changed: Vec<(PolicyId, Option<SituatedId>)>,
         skip: Option<&SecondaryMap<SituatedId, u32>>,
     ) {
         let skipped = |s: SituatedId| skip.is_some_and(|m| m.contains_key(s));
-        let ks = map_all(&changed, |&a| {
-            let s = keys.instantiated.get(a).map(|i| i.situated)?;
+        let ks = map_all(&changed, |&(a, s)| {
+            let s = s?;
             (!skipped(s)).then(|| (s, keys.deployable(a)))
         });
-        for (a, sk) in changed.into_iter().zip(ks) {
+        for ((a, _), sk) in changed.into_iter().zip(ks) {
             let Some((s, k)) = sk else {
                 continue;
             };
