@@ -80,6 +80,10 @@ pub(super) struct CellRows {
     start: Vec<u32>,
     by_cell: Vec<u32>,
     outside: Vec<(PolicyId, u32)>,
+    /// The window's instances without cells (goal policies), which keep their
+    /// `R`, with their owners: with `insts` and `outside`, every instance of the
+    /// window, so that each policy's first instance is read off the rows.
+    kept: Vec<(PolicyId, u32)>,
 }
 
 /// The window's solve table: its situated policies numbered in `local` (a scratch
@@ -154,11 +158,13 @@ impl CellRows {
         let mut owner: Vec<u32> = Vec::new();
         let mut penalty: Vec<f64> = Vec::new();
         let mut outside: Vec<(PolicyId, u32)> = Vec::new();
+        let mut kept: Vec<(PolicyId, u32)> = Vec::new();
         let mut edges: Vec<(u32, u32)> = Vec::new();
         for (i, &s) in (0u32..).zip(members) {
             graph.for_each_instance(s, |a| {
                 // Goal policies have no cells, and keep their 0.
                 let Some(c) = inst_cells.get(a) else {
+                    kept.push((a, i));
                     return;
                 };
                 let cells = &c.cells[..];
@@ -204,6 +210,7 @@ impl CellRows {
             start,
             by_cell,
             outside,
+            kept,
         }
     }
 }
@@ -298,6 +305,22 @@ fn set_robust(inst_key: &mut SecondaryMap<PolicyId, DeployKey>, a: PolicyId, r: 
         let fresh = k.with_robust(r);
         std::mem::replace(k, fresh) != fresh
     })
+}
+
+/// The lowest `(key, instance)` of finite cost offered per policy: each window
+/// policy's first instance ([`super::deploy::Keys::first_of`]), read off the rows.
+struct Firsts(Vec<Option<(DeployKey, PolicyId)>>);
+
+impl Firsts {
+    fn offer(&mut self, i: u32, a: PolicyId, k: Option<DeployKey>) {
+        let Some(k) = k.filter(|k| k.cost().is_finite()) else {
+            return;
+        };
+        let b = &mut self.0[i as usize];
+        if b.is_none_or(|b| (k, a) < b) {
+            *b = Some((k, a));
+        }
+    }
 }
 
 impl OnlinePlanner {
@@ -474,15 +497,28 @@ impl OnlinePlanner {
     /// Solves `R` over `members`, the window, on its `table` (built beside the
     /// re-deployment of the costs), writes it into the keys, and re-deploys the
     /// window's policies (the re-deployment of the costs left them here: as the
-    /// sensed edge moves, the `R` of nearly all of them moves too) and those whose
-    /// keys moved as they left the window.
+    /// sensed edge moves, the `R` of nearly all of them moves too), whose first
+    /// instances are read off the table's rows as their keys are written, and
+    /// those whose keys moved as they left the window.
     pub(super) fn refresh_robust(&mut self, members: Vec<SituatedId>, mut table: RobustTable) {
         let solved = self.solve_robust(&members, &mut table);
         let rows = &table.rows;
-        let fresh = rows.insts.iter().map(|&(a, _)| a).zip(solved);
-        let outside = rows.outside.iter().map(|&(a, _)| (a, f64::INFINITY));
-        for (a, r) in fresh.chain(outside) {
-            set_robust(&mut self.inst_key, a, r);
+        let fresh = rows
+            .insts
+            .iter()
+            .map(|&(a, _)| a)
+            .zip(&rows.owner)
+            .zip(solved);
+        let outside = rows.outside.iter().map(|(a, i)| ((*a, i), f64::INFINITY));
+        let mut firsts = Firsts(vec![None; members.len()]);
+        for ((a, &i), r) in fresh.chain(outside) {
+            if let Some(k) = self.inst_key.get_mut(a) {
+                *k = k.with_robust(r);
+                firsts.offer(i, a, Some(*k));
+            }
+        }
+        for &(a, i) in &rows.kept {
+            firsts.offer(i, a, self.inst_key.get(a).copied());
         }
         // The policies that left the window: their `R` is no longer solved.
         let left: Vec<SituatedId> = self
@@ -507,7 +543,10 @@ impl OnlinePlanner {
             }
         }
         self.inst_robust.scratch = table.into_scratch(&members);
-        for &s in members.iter().chain(&moved) {
+        for (&s, b) in members.iter().zip(firsts.0) {
+            self.deploy_first(s, b);
+        }
+        for s in moved {
             let b = self.first_of(s);
             self.deploy_first(s, b);
         }
