@@ -605,8 +605,13 @@ impl OnlinePlanner {
     /// instances changed cost, and bumps the version.
     fn finish(&mut self, report: &mut UpdateReport) {
         let t = Instant::now();
-        self.refresh_viability();
-        let cells = self.cells_job();
+        let changes = self.take_cell_changes();
+        let (viable, stale) = rayon::join(
+            || self.viable_now(),
+            || changes.map(|c| self.stale_cells(c)),
+        );
+        self.set_viable(viable);
+        let cells = stale.and_then(|ids| self.cells_job(ids));
         let window = self.config.robust.then(|| self.robust_window());
         let (settled, table) = self.repair_costs_beside(cells, window.as_deref());
         report.settled += settled;

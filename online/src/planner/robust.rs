@@ -286,6 +286,10 @@ impl CellsJob {
     }
 }
 
+/// The spans of ground (or of situated policies) that changed, and the new
+/// instances: what makes cached cells stale.
+pub(super) type CellChanges = (Vec<(f64, f64)>, Vec<PolicyId>);
+
 /// What the next solve needs of the last one. `R` itself is kept in each
 /// instance's deployment key ([`super::chain::DeployKey::robust`]): a solve
 /// rewrites the keys of the window's instances, and of the instances of the
@@ -343,9 +347,11 @@ impl OnlinePlanner {
     /// The instances whose cached cells a change makes stale: those whose goals lie
     /// within [`OnlinePlanner::cell_reach`] of a changed span and whose cells read
     /// it ([`stride_core::robust::Cells::reads`]), and the new ones.
-    fn stale_cells(&mut self) -> Vec<PolicyId> {
-        let changed = union(std::mem::take(&mut self.cells_stale));
-        let mut ids = std::mem::take(&mut self.cells_fresh);
+    ///
+    /// `changes` are [`OnlinePlanner::take_cell_changes`]'s: the search only reads,
+    /// so [`OnlinePlanner::finish`] runs it beside the viable set's.
+    pub(super) fn stale_cells(&self, (changed, mut ids): CellChanges) -> Vec<PolicyId> {
+        let changed = union(changed);
         let d = self.cell_reach();
         for &(lo, hi) in &changed {
             self.goal_points
@@ -364,15 +370,22 @@ impl OnlinePlanner {
         ids
     }
 
-    /// The cells to recompute (new instances and those a change reads) as a job
+    /// The spans of changed ground and the new instances since the last update,
+    /// taken (`None` when robust costs are off).
+    pub(super) fn take_cell_changes(&mut self) -> Option<CellChanges> {
+        self.config.robust.then(|| {
+            (
+                std::mem::take(&mut self.cells_stale),
+                std::mem::take(&mut self.cells_fresh),
+            )
+        })
+    }
+
+    /// The cells to recompute, `ids` ([`OnlinePlanner::stale_cells`]), as a job
     /// that borrows nothing of the planner: [`OnlinePlanner::finish`] runs it beside
-    /// the cost repair, which it neither reads nor writes. `None` when robust
-    /// costs are off or nothing is sensed.
-    pub(super) fn cells_job(&mut self) -> Option<CellsJob> {
-        if !self.config.robust {
-            return None;
-        }
-        let ids = self.stale_cells();
+    /// the cost repair, which it neither reads nor writes. `None` when nothing is
+    /// sensed.
+    pub(super) fn cells_job(&self, ids: Vec<PolicyId>) -> Option<CellsJob> {
         let terrain = self.terrain.clone()?;
         let (k0, k1) = self.slot_range(&ids);
         Some(CellsJob {

@@ -196,14 +196,20 @@ impl OnlinePlanner {
         }
     }
 
-    /// Recomputes `V` and the provisional cost of every policy whose membership
-    /// changed. Without an open window (or in the optimistic mode) `V` is empty.
-    pub(super) fn refresh_viability(&mut self) {
-        let fresh = if self.viability_applies() {
+    /// The viable set `V` as it should be now: without an open window (or in the
+    /// optimistic mode) empty. It only reads, so [`OnlinePlanner::finish`]
+    /// computes it beside the stale cells, then sets it ([`OnlinePlanner::set_viable`]).
+    pub(super) fn viable_now(&self) -> SecondaryMap<SituatedId, ()> {
+        if self.viability_applies() {
             self.viable_set()
         } else {
             SecondaryMap::new()
-        };
+        }
+    }
+
+    /// Makes `fresh` the viable set, re-evaluating the frontier of the policies
+    /// that entered or left it.
+    pub(super) fn set_viable(&mut self, fresh: SecondaryMap<SituatedId, ()>) {
         let mut flipped: Vec<SituatedId> = fresh
             .keys()
             .filter(|s| !self.viable.contains_key(*s))
