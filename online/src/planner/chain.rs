@@ -190,11 +190,12 @@ impl OnlinePlanner {
         self.repair_costs_beside(None, None).0
     }
 
-    /// [`OnlinePlanner::repair_costs`], with the cached cells of `job` computed
-    /// beside the touches and the repair of the costs, and the robust solve's table of `window`
-    /// built beside the re-deployment. The repair runs on one thread, and the
-    /// cells read neither the costs nor anything it writes; the table reads the
-    /// cells and the graph, which the re-deployment does not write.
+    /// [`OnlinePlanner::repair_costs`], with the cached cells of `job` computed,
+    /// stored, and the robust solve's table of `window` built from them, all beside
+    /// the touches, the repair, the re-costing and the re-deployment, in one
+    /// `rayon::join`. The repair runs on one thread; the cells and the table write
+    /// only the cells, and read neither the costs, the keys nor the deployment,
+    /// which the other side writes.
     pub(super) fn repair_costs_beside(
         &mut self,
         job: Option<CellsJob>,
@@ -208,44 +209,38 @@ impl OnlinePlanner {
             instantiated: &self.instantiated,
             frontier: &self.frontier,
         };
-        let mut changed_domains = Vec::new();
-        let costs = &mut self.costs;
-        let (slots, regions) = (&self.slots, &self.regions[..]);
-        let (situated, instantiated) = (&self.situated, &self.instantiated);
-        let ((settled, fresh_costs), cells) = rayon::join(
-            || {
-                let fresh = touch_queued(touched, situated, &view, costs);
-                (
-                    costs.repair(&view, starts, |t| changed_domains.push(t)),
-                    fresh,
-                )
-            },
-            || job.map(|j| j.run(slots, regions, situated, instantiated)),
-        );
-        for (a, c) in cells
-            .into_iter()
-            .flat_map(|(ids, cells)| ids.into_iter().zip(cells))
-        {
-            self.inst_cells.insert(a, c);
-        }
         let local = window.map(|w| number_window(w, std::mem::take(&mut self.inst_robust.scratch)));
-        let (graph, inst_cells) = (&self.graph, &self.inst_cells);
-        let (costs, inst_key, deployment) = (&self.costs, &mut self.inst_key, &mut self.deployment);
-        let ((), rows) = rayon::join(
+        let (slots, regions, graph) = (&self.slots, &self.regions[..], &self.graph);
+        let (situated, instantiated) = (&self.situated, &self.instantiated);
+        let (costs, inst_key, deployment) =
+            (&mut self.costs, &mut self.inst_key, &mut self.deployment);
+        let inst_cells = &mut self.inst_cells;
+        let local_ref = local.as_ref();
+        let (settled, rows) = rayon::join(
             || {
-                let changed =
-                    recost_instances(&view, costs, inst_key, fresh_costs, changed_domains);
+                let mut changed_domains = Vec::new();
+                let fresh = touch_queued(touched, situated, &view, costs);
+                let settled = costs.repair(&view, starts, |t| changed_domains.push(t));
+                let changed = recost_instances(&view, costs, inst_key, fresh, changed_domains);
                 let keys = Keys {
                     graph,
                     situated,
                     inst_key,
                 };
                 // The window's policies are re-deployed after the robust solve.
-                deployment.redeploy_changed(&keys, changed, local.as_ref());
+                deployment.redeploy_changed(&keys, changed, local_ref);
+                settled
             },
             || {
+                let cells = job.map(|j| j.run(slots, regions, situated, instantiated));
+                for (a, c) in cells
+                    .into_iter()
+                    .flat_map(|(ids, cells)| ids.into_iter().zip(cells))
+                {
+                    inst_cells.insert(a, c);
+                }
                 window
-                    .zip(local.as_ref())
+                    .zip(local_ref)
                     .map(|(w, local)| CellRows::build(graph, inst_cells, w, local))
             },
         );

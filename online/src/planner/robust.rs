@@ -508,7 +508,7 @@ impl OnlinePlanner {
     }
 
     /// Solves `R` over `members`, the window, on its `table` (built beside the
-    /// re-deployment of the costs), writes it into the keys, and re-deploys the
+    /// cost repair and re-deployment), writes it into the keys, and re-deploys the
     /// window's policies (the re-deployment of the costs left them here: as the
     /// sensed edge moves, the `R` of nearly all of them moves too), whose first
     /// instances are read off the table's rows as their keys are written, and
