@@ -32,13 +32,24 @@ impl Keys<'_> {
         }
         let mut best: Option<(DeployKey, PolicyId)> = None;
         self.graph.for_each_instance(s, |a| {
-            if let Some(k) = self.deployable(a) {
-                if best.is_none_or(|b| (k, a) < b) {
-                    best = Some((k, a));
-                }
-            }
+            offer_first(&mut best, a, self.inst_key.get(a).copied())
         });
         best
+    }
+}
+
+/// Makes instance `a` of key `k` the first instance in `best` if it is
+/// deployable (`k` of finite cost) and lower than the one there: the order of
+/// [`Keys::first_of`], shared with the robust solve's pass over its window.
+pub(super) fn offer_first(
+    best: &mut Option<(DeployKey, PolicyId)>,
+    a: PolicyId,
+    k: Option<DeployKey>,
+) {
+    if let Some(k) = k.filter(|k| k.cost().is_finite()) {
+        if best.is_none_or(|b| (k, a) < b) {
+            *best = Some((k, a));
+        }
     }
 }
 

@@ -40,6 +40,7 @@
 //! [`PlanConfig::disturbance`]: stride_core::plan::PlanConfig::disturbance
 
 use super::chain::DeployKey;
+use super::deploy::offer_first;
 use super::par::par_map;
 use super::situate::y_band;
 use super::viable::HOLD;
@@ -311,22 +312,6 @@ fn set_robust(inst_key: &mut SecondaryMap<PolicyId, DeployKey>, a: PolicyId, r: 
     })
 }
 
-/// The lowest `(key, instance)` of finite cost offered per policy: each window
-/// policy's first instance ([`super::deploy::Keys::first_of`]), read off the rows.
-struct Firsts(Vec<Option<(DeployKey, PolicyId)>>);
-
-impl Firsts {
-    fn offer(&mut self, i: u32, a: PolicyId, k: Option<DeployKey>) {
-        let Some(k) = k.filter(|k| k.cost().is_finite()) else {
-            return;
-        };
-        let b = &mut self.0[i as usize];
-        if b.is_none_or(|b| (k, a) < b) {
-            *b = Some((k, a));
-        }
-    }
-}
-
 impl OnlinePlanner {
     /// How far from a goal the terrain and domains its cells read can lie, m.
     pub(super) fn cell_reach(&self) -> f64 {
@@ -523,15 +508,16 @@ impl OnlinePlanner {
             .zip(&rows.owner)
             .zip(solved);
         let outside = rows.outside.iter().map(|(a, i)| ((*a, i), f64::INFINITY));
-        let mut firsts = Firsts(vec![None; members.len()]);
+        // Each window policy's first instance, read off the rows as keys are written.
+        let mut firsts: Vec<Option<(DeployKey, PolicyId)>> = vec![None; members.len()];
         for ((a, &i), r) in fresh.chain(outside) {
             if let Some(k) = self.inst_key.get_mut(a) {
                 *k = k.with_robust(r);
-                firsts.offer(i, a, Some(*k));
+                offer_first(&mut firsts[i as usize], a, Some(*k));
             }
         }
         for &(a, i) in &rows.kept {
-            firsts.offer(i, a, self.inst_key.get(a).copied());
+            offer_first(&mut firsts[i as usize], a, self.inst_key.get(a).copied());
         }
         // The policies that left the window: their `R` is no longer solved.
         let left: Vec<SituatedId> = self
@@ -556,7 +542,7 @@ impl OnlinePlanner {
             }
         }
         self.inst_robust.scratch = table.into_scratch(&members);
-        for (&s, b) in members.iter().zip(firsts.0) {
+        for (&s, b) in members.iter().zip(firsts) {
             self.deploy_first(s, b);
         }
         for s in moved {

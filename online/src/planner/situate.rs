@@ -542,17 +542,11 @@ impl OnlinePlanner {
                 if self.config.robust {
                     self.cells_fresh.push(a);
                 }
-                match self.pair_instance.get_mut(inst.situated) {
-                    Some(v) => v.push((j, a)),
-                    None => {
-                        self.pair_instance.insert(inst.situated, vec![(j, a)]);
-                    }
+                if let Some(e) = self.pair_instance.entry(inst.situated) {
+                    e.or_default().push((j, a));
                 }
-                match self.targeted_by.get_mut(j) {
-                    Some(v) => v.push(a),
-                    None => {
-                        self.targeted_by.insert(j, vec![a]);
-                    }
+                if let Some(e) = self.targeted_by.entry(j) {
+                    e.or_default().push(a);
                 }
             }
             None => {
