@@ -277,6 +277,16 @@ impl ChoiceTable {
         self.shapes.get(shape).or_else(|| self.old.get(shape))
     }
 
+    /// The candidates of `shape`, if held, and whether they are in the old
+    /// generation, from which [`ChoiceTable::lookup`] would move them: a lookup
+    /// that only reads, for many shapes at once.
+    pub fn held(&self, shape: &PairShape) -> Option<(&Arc<ShapeChoices>, bool)> {
+        match self.shapes.get(shape) {
+            Some(c) => Some((c, false)),
+            None => self.old.get(shape).map(|c| (c, true)),
+        }
+    }
+
     /// The candidates of `shape`, if held, moved to the current generation.
     pub fn lookup(&mut self, shape: &PairShape) -> Option<Arc<ShapeChoices>> {
         if let Some(c) = self.shapes.get(shape) {

@@ -3,7 +3,8 @@
 
 use super::deploy::Keys;
 use super::par::par_map;
-use super::robust::{number_window, CellRows, CellsJob, RobustTable};
+use super::robust::{number_window, CellsJob, RobustTable};
+use super::rows::CellRows;
 use super::viable::HOLD;
 use super::Touched;
 use super::{FrontierMode, OnlinePlanner};

@@ -36,6 +36,7 @@ mod deploy;
 mod par;
 mod retire;
 mod robust;
+mod rows;
 mod situate;
 mod viable;
 

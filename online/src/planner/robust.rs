@@ -42,6 +42,7 @@
 use super::chain::DeployKey;
 use super::deploy::offer_first;
 use super::par::par_map;
+use super::rows::CellRows;
 use super::situate::y_band;
 use super::viable::HOLD;
 use super::{union, OnlinePlanner, Slot};
@@ -50,7 +51,6 @@ use std::cmp::Reverse;
 use std::collections::{BTreeMap, BinaryHeap};
 use std::sync::Arc;
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
-use stride_core::prepares::PreparesGraph;
 use stride_core::region::TemplateRegions;
 use stride_core::robust::{Cells, CoverageMap, Disturbance, SlotLookup};
 use stride_core::terrain::Terrain;
@@ -68,51 +68,12 @@ pub const OPEN_PENALTY: f64 = 20.0;
 /// ground. Unsensed ground is unknown: neither free nor lost.
 pub const UNKNOWN_PENALTY: f64 = 10.0;
 
-/// The window's AND–OR graph in compressed rows: cell `t`'s instances are
-/// `by_cell[start[t]..start[t + 1]]`, indices into `insts` (instance, cells left),
-/// whose owners are `owner` (local numbers); `outside` lists the window's
-/// instances left out of the graph (no cells, or one outside the window), with
-/// their owners.
-pub(super) struct CellRows {
-    insts: Vec<(PolicyId, u32)>,
-    owner: Vec<u32>,
-    /// What each instance's box adds for its parts in no domain ([`open_penalty`]).
-    penalty: Vec<f64>,
-    start: Vec<u32>,
-    by_cell: Vec<u32>,
-    outside: Vec<(PolicyId, u32)>,
-    /// The window's instances without cells (goal policies), which keep their
-    /// `R`, with their owners: with `insts` and `outside`, every instance of the
-    /// window, so that each policy's first instance is read off the rows.
-    kept: Vec<(PolicyId, u32)>,
-}
-
 /// The window's solve table: its situated policies numbered in `local` (a scratch
 /// map kept between solves, indexed by id: no hashing, and a solve does not grow
 /// a map to the largest policy id), and its AND–OR graph over those numbers.
 pub(super) struct RobustTable {
     local: SecondaryMap<SituatedId, u32>,
     rows: CellRows,
-}
-
-/// What an instance of cells `c` adds to `R` for the parts of its δ-box in no
-/// domain (module docs): the open penalty, in proportion to the share of its
-/// parts in no domain (the static robust order's coverage share), so that a box
-/// mostly over a hole is not worth a stride less than one that only grazes an
-/// edge; in full when the stride itself does not clear an edge under δ.
-fn open_penalty(c: &Cells) -> f64 {
-    let open = if c.closed() {
-        0.0
-    } else if c.open_only_at_unknown() {
-        UNKNOWN_PENALTY
-    } else {
-        OPEN_PENALTY
-    };
-    if c.struck {
-        open
-    } else {
-        open * f64::from(c.missing) / (c.cells.len() as f64 + f64::from(c.missing))
-    }
 }
 
 /// The window's situated policies numbered in order, in `local` (the scratch
@@ -142,77 +103,6 @@ impl RobustTable {
             local.remove(s);
         }
         local
-    }
-}
-
-impl CellRows {
-    /// The rows of the window's `members`, numbered in `local`: the instances
-    /// whose cells all lie in the window, each with its count of cells, and for
-    /// each cell (by local number) the instances it has.
-    pub(super) fn build(
-        graph: &PreparesGraph,
-        inst_cells: &SecondaryMap<PolicyId, Cells>,
-        members: &[SituatedId],
-        local: &SecondaryMap<SituatedId, u32>,
-    ) -> Self {
-        let mut insts: Vec<(PolicyId, u32)> = Vec::new();
-        let mut owner: Vec<u32> = Vec::new();
-        let mut penalty: Vec<f64> = Vec::new();
-        let mut outside: Vec<(PolicyId, u32)> = Vec::new();
-        let mut kept: Vec<(PolicyId, u32)> = Vec::new();
-        let mut edges: Vec<(u32, u32)> = Vec::new();
-        for (i, &s) in (0u32..).zip(members) {
-            graph.for_each_instance(s, |a| {
-                // Goal policies have no cells, and keep their 0.
-                let Some(c) = inst_cells.get(a) else {
-                    kept.push((a, i));
-                    return;
-                };
-                let cells = &c.cells[..];
-                let k = insts.len() as u32;
-                let mark = edges.len();
-                for &t in cells {
-                    match local.get(t) {
-                        Some(&t) => edges.push((t, k)),
-                        None => {
-                            // A cell outside the window: the instance is left out.
-                            edges.truncate(mark);
-                            outside.push((a, i));
-                            return;
-                        }
-                    }
-                }
-                if cells.is_empty() {
-                    outside.push((a, i));
-                } else {
-                    insts.push((a, cells.len() as u32));
-                    owner.push(i);
-                    penalty.push(open_penalty(c));
-                }
-            });
-        }
-        let mut start = vec![0u32; members.len() + 1];
-        for &(t, _) in &edges {
-            start[t as usize + 1] += 1;
-        }
-        for t in 0..members.len() {
-            start[t + 1] += start[t];
-        }
-        let mut fill = start.clone();
-        let mut by_cell = vec![0u32; edges.len()];
-        for &(t, k) in &edges {
-            by_cell[fill[t as usize] as usize] = k;
-            fill[t as usize] += 1;
-        }
-        CellRows {
-            insts,
-            owner,
-            penalty,
-            start,
-            by_cell,
-            outside,
-            kept,
-        }
     }
 }
 

@@ -563,13 +563,23 @@ impl OnlinePlanner {
     /// The scored candidates of each pair's shape, scoring the shapes missing from
     /// the choice table first, in parallel.
     fn shapes_of(&mut self, pairs: &[(SituatedId, SituatedId)]) -> Vec<Option<Arc<ShapeChoices>>> {
+        // Looked up in parallel (about a cache miss a pair), then the shapes of
+        // the old generation moved to the current one in pair order.
+        let (situated, table) = (&self.situated, &self.table);
+        let held = par_map(pairs, PARALLEL_PAIRS, 64, |&(i, j)| {
+            let shape = PairShape::of(&situated[i], &situated[j]);
+            (shape, table.held(&shape).map(|(c, old)| (c.clone(), old)))
+        });
         let mut out: Vec<Option<Arc<ShapeChoices>>> = Vec::with_capacity(pairs.len());
         // The slots still empty, and the first pair of each missing shape.
         let mut empty: Vec<(usize, PairShape)> = Vec::new();
         let mut missing: FastMap<PairShape, (SituatedId, SituatedId)> = FastMap::default();
-        for (k, &(i, j)) in pairs.iter().enumerate() {
-            let shape = PairShape::of(&self.situated[i], &self.situated[j]);
-            let got = self.table.lookup(&shape);
+        for (k, ((shape, got), &(i, j))) in held.into_iter().zip(pairs).enumerate() {
+            let got = match got {
+                Some((_, true)) => self.table.lookup(&shape),
+                Some((c, false)) => Some(c),
+                None => None,
+            };
             if got.is_none() {
                 empty.push((k, shape));
                 missing.entry(shape).or_insert((i, j));
