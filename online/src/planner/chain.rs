@@ -4,7 +4,7 @@
 use super::deploy::Keys;
 use super::par::par_map;
 use super::robust::{number_window, CellsJob, RobustTable};
-use super::rows::CellRows;
+use super::rows::RowsDraft;
 use super::viable::HOLD;
 use super::Touched;
 use super::{FrontierMode, OnlinePlanner};
@@ -233,16 +233,34 @@ impl OnlinePlanner {
                 settled
             },
             || {
-                let cells = job.map(|j| j.run(slots, regions, situated, instantiated));
-                for (a, c) in cells
-                    .into_iter()
-                    .flat_map(|(ids, cells)| ids.into_iter().zip(cells))
-                {
-                    inst_cells.insert(a, c);
-                }
-                window
-                    .zip(local_ref)
-                    .map(|(w, local)| CellRows::build(graph, inst_cells, w, local))
+                // The window is read beside the cells job but for the job's
+                // instances, which are read from its answer.
+                let pending = job.as_ref().map_or(&[][..], |j| j.ids());
+                let (cells, draft) = rayon::join(
+                    || job.as_ref().map(|j| j.run(slots, regions, situated, instantiated)),
+                    || {
+                        let cells = &*inst_cells;
+                        window
+                            .zip(local_ref)
+                            .map(|(w, local)| RowsDraft::read(graph, cells, w, local, pending))
+                    },
+                );
+                let cells = cells.unwrap_or_default();
+                // The rows are finished beside the storing of the cells (each
+                // insert a cache miss or two), which they do not read.
+                let (rows, ()) = rayon::join(
+                    || {
+                        draft
+                            .zip(local_ref)
+                            .map(|(d, local)| d.finish(instantiated, local, (pending, &cells)))
+                    },
+                    || {
+                        for (&a, c) in pending.iter().zip(&cells) {
+                            inst_cells.insert(a, c.clone());
+                        }
+                    },
+                );
+                rows
             },
         );
         (

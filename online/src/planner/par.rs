@@ -26,6 +26,28 @@ pub(super) fn par_map<I: Sync, T: Send>(
     }
 }
 
+/// [`par_map`] for work that runs beside the other arm of a `rayon::join`: split
+/// up front into tasks of `len` items. Rayon splits a job only a few times unless
+/// its parts are stolen, so a job started while the other thread was busy would
+/// run whole on its first thread, and the other, done with its arm, find nothing
+/// to take.
+pub(super) fn par_map_beside<I: Sync, T: Send>(
+    items: &[I],
+    len: usize,
+    f: impl Fn(&I) -> T + Sync,
+) -> Vec<T> {
+    if items.len() <= len {
+        items.iter().map(&f).collect()
+    } else {
+        items
+            .par_iter()
+            .with_min_len(len)
+            .with_max_len(len)
+            .map(&f)
+            .collect()
+    }
+}
+
 /// Below this many items [`flat_map_par`] runs on the calling thread.
 const FLAT_MAP_MIN: usize = 16;
 

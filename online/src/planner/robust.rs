@@ -41,8 +41,8 @@
 
 use super::chain::DeployKey;
 use super::deploy::offer_first;
-use super::par::par_map;
-use super::rows::CellRows;
+use super::par::par_map_beside;
+use super::rows::{cell_instances, CellRows};
 use super::situate::y_band;
 use super::viable::HOLD;
 use super::{union, OnlinePlanner, Slot};
@@ -154,15 +154,20 @@ pub(super) struct CellsJob {
 }
 
 impl CellsJob {
-    /// Computes the cells, as the static robust order reads them; returns the
-    /// instances with theirs.
+    /// The instances whose cells are recomputed, sorted.
+    pub(super) fn ids(&self) -> &[PolicyId] {
+        &self.ids
+    }
+
+    /// Computes the cells of [`CellsJob::ids`], in their order, as the static
+    /// robust order reads them.
     pub(super) fn run(
-        self,
+        &self,
         slots: &BTreeMap<i64, Slot>,
         regions: &[TemplateRegions],
         situated: &SlotMap<SituatedId, SituatedPolicy>,
         instantiated: &SlotMap<PolicyId, InstantiatedPolicy>,
-    ) -> (Vec<PolicyId>, Vec<Cells>) {
+    ) -> Vec<Cells> {
         let table = SlotTable::new(slots, self.k0, self.k1);
         let lookup = |k: i64, t: usize| table.get(k, t);
         let lookup: SlotLookup = &lookup;
@@ -170,10 +175,10 @@ impl CellsJob {
         if let Some((lo, hi)) = self.span {
             map = map.with_known_span(lo, hi);
         }
-        let cells = par_map(&self.ids, 256, 64, |&a| {
+        // Beside the cost repair: in small tasks, which its thread takes when done.
+        par_map_beside(&self.ids, 64, |&a| {
             map.instance_cells(situated, &instantiated[a], &self.delta)
-        });
-        (self.ids, cells)
+        })
     }
 }
 
@@ -315,8 +320,8 @@ impl OnlinePlanner {
             insts,
             owner,
             penalty,
-            start,
-            by_cell,
+            head,
+            links,
             ..
         } = &mut table.rows;
         let mut best = vec![f64::INFINITY; n];
@@ -353,8 +358,7 @@ impl OnlinePlanner {
                 continue;
             }
             let r = f64::from_bits(bits);
-            let row = start[t as usize] as usize..start[t as usize + 1] as usize;
-            for &k in &by_cell[row] {
+            for k in cell_instances(head, links, t) {
                 let (_, left) = &mut insts[k as usize];
                 *left -= 1;
                 if *left == 0 {

@@ -3,22 +3,23 @@
 //!
 //! Reading it is a walk of every instance of the window and of each one's cells:
 //! about 80 000 cells on a 100 m course, mostly cache misses. Chunks of the window
-//! are read in parallel and joined in window order, so the table is the one a
-//! single walk gives.
+//! are read in parallel, beside the job that recomputes stale cells (the job's
+//! instances are read from its answer after). The solve does not depend on the
+//! order of the instances or of a cell's list.
 
 use super::robust::{OPEN_PENALTY, UNKNOWN_PENALTY};
 use rayon::prelude::*;
-use slotmap::SecondaryMap;
-use stride_core::policy::{PolicyId, SituatedId};
+use slotmap::{Key, SecondaryMap, SlotMap};
+use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId};
 use stride_core::prepares::PreparesGraph;
 use stride_core::robust::Cells;
 
 /// Window policies per parallel chunk of the walk: enough to outweigh a task.
 const CHUNK: usize = 48;
 
-/// The window's AND–OR graph in compressed rows: cell `t`'s instances are
-/// `by_cell[start[t]..start[t + 1]]`, indices into `insts` (instance, cells left),
-/// whose owners are `owner` (local numbers); `outside` lists the window's
+/// The window's AND–OR graph: cell `t`'s instances are the chain from `head[t]`
+/// through `links` ([`cell_instances`]), indices into `insts` (instance, cells
+/// left), whose owners are `owner` (local numbers); `outside` lists the window's
 /// instances left out of the graph (no cells, or one outside the window), with
 /// their owners.
 pub(super) struct CellRows {
@@ -26,8 +27,10 @@ pub(super) struct CellRows {
     pub(super) owner: Vec<u32>,
     /// What each instance's box adds for its parts in no domain ([`open_penalty`]).
     pub(super) penalty: Vec<f64>,
-    pub(super) start: Vec<u32>,
-    pub(super) by_cell: Vec<u32>,
+    /// Each cell's first link (`NONE`: no instance).
+    pub(super) head: Vec<u32>,
+    /// `(instance, next link)`.
+    pub(super) links: Vec<(u32, u32)>,
     pub(super) outside: Vec<(PolicyId, u32)>,
     /// The window's instances without cells (goal policies), which keep their
     /// `R`, with their owners: with `insts` and `outside`, every instance of the
@@ -55,6 +58,32 @@ fn open_penalty(c: &Cells) -> f64 {
     }
 }
 
+/// A set of instances, a bit per slot index: the walk tests every instance of
+/// the window against the pending ones (a live id's index is its own).
+struct Marks(Vec<u64>);
+
+impl Marks {
+    fn of(ids: &[PolicyId]) -> Self {
+        let n = ids.iter().map(|&a| slot_index(a) + 1).max().unwrap_or(0);
+        let mut bits = vec![0u64; n.div_ceil(64)];
+        for &a in ids {
+            let i = slot_index(a);
+            bits[i / 64] |= 1 << (i % 64);
+        }
+        Marks(bits)
+    }
+
+    fn contains(&self, a: PolicyId) -> bool {
+        let i = slot_index(a);
+        self.0.get(i / 64).is_some_and(|w| w & (1 << (i % 64)) != 0)
+    }
+}
+
+/// The index of `a`'s slot in its map.
+fn slot_index(a: PolicyId) -> usize {
+    (a.data().as_ffi() & 0xffff_ffff) as usize
+}
+
 /// One chunk of the window read: its instances numbered from 0 in the chunk,
 /// and its edges `(cell, instance)`.
 #[derive(Default)]
@@ -69,95 +98,138 @@ struct Part {
 
 impl Part {
     /// Reads the instances of `members`, the window's policies numbered from
-    /// `first`.
+    /// `first`, but those in `pending`, whose cells are being recomputed.
     fn read(
         graph: &PreparesGraph,
         inst_cells: &SecondaryMap<PolicyId, Cells>,
         members: &[SituatedId],
         first: u32,
-        local: &SecondaryMap<SituatedId, u32>,
+        (local, pending): (&SecondaryMap<SituatedId, u32>, &Marks),
     ) -> Part {
         let mut p = Part::default();
         for (i, &s) in (first..).zip(members) {
             graph.for_each_instance(s, |a| {
-                // Goal policies have no cells, and keep their 0.
-                let Some(c) = inst_cells.get(a) else {
-                    p.kept.push((a, i));
-                    return;
-                };
-                let cells = &c.cells[..];
-                let k = p.insts.len() as u32;
-                let mark = p.edges.len();
-                for &t in cells {
-                    match local.get(t) {
-                        Some(&t) => p.edges.push((t, k)),
-                        None => {
-                            // A cell outside the window: the instance is left out.
-                            p.edges.truncate(mark);
-                            p.outside.push((a, i));
-                            return;
-                        }
-                    }
-                }
-                if cells.is_empty() {
-                    p.outside.push((a, i));
-                } else {
-                    p.insts.push((a, cells.len() as u32));
-                    p.owner.push(i);
-                    p.penalty.push(open_penalty(c));
+                if !pending.contains(a) {
+                    p.take(a, i, inst_cells.get(a), local);
                 }
             });
         }
         p
     }
+
+    /// Takes instance `a` of window policy `i`, of cells `c` (none: a goal policy).
+    fn take(
+        &mut self,
+        a: PolicyId,
+        i: u32,
+        c: Option<&Cells>,
+        local: &SecondaryMap<SituatedId, u32>,
+    ) {
+        // Goal policies have no cells, and keep their 0.
+        let Some(c) = c else {
+            self.kept.push((a, i));
+            return;
+        };
+        let cells = &c.cells[..];
+        let k = self.insts.len() as u32;
+        let mark = self.edges.len();
+        for &t in cells {
+            match local.get(t) {
+                Some(&t) => self.edges.push((t, k)),
+                None => {
+                    // A cell outside the window: the instance is left out.
+                    self.edges.truncate(mark);
+                    self.outside.push((a, i));
+                    return;
+                }
+            }
+        }
+        if cells.is_empty() {
+            self.outside.push((a, i));
+        } else {
+            self.insts.push((a, cells.len() as u32));
+            self.owner.push(i);
+            self.penalty.push(open_penalty(c));
+        }
+    }
 }
 
-impl CellRows {
-    /// The rows of the window's `members`, numbered in `local`: the instances
-    /// whose cells all lie in the window, each with its count of cells, and for
-    /// each cell (by local number) the instances it has.
-    pub(super) fn build(
+/// The window read but for the instances whose cells are being recomputed: read
+/// beside that job, and finished with its answer ([`RowsDraft::finish`]).
+pub(super) struct RowsDraft {
+    parts: Vec<Part>,
+    members: usize,
+}
+
+impl RowsDraft {
+    /// Reads the instances of the window's `members`, numbered in `local`, but
+    /// those in `pending` (sorted).
+    pub(super) fn read(
         graph: &PreparesGraph,
         inst_cells: &SecondaryMap<PolicyId, Cells>,
         members: &[SituatedId],
         local: &SecondaryMap<SituatedId, u32>,
+        pending: &[PolicyId],
     ) -> Self {
+        let pending = &Marks::of(pending);
+        // One task a chunk: the repair's thread takes some when it is done.
         let parts: Vec<Part> = members
             .par_chunks(CHUNK)
+            .with_max_len(1)
             .enumerate()
-            .map(|(c, ms)| Part::read(graph, inst_cells, ms, (c * CHUNK) as u32, local))
+            .map(|(c, ms)| {
+                let first = (c * CHUNK) as u32;
+                Part::read(graph, inst_cells, ms, first, (local, pending))
+            })
             .collect();
-        Self::join(parts, members.len())
+        RowsDraft {
+            parts,
+            members: members.len(),
+        }
     }
 
-    /// The parts in window order, their instances renumbered, and the edges
-    /// sorted into rows by cell (a counting sort: within a row, in part order).
-    fn join(parts: Vec<Part>, members: usize) -> Self {
-        let mut start = vec![0u32; members + 1];
-        for p in &parts {
-            for &(t, _) in &p.edges {
-                start[t as usize + 1] += 1;
+    /// The rows, with the `pending` instances of the window (of owners in
+    /// `instantiated`) read at their recomputed `cells`. The solve does not
+    /// depend on the order of the instances: they come last.
+    pub(super) fn finish(
+        mut self,
+        instantiated: &SlotMap<PolicyId, InstantiatedPolicy>,
+        local: &SecondaryMap<SituatedId, u32>,
+        (pending, cells): (&[PolicyId], &[Cells]),
+    ) -> CellRows {
+        let mut p = Part::default();
+        for (&a, c) in pending.iter().zip(cells) {
+            let owner = instantiated.get(a).and_then(|x| local.get(x.situated));
+            if let Some(&i) = owner {
+                p.take(a, i, Some(c), local);
             }
         }
-        for t in 0..members {
-            start[t + 1] += start[t];
-        }
-        let mut fill = start.clone();
-        let mut by_cell = vec![0u32; start[members] as usize];
+        self.parts.push(p);
+        CellRows::join(self.parts, self.members)
+    }
+}
+
+impl CellRows {
+    /// The parts in window order, their instances renumbered, and the edges
+    /// chained by cell, each cell's list in reverse part order. (One pass whose
+    /// random writes all go to the heads, one per window policy; a sort into
+    /// compressed rows wrote each edge to a random place.)
+    fn join(parts: Vec<Part>, members: usize) -> Self {
         let mut rows = CellRows {
             insts: Vec::new(),
             owner: Vec::new(),
             penalty: Vec::new(),
-            start: Vec::new(),
-            by_cell: Vec::new(),
+            head: vec![NONE; members],
+            links: Vec::with_capacity(parts.iter().map(|p| p.edges.len()).sum()),
             outside: Vec::new(),
             kept: Vec::new(),
         };
         for mut p in parts {
             let offset = rows.insts.len() as u32;
             for &(t, k) in &p.edges {
-                by_cell[fill[t as usize] as usize] = offset + k;
-                fill[t as usize] += 1;
+                let e = rows.links.len() as u32;
+                let head = &mut rows.head[t as usize];
+                rows.links.push((offset + k, std::mem::replace(head, e)));
             }
             rows.insts.append(&mut p.insts);
             rows.owner.append(&mut p.owner);
@@ -165,8 +237,24 @@ impl CellRows {
             rows.outside.append(&mut p.outside);
             rows.kept.append(&mut p.kept);
         }
-        rows.start = start;
-        rows.by_cell = by_cell;
         rows
     }
+}
+
+/// The end of a cell's chain.
+const NONE: u32 = u32::MAX;
+
+/// The instances (indices into [`CellRows::insts`]) of cell `t`, along its
+/// chain in `head` and `links`.
+pub(super) fn cell_instances<'a>(
+    head: &'a [u32],
+    links: &'a [(u32, u32)],
+    t: u32,
+) -> impl Iterator<Item = u32> + 'a {
+    let mut e = head[t as usize];
+    std::iter::from_fn(move || {
+        let &(k, next) = links.get(e as usize)?;
+        e = next;
+        Some(k)
+    })
 }
