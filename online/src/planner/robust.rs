@@ -320,8 +320,7 @@ impl OnlinePlanner {
             insts,
             owner,
             penalty,
-            head,
-            links,
+            parts,
             ..
         } = &mut table.rows;
         let mut best = vec![f64::INFINITY; n];
@@ -358,7 +357,7 @@ impl OnlinePlanner {
                 continue;
             }
             let r = f64::from_bits(bits);
-            for k in cell_instances(head, links, t) {
+            for k in cell_instances(parts, t) {
                 let (_, left) = &mut insts[k as usize];
                 *left -= 1;
                 if *left == 0 {

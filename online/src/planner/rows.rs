@@ -17,25 +17,71 @@ use stride_core::robust::Cells;
 /// Window policies per parallel chunk of the walk: enough to outweigh a task.
 const CHUNK: usize = 48;
 
-/// The window's AND–OR graph: cell `t`'s instances are the chain from `head[t]`
-/// through `links` ([`cell_instances`]), indices into `insts` (instance, cells
-/// left), whose owners are `owner` (local numbers); `outside` lists the window's
-/// instances left out of the graph (no cells, or one outside the window), with
-/// their owners.
+/// At most this many chunks (a wide window has longer ones): the solve reads a
+/// row of each.
+const MAX_PARTS: usize = 16;
+
+/// The window's AND–OR graph: cell `t`'s instances are those of its row in each
+/// part ([`cell_instances`]), indices into `insts` (instance, cells left), whose
+/// owners are `owner` (local numbers); `outside` lists the window's instances
+/// left out of the graph (no cells, or one outside the window), with their
+/// owners.
 pub(super) struct CellRows {
     pub(super) insts: Vec<(PolicyId, u32)>,
     pub(super) owner: Vec<u32>,
     /// What each instance's box adds for its parts in no domain ([`open_penalty`]).
     pub(super) penalty: Vec<f64>,
-    /// Each cell's first link (`NONE`: no instance).
-    pub(super) head: Vec<u32>,
-    /// `(instance, next link)`.
-    pub(super) links: Vec<(u32, u32)>,
+    /// The edges of each part read, in compressed rows by cell.
+    pub(super) parts: Vec<PartRows>,
     pub(super) outside: Vec<(PolicyId, u32)>,
     /// The window's instances without cells (goal policies), which keep their
     /// `R`, with their owners: with `insts` and `outside`, every instance of the
     /// window, so that each policy's first instance is read off the rows.
     pub(super) kept: Vec<(PolicyId, u32)>,
+}
+
+/// One part's edges in compressed rows: cell `t`'s instances are
+/// `by_cell[start[t]..start[t + 1]]`, numbered in the part, whose first is
+/// `offset` in [`CellRows::insts`]. Sorted in the part's own task; a solve reads
+/// a row of each of at most [`MAX_PARTS`] + 1 parts for each cell it settles.
+pub(super) struct PartRows {
+    offset: u32,
+    start: Vec<u32>,
+    by_cell: Vec<u32>,
+}
+
+impl PartRows {
+    /// `edges` `(cell, instance)` sorted into rows over `members` cells (a
+    /// counting sort).
+    fn of(edges: &[(u32, u32)], members: usize) -> Self {
+        let mut start = vec![0u32; members + 1];
+        for &(t, _) in edges {
+            start[t as usize + 1] += 1;
+        }
+        for t in 0..members {
+            start[t + 1] += start[t];
+        }
+        let mut fill = start.clone();
+        let mut by_cell = vec![0u32; edges.len()];
+        for &(t, k) in edges {
+            by_cell[fill[t as usize] as usize] = k;
+            fill[t as usize] += 1;
+        }
+        PartRows {
+            offset: 0,
+            start,
+            by_cell,
+        }
+    }
+}
+
+/// The instances (indices into [`CellRows::insts`]) of cell `t`.
+pub(super) fn cell_instances(parts: &[PartRows], t: u32) -> impl Iterator<Item = u32> + '_ {
+    let t = t as usize;
+    parts.iter().flat_map(move |p| {
+        let row = p.start[t] as usize..p.start[t + 1] as usize;
+        p.by_cell[row].iter().map(move |&k| p.offset + k)
+    })
 }
 
 /// What an instance of cells `c` adds to `R` for the parts of its δ-box in no
@@ -94,17 +140,20 @@ struct Part {
     outside: Vec<(PolicyId, u32)>,
     kept: Vec<(PolicyId, u32)>,
     edges: Vec<(u32, u32)>,
+    /// `edges` sorted by cell, once the part is read.
+    rows: Option<PartRows>,
 }
 
 impl Part {
     /// Reads the instances of `members`, the window's policies numbered from
-    /// `first`, but those in `pending`, whose cells are being recomputed.
+    /// `first`, but those in `pending`, whose cells are being recomputed, of a
+    /// window of `n`.
     fn read(
         graph: &PreparesGraph,
         inst_cells: &SecondaryMap<PolicyId, Cells>,
         members: &[SituatedId],
         first: u32,
-        (local, pending): (&SecondaryMap<SituatedId, u32>, &Marks),
+        (local, pending, n): (&SecondaryMap<SituatedId, u32>, &Marks, usize),
     ) -> Part {
         let mut p = Part::default();
         for (i, &s) in (first..).zip(members) {
@@ -114,7 +163,14 @@ impl Part {
                 }
             });
         }
+        p.sort(n);
         p
+    }
+
+    /// Sorts the edges into rows over the window's `n` policies.
+    fn sort(&mut self, n: usize) {
+        self.rows = Some(PartRows::of(&self.edges, n));
+        self.edges = Vec::new();
     }
 
     /// Takes instance `a` of window policy `i`, of cells `c` (none: a goal policy).
@@ -172,14 +228,15 @@ impl RowsDraft {
         pending: &[PolicyId],
     ) -> Self {
         let pending = &Marks::of(pending);
+        let (n, chunk) = (members.len(), CHUNK.max(members.len().div_ceil(MAX_PARTS)));
         // One task a chunk: the repair's thread takes some when it is done.
         let parts: Vec<Part> = members
-            .par_chunks(CHUNK)
+            .par_chunks(chunk)
             .with_max_len(1)
             .enumerate()
             .map(|(c, ms)| {
-                let first = (c * CHUNK) as u32;
-                Part::read(graph, inst_cells, ms, first, (local, pending))
+                let first = (c * chunk) as u32;
+                Part::read(graph, inst_cells, ms, first, (local, pending, n))
             })
             .collect();
         RowsDraft {
@@ -204,32 +261,28 @@ impl RowsDraft {
                 p.take(a, i, Some(c), local);
             }
         }
+        p.sort(self.members);
         self.parts.push(p);
-        CellRows::join(self.parts, self.members)
+        CellRows::join(self.parts)
     }
 }
 
 impl CellRows {
-    /// The parts in window order, their instances renumbered, and the edges
-    /// chained by cell, each cell's list in reverse part order. (One pass whose
-    /// random writes all go to the heads, one per window policy; a sort into
-    /// compressed rows wrote each edge to a random place.)
-    fn join(parts: Vec<Part>, members: usize) -> Self {
+    /// The parts in window order, their instances renumbered.
+    fn join(parts: Vec<Part>) -> Self {
         let mut rows = CellRows {
             insts: Vec::new(),
             owner: Vec::new(),
             penalty: Vec::new(),
-            head: vec![NONE; members],
-            links: Vec::with_capacity(parts.iter().map(|p| p.edges.len()).sum()),
+            parts: Vec::with_capacity(parts.len()),
             outside: Vec::new(),
             kept: Vec::new(),
         };
         for mut p in parts {
             let offset = rows.insts.len() as u32;
-            for &(t, k) in &p.edges {
-                let e = rows.links.len() as u32;
-                let head = &mut rows.head[t as usize];
-                rows.links.push((offset + k, std::mem::replace(head, e)));
+            if let Some(mut r) = p.rows.take() {
+                r.offset = offset;
+                rows.parts.push(r);
             }
             rows.insts.append(&mut p.insts);
             rows.owner.append(&mut p.owner);
@@ -239,22 +292,4 @@ impl CellRows {
         }
         rows
     }
-}
-
-/// The end of a cell's chain.
-const NONE: u32 = u32::MAX;
-
-/// The instances (indices into [`CellRows::insts`]) of cell `t`, along its
-/// chain in `head` and `links`.
-pub(super) fn cell_instances<'a>(
-    head: &'a [u32],
-    links: &'a [(u32, u32)],
-    t: u32,
-) -> impl Iterator<Item = u32> + 'a {
-    let mut e = head[t as usize];
-    std::iter::from_fn(move || {
-        let &(k, next) = links.get(e as usize)?;
-        e = next;
-        Some(k)
-    })
 }
