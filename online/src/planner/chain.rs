@@ -237,7 +237,10 @@ impl OnlinePlanner {
                 // instances, which are read from its answer.
                 let pending = job.as_ref().map_or(&[][..], |j| j.ids());
                 let (cells, draft) = rayon::join(
-                    || job.as_ref().map(|j| j.run(slots, regions, situated, instantiated)),
+                    || {
+                        job.as_ref()
+                            .map(|j| j.run(slots, regions, situated, instantiated))
+                    },
                     || {
                         let cells = &*inst_cells;
                         window
