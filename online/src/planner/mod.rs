@@ -32,6 +32,7 @@
 //! `tests/online.rs` checks both.
 
 mod chain;
+mod choose;
 mod deploy;
 mod par;
 mod retire;
@@ -332,9 +333,12 @@ pub struct OnlinePlanner {
     goal: Apex,
     known: KnownTerrain,
     terrain: Option<Arc<Terrain>>,
-    geometry: Option<TerrainGeometry>,
+    /// Shared with the pipelined goal choice ([`choose::ChooseJob`]).
+    geometry: Option<Arc<TerrainGeometry>>,
     slots: BTreeMap<i64, Slot>,
-    situated: SlotMap<SituatedId, SituatedPolicy>,
+    /// Shared with the pipelined goal choice ([`choose::ChooseJob`]), which
+    /// only reads; written through `Arc::make_mut` when no job holds it.
+    situated: Arc<SlotMap<SituatedId, SituatedPolicy>>,
     instantiated: SlotMap<PolicyId, InstantiatedPolicy>,
     graph: PreparesGraph,
     domains: BoxIndex<SituatedId>,
@@ -414,7 +418,7 @@ impl OnlinePlanner {
             terrain: None,
             geometry: None,
             slots: BTreeMap::new(),
-            situated: SlotMap::with_key(),
+            situated: Arc::new(SlotMap::with_key()),
             instantiated: SlotMap::with_key(),
             graph: PreparesGraph::new(),
             domains: BoxIndex::default(),
@@ -576,9 +580,9 @@ impl OnlinePlanner {
         };
         self.geometry = match (&self.terrain, self.config.plan.policy.collision) {
             (Some(t), Some(c)) if self.walls == viable::Walls::default() => {
-                Some(TerrainGeometry::new(t, c)?)
+                Some(Arc::new(TerrainGeometry::new(t, c)?))
             }
-            (Some(t), Some(c)) => Some(TerrainGeometry::new(&self.walls.on(t)?, c)?),
+            (Some(t), Some(c)) => Some(Arc::new(TerrainGeometry::new(&self.walls.on(t)?, c)?)),
             _ => None,
         };
         Ok(())
@@ -661,7 +665,7 @@ impl OnlinePlanner {
     /// The collision geometry of the known terrain as planned on (`None` before
     /// any ground is known, or without collision pruning).
     pub fn geometry(&self) -> Option<&TerrainGeometry> {
-        self.geometry.as_ref()
+        self.geometry.as_deref()
     }
 
     /// The known terrain's merged patches.

@@ -10,6 +10,7 @@
 //!
 //! Results whose interval meets a changed interval are recomputed; the rest stay.
 
+use super::choose::{runs, ChooseJob, Chosen, RUNS};
 use super::par::{flat_map_par, par_map};
 use super::{OnlinePlanner, PairReads, Slot, Touched, UpdateReport};
 use rayon::prelude::*;
@@ -19,9 +20,7 @@ use std::collections::BTreeSet;
 use std::sync::Arc;
 use stride_core::goal_set::{goal_in_box, success_box};
 use stride_core::index::FastMap;
-use stride_core::instantiate::{
-    can_meet, choose_goal_with, ChoiceTable, ChoiceWork, GoalChoice, PairShape, ShapeChoices,
-};
+use stride_core::instantiate::{can_meet, ChoiceTable, GoalChoice, PairShape, ShapeChoices};
 use stride_core::model::Apex;
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use stride_core::region::Box3;
@@ -192,7 +191,7 @@ impl OnlinePlanner {
             let slot = &self.slots[&k];
             let seg = slot.segment;
             for &s in &slot.situated.clone() {
-                let same_slot = self.situated[s].update_edge_distance(&seg);
+                let same_slot = Arc::make_mut(&mut self.situated)[s].update_edge_distance(&seg);
                 debug_assert!(same_slot, "slot {k} moved in an edge-distance change");
                 let mut ids: Vec<PolicyId> = Vec::new();
                 self.graph.for_each_instance(s, |a| ids.push(a));
@@ -289,8 +288,9 @@ impl OnlinePlanner {
         }
     }
 
-    /// Chooses the pairs' goals (independent: in parallel, applied in order),
-    /// records what each read, and applies the choices; returns the new instances.
+    /// Chooses the pairs' goals (independent: in parallel), records what each
+    /// read, and applies the choices in pair order, each run of pairs while the
+    /// next is chosen ([`super::choose`]); returns the new instances.
     fn choose_pairs(
         &mut self,
         pairs: Vec<(SituatedId, SituatedId)>,
@@ -299,11 +299,48 @@ impl OnlinePlanner {
     ) -> Vec<PolicyId> {
         let t = std::time::Instant::now();
         let shapes = self.shapes_of(&pairs);
-        let choices = self.choose_all(&pairs, &shapes);
+        let job = ChooseJob::new(
+            &pairs,
+            shapes,
+            (&self.situated, &self.regions),
+            (&self.terrain, &self.geometry),
+            self.config.plan.min_goal_margin,
+        );
+        let runs = runs(&pairs, RUNS);
+        let mut fresh_instances: Vec<PolicyId> = Vec::new();
+        let mut chosen = runs.first().map(|r| job.choose(r.clone()));
+        for (k, run) in runs.iter().enumerate() {
+            let now = chosen.take().unwrap_or_default();
+            let (next, ()) = rayon::join(
+                || runs.get(k + 1).map(|r| job.choose(r.clone())),
+                || {
+                    self.apply_run(
+                        &pairs[run.clone()],
+                        now,
+                        fresh,
+                        &mut fresh_instances,
+                        report,
+                    )
+                },
+            );
+            chosen = next;
+        }
+        drop(job);
         report.choose_seconds += t.elapsed().as_secs_f64();
         report.pairs_evaluated += pairs.len();
-        let mut fresh_instances: Vec<PolicyId> = Vec::new();
-        // Pairs are sorted: each `i`'s reads are rewritten once.
+        fresh_instances
+    }
+
+    /// Records what the choices of a run of `pairs` read and applies them.
+    fn apply_run(
+        &mut self,
+        pairs: &[(SituatedId, SituatedId)],
+        choices: Vec<Chosen>,
+        fresh: &Fresh,
+        fresh_instances: &mut Vec<PolicyId>,
+        report: &mut UpdateReport,
+    ) {
+        // Runs are whole `i` groups, sorted: each `i`'s reads are rewritten once.
         let mut k0 = 0;
         for group in pairs.chunk_by(|p, q| p.0 == q.0) {
             let reads: Vec<(SituatedId, f64, f64)> = group
@@ -314,14 +351,13 @@ impl OnlinePlanner {
             self.record_reads(group[0].0, &reads);
             k0 += group.len();
         }
-        for ((i, j), (choice, _)) in pairs.into_iter().zip(choices) {
+        for (&(i, j), (choice, _)) in pairs.iter().zip(choices) {
             // A pair with a new policy has no instance yet.
             let new = fresh.contains(i) || fresh.contains(j);
             if !(new && choice.is_none()) {
-                self.apply_choice(i, j, choice, new, &mut fresh_instances, report);
+                self.apply_choice(i, j, choice, new, fresh_instances, report);
             }
         }
-        fresh_instances
     }
 
     /// Step 3, prepares facts: of every new instance; into every new domain; and those
@@ -418,7 +454,7 @@ impl OnlinePlanner {
         let mut ids = Vec::with_capacity(self.regions.len());
         for r in self.regions.iter() {
             let s = SituatedPolicy::new(r, seg);
-            let id = self.situated.insert(s);
+            let id = Arc::make_mut(&mut self.situated).insert(s);
             self.domains.insert(id, s.domain_box());
             self.domain_points
                 .insert(id, self.template_band[s.template()], s.domain_box());
@@ -484,7 +520,7 @@ impl OnlinePlanner {
             self.frontier.remove(s);
             self.deployment.forget(s);
             self.costs.remove(s);
-            self.situated.remove(s);
+            Arc::make_mut(&mut self.situated).remove(s);
             report.situated_removed += 1;
         }
         for a in preparers {
@@ -606,42 +642,6 @@ impl OnlinePlanner {
         }
         for (k, shape) in empty {
             out[k] = fresh.get(&shape).cloned();
-        }
-        out
-    }
-
-    /// The intermediate goal (31) of every pair, as the static planner chooses it,
-    /// with the interval of ground each choice read.
-    fn choose_all(
-        &self,
-        pairs: &[(SituatedId, SituatedId)],
-        shapes: &[Option<Arc<ShapeChoices>>],
-    ) -> Vec<(Option<GoalChoice>, (f64, f64))> {
-        const NOTHING: (Option<GoalChoice>, (f64, f64)) =
-            (None, (f64::INFINITY, f64::NEG_INFINITY));
-        let Some(terrain) = self.terrain.as_deref() else {
-            return vec![NOTHING; pairs.len()];
-        };
-        let (situated, regions) = (&self.situated, &self.regions);
-        let (geometry, min_margin) = (self.geometry.as_ref(), self.config.plan.min_goal_margin);
-        // Most shapes meet no domain: those pairs need no terrain and no thread.
-        let live: Vec<usize> = (0..pairs.len())
-            .filter(|&k| shapes[k].as_ref().is_some_and(|s| !s.is_empty()))
-            .collect();
-        let one = |&k: &usize| {
-            let (i, j) = pairs[k];
-            let (si, sj) = (&situated[i], &situated[j]);
-            let (ri, rj) = (&regions[si.template()], &regions[sj.template()]);
-            let shape = shapes[k].as_deref().expect("live pairs have a shape");
-            let mut wk = ChoiceWork::default();
-            let c = choose_goal_with(shape, ri, si, rj, sj, terrain, geometry, &mut wk)
-                .filter(|c| c.margin >= min_margin);
-            (c, wk.read)
-        };
-        let chosen = par_map(&live, PARALLEL_PAIRS / 4, 16, one);
-        let mut out = vec![NOTHING; pairs.len()];
-        for (k, c) in live.into_iter().zip(chosen) {
-            out[k] = c;
         }
         out
     }
