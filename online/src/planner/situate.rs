@@ -311,17 +311,13 @@ impl OnlinePlanner {
         let mut chosen = runs.first().map(|r| job.choose(r.clone()));
         for (k, run) in runs.iter().enumerate() {
             let now = chosen.take().unwrap_or_default();
-            let (next, ()) = rayon::join(
-                || runs.get(k + 1).map(|r| job.choose(r.clone())),
+            // This thread applies; the next run's choosing waits to be stolen.
+            let ((), next) = rayon::join(
                 || {
-                    self.apply_run(
-                        &pairs[run.clone()],
-                        now,
-                        fresh,
-                        &mut fresh_instances,
-                        report,
-                    )
+                    let run = &pairs[run.clone()];
+                    self.apply_run(run, now, fresh, &mut fresh_instances, report)
                 },
+                || runs.get(k + 1).map(|r| job.choose(r.clone())),
             );
             chosen = next;
         }
