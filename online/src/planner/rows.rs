@@ -140,21 +140,19 @@ struct Part {
     outside: Vec<(PolicyId, u32)>,
     kept: Vec<(PolicyId, u32)>,
     edges: Vec<(u32, u32)>,
-    /// `edges` sorted by cell, once the part is read.
-    rows: Option<PartRows>,
 }
 
 impl Part {
     /// Reads the instances of `members`, the window's policies numbered from
-    /// `first`, but those in `pending`, whose cells are being recomputed, of a
-    /// window of `n`.
+    /// `first`, but those in `pending`, whose cells are being recomputed, and
+    /// sorts its edges into rows over the window's `n` policies.
     fn read(
         graph: &PreparesGraph,
         inst_cells: &SecondaryMap<PolicyId, Cells>,
         members: &[SituatedId],
         first: u32,
         (local, pending, n): (&SecondaryMap<SituatedId, u32>, &Marks, usize),
-    ) -> Part {
+    ) -> (Part, PartRows) {
         let mut p = Part::default();
         for (i, &s) in (first..).zip(members) {
             graph.for_each_instance(s, |a| {
@@ -163,14 +161,13 @@ impl Part {
                 }
             });
         }
-        p.sort(n);
-        p
+        let rows = p.sort(n);
+        (p, rows)
     }
 
-    /// Sorts the edges into rows over the window's `n` policies.
-    fn sort(&mut self, n: usize) {
-        self.rows = Some(PartRows::of(&self.edges, n));
-        self.edges = Vec::new();
+    /// The edges, taken, sorted into rows over the window's `n` policies.
+    fn sort(&mut self, n: usize) -> PartRows {
+        PartRows::of(&std::mem::take(&mut self.edges), n)
     }
 
     /// Takes instance `a` of window policy `i`, of cells `c` (none: a goal policy).
@@ -213,13 +210,13 @@ impl Part {
 /// The window read but for the instances whose cells are being recomputed: read
 /// beside that job, and finished with its answer ([`RowsDraft::finish`]).
 pub(super) struct RowsDraft {
-    parts: Vec<Part>,
+    parts: Vec<(Part, PartRows)>,
     members: usize,
 }
 
 impl RowsDraft {
     /// Reads the instances of the window's `members`, numbered in `local`, but
-    /// those in `pending` (sorted).
+    /// those in `pending`.
     pub(super) fn read(
         graph: &PreparesGraph,
         inst_cells: &SecondaryMap<PolicyId, Cells>,
@@ -230,7 +227,7 @@ impl RowsDraft {
         let pending = &Marks::of(pending);
         let (n, chunk) = (members.len(), CHUNK.max(members.len().div_ceil(MAX_PARTS)));
         // One task a chunk: the repair's thread takes some when it is done.
-        let parts: Vec<Part> = members
+        let parts: Vec<(Part, PartRows)> = members
             .par_chunks(chunk)
             .with_max_len(1)
             .enumerate()
@@ -261,15 +258,15 @@ impl RowsDraft {
                 p.take(a, i, Some(c), local);
             }
         }
-        p.sort(self.members);
-        self.parts.push(p);
+        let rows = p.sort(self.members);
+        self.parts.push((p, rows));
         CellRows::join(self.parts)
     }
 }
 
 impl CellRows {
     /// The parts in window order, their instances renumbered.
-    fn join(parts: Vec<Part>) -> Self {
+    fn join(parts: Vec<(Part, PartRows)>) -> Self {
         let mut rows = CellRows {
             insts: Vec::new(),
             owner: Vec::new(),
@@ -278,12 +275,9 @@ impl CellRows {
             outside: Vec::new(),
             kept: Vec::new(),
         };
-        for mut p in parts {
-            let offset = rows.insts.len() as u32;
-            if let Some(mut r) = p.rows.take() {
-                r.offset = offset;
-                rows.parts.push(r);
-            }
+        for (mut p, mut r) in parts {
+            r.offset = rows.insts.len() as u32;
+            rows.parts.push(r);
             rows.insts.append(&mut p.insts);
             rows.owner.append(&mut p.owner);
             rows.penalty.append(&mut p.penalty);

@@ -321,7 +321,6 @@ impl OnlinePlanner {
             );
             chosen = next;
         }
-        drop(job);
         report.choose_seconds += t.elapsed().as_secs_f64();
         report.pairs_evaluated += pairs.len();
         fresh_instances
