@@ -123,6 +123,10 @@ pub(super) fn map_all<I: Sync, T: Send>(items: &[I], f: impl Fn(&I) -> T + Sync)
     par_map(items, PARALLEL_ITEMS, PARALLEL_ITEMS / 4, f)
 }
 
+/// Instances whose cost a repair rewrote, each with its situated policy (`None`:
+/// it left): what [`super::deploy::Deployment::redeploy_changed`] re-deploys.
+pub(super) type Recosted = Vec<(PolicyId, Option<SituatedId>)>;
+
 /// The instances whose goal lies in a domain whose cost changed, and those whose
 /// facts changed: their costs, kept in `inst_key` for the deployment keys.
 /// Returns them with their situated policies (read beside their domains).
@@ -132,7 +136,7 @@ fn recost_instances(
     inst_key: &mut SecondaryMap<PolicyId, DeployKey>,
     fresh_costs: Vec<PolicyId>,
     mut changed_domains: Vec<SituatedId>,
-) -> Vec<(PolicyId, Option<SituatedId>)> {
+) -> Recosted {
     changed_domains.sort_unstable();
     changed_domains.dedup();
     let mut changed = fresh_costs;
@@ -188,20 +192,37 @@ impl OnlinePlanner {
     /// Touches every node queued by the change, repairs the costs, and re-deploys
     /// the situated policies whose instances changed cost. Returns the nodes settled.
     pub(super) fn repair_costs(&mut self) -> usize {
-        self.repair_costs_beside(None, None).0
+        let (settled, changed, _) = self.repair_costs_beside(None, None);
+        self.redeploy(changed, None);
+        settled
     }
 
-    /// [`OnlinePlanner::repair_costs`], with the cached cells of `job` computed,
-    /// stored, and the robust solve's table of `window` built from them, all beside
-    /// the touches, the repair, the re-costing and the re-deployment, in one
-    /// `rayon::join`. The repair runs on one thread; the cells and the table write
-    /// only the cells, and read neither the costs, the keys nor the deployment,
-    /// which the other side writes.
+    /// Re-deploys the situated policies of the instances `changed` by a repair,
+    /// but those of `skip` (the robust solve's window, re-deployed after it).
+    pub(super) fn redeploy(
+        &mut self,
+        changed: Recosted,
+        skip: Option<&SecondaryMap<SituatedId, u32>>,
+    ) {
+        let keys = Keys {
+            graph: &self.graph,
+            situated: &self.situated,
+            inst_key: &self.inst_key,
+        };
+        self.deployment.redeploy_changed(&keys, changed, skip);
+    }
+
+    /// The touches, the repair and the re-costing of [`OnlinePlanner::repair_costs`]
+    /// (not the re-deployment, which runs beside the robust solve), with the cached
+    /// cells of `job` computed, stored, and the robust solve's table of `window`
+    /// built from them, beside them in one `rayon::join`. The repair runs on one
+    /// thread; the cells and the table write only the cells, and read neither the
+    /// costs nor the keys, which the other side writes.
     pub(super) fn repair_costs_beside(
         &mut self,
         job: Option<CellsJob>,
         window: Option<&[SituatedId]>,
-    ) -> (usize, Option<RobustTable>) {
+    ) -> (usize, Recosted, Option<RobustTable>) {
         let touched = std::mem::take(&mut self.touched);
         let starts = self.robot_domains();
         let starts = (!starts.is_empty()).then_some(&starts[..]);
@@ -211,26 +232,19 @@ impl OnlinePlanner {
             frontier: &self.frontier,
         };
         let local = window.map(|w| number_window(w, std::mem::take(&mut self.inst_robust.scratch)));
+        let size = self.inst_robust.size;
         let (slots, regions, graph) = (&self.slots, &self.regions[..], &self.graph);
         let (situated, instantiated) = (&self.situated, &self.instantiated);
-        let (costs, inst_key, deployment) =
-            (&mut self.costs, &mut self.inst_key, &mut self.deployment);
+        let (costs, inst_key) = (&mut self.costs, &mut self.inst_key);
         let inst_cells = &mut self.inst_cells;
         let local_ref = local.as_ref();
-        let (settled, rows) = rayon::join(
+        let ((settled, changed), rows) = rayon::join(
             || {
                 let mut changed_domains = Vec::new();
                 let fresh = touch_queued(touched, situated, &view, costs);
                 let settled = costs.repair(&view, starts, |t| changed_domains.push(t));
                 let changed = recost_instances(&view, costs, inst_key, fresh, changed_domains);
-                let keys = Keys {
-                    graph,
-                    situated,
-                    inst_key,
-                };
-                // The window's policies are re-deployed after the robust solve.
-                deployment.redeploy_changed(&keys, changed, local_ref);
-                settled
+                (settled, changed)
             },
             || {
                 // The window is read beside the cells job but for the job's
@@ -243,9 +257,9 @@ impl OnlinePlanner {
                     },
                     || {
                         let cells = &*inst_cells;
-                        window
-                            .zip(local_ref)
-                            .map(|(w, local)| RowsDraft::read(graph, cells, w, local, pending))
+                        window.zip(local_ref).map(|(w, local)| {
+                            RowsDraft::read(graph, cells, (w, local), pending, size)
+                        })
                     },
                 );
                 let cells = cells.unwrap_or_default();
@@ -268,6 +282,7 @@ impl OnlinePlanner {
         );
         (
             settled,
+            changed,
             local.zip(rows).map(|(l, r)| RobustTable::new(l, r)),
         )
     }

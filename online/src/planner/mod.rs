@@ -618,10 +618,11 @@ impl OnlinePlanner {
         self.set_viable(viable);
         let cells = stale.and_then(|ids| self.cells_job(ids));
         let window = self.config.robust.then(|| self.robust_window());
-        let (settled, table) = self.repair_costs_beside(cells, window.as_deref());
+        let (settled, changed, table) = self.repair_costs_beside(cells, window.as_deref());
         report.settled += settled;
-        if let (Some(members), Some(table)) = (window, table) {
-            self.refresh_robust(members, table);
+        match (window, table) {
+            (Some(members), Some(table)) => self.refresh_robust(members, table, changed),
+            _ => self.redeploy(changed, None),
         }
         report.repair_seconds += t.elapsed().as_secs_f64();
         self.version += 1;

@@ -39,10 +39,10 @@
 //!
 //! [`PlanConfig::disturbance`]: stride_core::plan::PlanConfig::disturbance
 
-use super::chain::DeployKey;
-use super::deploy::offer_first;
+use super::chain::{DeployKey, Recosted};
+use super::deploy::{offer_first, Keys};
 use super::par::par_map_beside;
-use super::rows::{cell_instances, CellRows};
+use super::rows::{cell_instances, CellRows, RowsSize};
 use super::situate::y_band;
 use super::viable::HOLD;
 use super::{union, OnlinePlanner, Slot};
@@ -196,6 +196,8 @@ pub(super) struct Solved {
     members: Vec<SituatedId>,
     /// Empty between solves: numbers the window's policies during one.
     pub(super) scratch: SecondaryMap<SituatedId, u32>,
+    /// The last table's size, which the next one's parts are sized by.
+    pub(super) size: RowsSize,
 }
 
 /// Writes `r` as the robust cost in the key of instance `a`; returns whether the
@@ -312,65 +314,134 @@ impl OnlinePlanner {
         }
     }
 
-    /// Solves `R` over the window of `table` (module docs): the `R` of each of
-    /// the table's instances, in its order (∞: not settled).
-    fn solve_robust(&self, members: &[SituatedId], table: &mut RobustTable) -> Vec<f64> {
-        let n = members.len();
-        let CellRows {
-            insts,
-            owner,
-            penalty,
-            parts,
-            ..
-        } = &mut table.rows;
-        let mut best = vec![f64::INFINITY; n];
-        let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
-        let offer =
-            |best: &mut [f64], heap: &mut BinaryHeap<Reverse<(u64, u32)>>, i: u32, r: f64| {
-                if r < best[i as usize] {
-                    best[i as usize] = r;
-                    heap.push(Reverse((r.to_bits(), i)));
-                }
-            };
+    /// Where the solve over `members`, the window, starts (module docs): each
+    /// policy's offers `(local number, R)`, in window order. Reads the repaired
+    /// costs.
+    fn robust_seeds(&self, members: &[SituatedId]) -> Vec<(u32, f64)> {
         let near_edge = self.edge_band();
+        let mut seeds = Vec::new();
         for (i, &s) in (0u32..).zip(members) {
             if self.goal_instance.contains_key(s) {
-                offer(&mut best, &mut heap, i, 0.0);
+                seeds.push((i, 0.0));
             }
             // At the sensed edge a δ-box reaches ground not sensed yet, whose domains
             // are unknown: there the nominal cost stands in for the robust one, as
             // the frontier's estimate stands in for the goal.
             let c = self.costs.g(s);
             if c < HOLD && near_edge(self.situated[s].segment().center()) {
-                offer(&mut best, &mut heap, i, c);
+                seeds.push((i, c));
             }
             // Holds are safe, not progress: a robust way to a hold must not outrank
             // a way to the goal or the frontier.
             if let Some(&h) = self.frontier.get(s).filter(|&&h| h < HOLD) {
-                offer(&mut best, &mut heap, i, h);
+                seeds.push((i, h));
             }
         }
-        let mut solved = vec![f64::INFINITY; insts.len()];
-        let mut done = vec![false; n];
-        while let Some(Reverse((bits, t))) = heap.pop() {
-            if std::mem::replace(&mut done[t as usize], true) {
-                continue;
-            }
-            let r = f64::from_bits(bits);
-            for k in cell_instances(parts, t) {
-                let (_, left) = &mut insts[k as usize];
-                *left -= 1;
-                if *left == 0 {
-                    // Cells settle in increasing R: the last is the largest.
-                    let open = penalty[k as usize];
-                    solved[k as usize] = 1.0 + r + open;
-                    offer(&mut best, &mut heap, owner[k as usize], 1.0 + r + open);
-                }
-            }
-        }
-        solved
+        seeds
     }
 
+    /// Solves `R` ([`solve_rows`]) and reads each window policy's first instance
+    /// under it ([`firsts_of`]) beside the re-deployment of the instances a repair
+    /// `changed` outside the window: both only read the keys. Returns the `R` of
+    /// each of the table's instances, and the firsts.
+    fn solve_beside(
+        &mut self,
+        members: &[SituatedId],
+        table: &mut RobustTable,
+        changed: Recosted,
+    ) -> (Vec<f64>, Firsts) {
+        let seeds = self.robust_seeds(members);
+        let RobustTable { local, rows } = table;
+        let keys = Keys {
+            graph: &self.graph,
+            situated: &self.situated,
+            inst_key: &self.inst_key,
+        };
+        let deployment = &mut self.deployment;
+        let n = members.len();
+        let (solved, ()) = rayon::join(
+            || {
+                let solved = solve_rows(rows, n, &seeds);
+                let firsts = firsts_of(rows, &solved, keys.inst_key, n);
+                (solved, firsts)
+            },
+            || deployment.redeploy_changed(&keys, changed, Some(local)),
+        );
+        solved
+    }
+}
+
+/// Each window policy's first instance, by local number.
+type Firsts = Vec<Option<(DeployKey, PolicyId)>>;
+
+/// The first instance of each of a window's `n` policies once the `R` of
+/// `solved` is written into the keys: read off the `rows` (where each policy's
+/// instances are listed) before the keys are written, so that it can run beside
+/// the re-deployment, which reads them too.
+fn firsts_of(
+    rows: &CellRows,
+    solved: &[f64],
+    inst_key: &SecondaryMap<PolicyId, DeployKey>,
+    n: usize,
+) -> Firsts {
+    let fresh = rows.insts.iter().map(|&(a, _)| a).zip(&rows.owner);
+    let fresh = fresh.zip(solved.iter().copied());
+    let outside = rows.outside.iter().map(|(a, i)| ((*a, i), f64::INFINITY));
+    let mut firsts: Firsts = vec![None; n];
+    for ((a, &i), r) in fresh.chain(outside) {
+        let k = inst_key.get(a).map(|k| k.with_robust(r));
+        offer_first(&mut firsts[i as usize], a, k);
+    }
+    for &(a, i) in &rows.kept {
+        offer_first(&mut firsts[i as usize], a, inst_key.get(a).copied());
+    }
+    firsts
+}
+
+/// Solves `R` over a window of `n` policies on its `rows` from `seeds`
+/// ([`OnlinePlanner::robust_seeds`]; module docs): the `R` of each of the rows'
+/// instances, in their order (∞: not settled).
+fn solve_rows(rows: &mut CellRows, n: usize, seeds: &[(u32, f64)]) -> Vec<f64> {
+    let CellRows {
+        insts,
+        owner,
+        penalty,
+        parts,
+        ..
+    } = rows;
+    let mut best = vec![f64::INFINITY; n];
+    let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
+    let offer = |best: &mut [f64], heap: &mut BinaryHeap<Reverse<(u64, u32)>>, i: u32, r: f64| {
+        if r < best[i as usize] {
+            best[i as usize] = r;
+            heap.push(Reverse((r.to_bits(), i)));
+        }
+    };
+    for &(i, r) in seeds {
+        offer(&mut best, &mut heap, i, r);
+    }
+    let mut solved = vec![f64::INFINITY; insts.len()];
+    let mut done = vec![false; n];
+    while let Some(Reverse((bits, t))) = heap.pop() {
+        if std::mem::replace(&mut done[t as usize], true) {
+            continue;
+        }
+        let r = f64::from_bits(bits);
+        for k in cell_instances(parts, t) {
+            let (_, left) = &mut insts[k as usize];
+            *left -= 1;
+            if *left == 0 {
+                // Cells settle in increasing R: the last is the largest.
+                let open = penalty[k as usize];
+                solved[k as usize] = 1.0 + r + open;
+                offer(&mut best, &mut heap, owner[k as usize], 1.0 + r + open);
+            }
+        }
+    }
+    solved
+}
+
+impl OnlinePlanner {
     /// Whether a segment centre lies within [`super::OnlineConfig::frontier_depth`]
     /// plus `δy` and a slot of a sensed edge on the side of an open goal window.
     fn edge_band(&self) -> impl Fn(f64) -> bool {
@@ -386,31 +457,27 @@ impl OnlinePlanner {
     }
 
     /// Solves `R` over `members`, the window, on its `table` (built beside the
-    /// cost repair and re-deployment), writes it into the keys, and re-deploys the
+    /// cost repair), beside re-deploying the policies outside the window whose
+    /// instances the repair `changed`; writes `R` into the keys, and re-deploys the
     /// window's policies (the re-deployment of the costs left them here: as the
     /// sensed edge moves, the `R` of nearly all of them moves too), whose first
     /// instances are read off the table's rows as their keys are written, and
     /// those whose keys moved as they left the window.
-    pub(super) fn refresh_robust(&mut self, members: Vec<SituatedId>, mut table: RobustTable) {
-        let solved = self.solve_robust(&members, &mut table);
+    pub(super) fn refresh_robust(
+        &mut self,
+        members: Vec<SituatedId>,
+        mut table: RobustTable,
+        changed: Recosted,
+    ) {
+        let (solved, firsts) = self.solve_beside(&members, &mut table, changed);
+        self.inst_robust.size = table.rows.size(members.len());
         let rows = &table.rows;
-        let fresh = rows
-            .insts
-            .iter()
-            .map(|&(a, _)| a)
-            .zip(&rows.owner)
-            .zip(solved);
-        let outside = rows.outside.iter().map(|(a, i)| ((*a, i), f64::INFINITY));
-        // Each window policy's first instance, read off the rows as keys are written.
-        let mut firsts: Vec<Option<(DeployKey, PolicyId)>> = vec![None; members.len()];
-        for ((a, &i), r) in fresh.chain(outside) {
+        let fresh = rows.insts.iter().map(|&(a, _)| a).zip(solved);
+        let outside = rows.outside.iter().map(|&(a, _)| (a, f64::INFINITY));
+        for (a, r) in fresh.chain(outside) {
             if let Some(k) = self.inst_key.get_mut(a) {
                 *k = k.with_robust(r);
-                offer_first(&mut firsts[i as usize], a, Some(*k));
             }
-        }
-        for &(a, i) in &rows.kept {
-            offer_first(&mut firsts[i as usize], a, self.inst_key.get(a).copied());
         }
         // The policies that left the window: their `R` is no longer solved.
         let left: Vec<SituatedId> = self

@@ -130,6 +130,14 @@ fn slot_index(a: PolicyId) -> usize {
     (a.data().as_ffi() & 0xffff_ffff) as usize
 }
 
+/// Per window policy, the instances and edges of the last table: a part's
+/// vectors are sized by it, as growing them was about 2 % of an update's work.
+#[derive(Debug, Default, Clone, Copy)]
+pub(super) struct RowsSize {
+    insts: f64,
+    edges: f64,
+}
+
 /// One chunk of the window read: its instances numbered from 0 in the chunk,
 /// and its edges `(cell, instance)`.
 #[derive(Default)]
@@ -143,6 +151,19 @@ struct Part {
 }
 
 impl Part {
+    /// An empty part for `members` policies of a window of `size`.
+    fn for_members(members: usize, size: RowsSize) -> Self {
+        // A little over the last table's average: one growth at most, rarely.
+        let n = |per: f64| (per * 1.1 * members as f64).ceil() as usize;
+        Part {
+            insts: Vec::with_capacity(n(size.insts)),
+            owner: Vec::with_capacity(n(size.insts)),
+            penalty: Vec::with_capacity(n(size.insts)),
+            edges: Vec::with_capacity(n(size.edges)),
+            ..Part::default()
+        }
+    }
+
     /// Reads the instances of `members`, the window's policies numbered from
     /// `first`, but those in `pending`, whose cells are being recomputed, and
     /// sorts its edges into rows over the window's `n` policies.
@@ -152,8 +173,9 @@ impl Part {
         members: &[SituatedId],
         first: u32,
         (local, pending, n): (&SecondaryMap<SituatedId, u32>, &Marks, usize),
+        size: RowsSize,
     ) -> (Part, PartRows) {
-        let mut p = Part::default();
+        let mut p = Part::for_members(members.len(), size);
         for (i, &s) in (first..).zip(members) {
             graph.for_each_instance(s, |a| {
                 if !pending.contains(a) {
@@ -216,13 +238,13 @@ pub(super) struct RowsDraft {
 
 impl RowsDraft {
     /// Reads the instances of the window's `members`, numbered in `local`, but
-    /// those in `pending`.
+    /// those in `pending`, into parts sized as `size` says (the last table's).
     pub(super) fn read(
         graph: &PreparesGraph,
         inst_cells: &SecondaryMap<PolicyId, Cells>,
-        members: &[SituatedId],
-        local: &SecondaryMap<SituatedId, u32>,
+        (members, local): (&[SituatedId], &SecondaryMap<SituatedId, u32>),
         pending: &[PolicyId],
+        size: RowsSize,
     ) -> Self {
         let pending = &Marks::of(pending);
         let (n, chunk) = (members.len(), CHUNK.max(members.len().div_ceil(MAX_PARTS)));
@@ -233,7 +255,7 @@ impl RowsDraft {
             .enumerate()
             .map(|(c, ms)| {
                 let first = (c * chunk) as u32;
-                Part::read(graph, inst_cells, ms, first, (local, pending, n))
+                Part::read(graph, inst_cells, ms, first, (local, pending, n), size)
             })
             .collect();
         RowsDraft {
@@ -267,13 +289,15 @@ impl RowsDraft {
 impl CellRows {
     /// The parts in window order, their instances renumbered.
     fn join(parts: Vec<(Part, PartRows)>) -> Self {
+        let total = |f: fn(&Part) -> usize| parts.iter().map(|(p, _)| f(p)).sum::<usize>();
+        let insts = total(|p| p.insts.len());
         let mut rows = CellRows {
-            insts: Vec::new(),
-            owner: Vec::new(),
-            penalty: Vec::new(),
+            insts: Vec::with_capacity(insts),
+            owner: Vec::with_capacity(insts),
+            penalty: Vec::with_capacity(insts),
             parts: Vec::with_capacity(parts.len()),
-            outside: Vec::new(),
-            kept: Vec::new(),
+            outside: Vec::with_capacity(total(|p| p.outside.len())),
+            kept: Vec::with_capacity(total(|p| p.kept.len())),
         };
         for (mut p, mut r) in parts {
             r.offset = rows.insts.len() as u32;
@@ -285,5 +309,17 @@ impl CellRows {
             rows.kept.append(&mut p.kept);
         }
         rows
+    }
+}
+
+impl CellRows {
+    /// Per policy of a window of `members`, this table's instances and edges.
+    pub(super) fn size(&self, members: usize) -> RowsSize {
+        let per = |x: usize| x as f64 / members.max(1) as f64;
+        let edges = self.parts.iter().map(|p| p.by_cell.len()).sum();
+        RowsSize {
+            insts: per(self.insts.len() + self.outside.len() + self.kept.len()),
+            edges: per(edges),
+        }
     }
 }
