@@ -2,12 +2,13 @@
 //!
 //! The choices are independent of each other and computed in parallel; applying
 //! them (new instances into the graph, the keys and the indices) is serial and
-//! writes the planner. The pairs are cut into runs of whole `i` groups, and
-//! while one run's choices are applied the next run's are chosen, by a
-//! [`ChooseJob`] that shares, read-only, what choosing reads. Runs are applied in
-//! pair order, so the outcome is the unpipelined one.
+//! writes the planner. The pairs are cut into runs of whole `i` groups, which
+//! every thread chooses, each run whole, by a [`ChooseJob`] that shares,
+//! read-only, what choosing reads, while the planner's thread applies them in
+//! order and chooses whenever the next run is not ready
+//! ([`super::par::pipeline`]). Runs are applied in pair order, so the outcome is
+//! the unpipelined one.
 
-use super::par::par_map_beside;
 use slotmap::SlotMap;
 use std::ops::Range;
 use std::sync::Arc;
@@ -24,12 +25,9 @@ pub(super) type Chosen = (Option<GoalChoice>, (f64, f64));
 const NOTHING: Chosen = (None, (f64::INFINITY, f64::NEG_INFINITY));
 
 /// Runs a pipeline is cut into: enough that the first run's choosing and the
-/// last run's applying, which nothing overlaps, are short.
-pub(super) const RUNS: usize = 6;
-
-/// Live pairs per parallel task: a task is stolen by the thread that is done
-/// applying the run before.
-const TASK: usize = 16;
+/// last run's applying, which nothing overlaps, are short, and that the threads
+/// that choose share the runs evenly.
+pub(super) const RUNS: usize = 16;
 
 /// What choosing the goals of a list of pairs reads, shared with the planner.
 pub(super) struct ChooseJob<'p> {
@@ -67,31 +65,26 @@ impl<'p> ChooseJob<'p> {
     }
 
     /// The choices of the pairs in `range`, in order, as the static planner
-    /// makes them. Pairs whose shape meets no domain need no terrain and no task.
+    /// makes them, on this thread ([`super::par::pipeline`] shares the runs).
+    /// Pairs whose shape meets no domain need no terrain.
     pub(super) fn choose(&self, range: Range<usize>) -> Vec<Chosen> {
         let Some(terrain) = self.terrain.as_deref() else {
             return vec![NOTHING; range.len()];
         };
-        let live: Vec<usize> = range
-            .clone()
-            .filter(|&k| self.shapes[k].as_ref().is_some_and(|s| !s.is_empty()))
-            .collect();
         let (situated, regions) = (&*self.situated, &*self.regions);
-        let one = |&k: &usize| {
+        let geometry = self.geometry.as_deref();
+        let mut out = vec![NOTHING; range.len()];
+        for (k, c) in range.clone().zip(&mut out) {
+            let Some(shape) = self.shapes[k].as_deref().filter(|s| !s.is_empty()) else {
+                continue;
+            };
             let (i, j) = self.pairs[k];
             let (si, sj) = (&situated[i], &situated[j]);
             let (ri, rj) = (&regions[si.template()], &regions[sj.template()]);
-            let shape = self.shapes[k].as_deref().expect("live pairs have a shape");
             let mut wk = ChoiceWork::default();
-            let geometry = self.geometry.as_deref();
-            let c = choose_goal_with(shape, ri, si, rj, sj, terrain, geometry, &mut wk)
+            let choice = choose_goal_with(shape, ri, si, rj, sj, terrain, geometry, &mut wk)
                 .filter(|c| c.margin >= self.min_margin);
-            (c, wk.read)
-        };
-        let chosen = par_map_beside(&live, TASK, one);
-        let mut out = vec![NOTHING; range.len()];
-        for (k, c) in live.into_iter().zip(chosen) {
-            out[k - range.start] = c;
+            *c = (choice, wk.read);
         }
         out
     }

@@ -2,6 +2,8 @@
 //! results always come back in item order, so no outcome depends on the threads.
 
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Mutex, MutexGuard};
 
 /// Runs `f` on a thread of rayon's pool (this one, if it is one of them): the
 /// update's parallel parts then share work with the pool's other threads by
@@ -76,4 +78,109 @@ pub(super) fn flat_map_par<I: Sync, T: Send>(
             a.append(&mut b);
             a
         })
+}
+
+/// Produces items `0..n` on every thread of the pool, each claimed in order by
+/// whichever thread is free, and consumes them in order on the calling thread,
+/// which produces too whenever its next item is not ready: a pipeline whose
+/// serial consumer waits on no join and no wake-up, only (briefly) on an item
+/// being produced. The outcome does not depend on the threads. A producer
+/// panic is raised here, after the items before it are consumed.
+pub(super) fn pipeline<T: Send>(
+    n: usize,
+    produce: impl Fn(usize) -> T + Sync,
+    mut consume: impl FnMut(usize, T) + Send,
+) {
+    let slots: Vec<Mutex<Option<T>>> = (0..n).map(|_| Mutex::new(None)).collect();
+    let next = AtomicUsize::new(0);
+    // Set if a producer panicked: its item is never stored (the panic is
+    // raised when the scope ends), so the consumer makes it itself.
+    let lost = AtomicBool::new(false);
+    let claim = || {
+        // (Loaded first: a waiting consumer calls this in a loop.)
+        if next.load(Ordering::Relaxed) >= n {
+            return false;
+        }
+        let k = next.fetch_add(1, Ordering::Relaxed);
+        if k >= n {
+            return false;
+        }
+        let guard = LostOnUnwind(&lost);
+        let v = produce(k);
+        *lock(&slots[k]) = Some(v);
+        std::mem::forget(guard);
+        true
+    };
+    rayon::scope(|s| {
+        for _ in 1..rayon::current_num_threads() {
+            s.spawn(|_| while claim() {});
+        }
+        for (k, slot) in slots.iter().enumerate() {
+            let v = loop {
+                if let Some(v) = lock(slot).take() {
+                    break v;
+                }
+                if !claim() {
+                    if lost.load(Ordering::Relaxed) {
+                        break produce(k);
+                    }
+                    std::hint::spin_loop();
+                }
+            };
+            consume(k, v);
+        }
+    });
+}
+
+/// The slot, whether or not a panicking thread held it (it stores whole items).
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Sets its flag when dropped, which [`pipeline`] lets happen only on unwinding.
+struct LostOnUnwind<'a>(&'a AtomicBool);
+
+impl Drop for LostOnUnwind<'_> {
+    fn drop(&mut self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::pipeline;
+
+    fn on(threads: usize, f: impl FnOnce() + Send) {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool");
+        pool.install(f);
+    }
+
+    #[test]
+    fn pipeline_consumes_every_item_once_in_order_on_any_pool() {
+        for threads in [1, 2, 4] {
+            for n in [0, 1, 2, 37] {
+                let mut seen = Vec::new();
+                on(threads, || {
+                    pipeline(n, |k| (k, k * k), |k, v| seen.push((k, v)));
+                });
+                let want: Vec<_> = (0..n).map(|k| (k, (k, k * k))).collect();
+                assert_eq!(seen, want, "{threads} threads, {n} items");
+            }
+        }
+    }
+
+    #[test]
+    fn a_producer_panic_is_raised_not_waited_on() {
+        for threads in [1, 2, 4] {
+            let r = std::panic::catch_unwind(|| {
+                on(threads, || {
+                    pipeline(8, |k| if k == 3 { panic!("item 3") } else { k }, |_, _| {});
+                });
+            });
+            assert!(r.is_err(), "{threads} threads: the panic was lost");
+        }
+    }
 }

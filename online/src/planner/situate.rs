@@ -11,7 +11,7 @@
 //! Results whose interval meets a changed interval are recomputed; the rest stay.
 
 use super::choose::{runs, ChooseJob, Chosen, RUNS};
-use super::par::{flat_map_par, par_map};
+use super::par::{flat_map_par, par_map, pipeline};
 use super::{OnlinePlanner, PairReads, Slot, Touched, UpdateReport};
 use rayon::prelude::*;
 use slotmap::{Key, SecondaryMap};
@@ -308,19 +308,15 @@ impl OnlinePlanner {
         );
         let runs = runs(&pairs, RUNS);
         let mut fresh_instances: Vec<PolicyId> = Vec::new();
-        let mut chosen = runs.first().map(|r| job.choose(r.clone()));
-        for (k, run) in runs.iter().enumerate() {
-            let now = chosen.take().unwrap_or_default();
-            // This thread applies; the next run's choosing waits to be stolen.
-            let ((), next) = rayon::join(
-                || {
-                    let run = &pairs[run.clone()];
-                    self.apply_run(run, now, fresh, &mut fresh_instances, report)
-                },
-                || runs.get(k + 1).map(|r| job.choose(r.clone())),
-            );
-            chosen = next;
-        }
+        // This thread applies the runs in order; every thread chooses.
+        pipeline(
+            runs.len(),
+            |k| job.choose(runs[k].clone()),
+            |k, chosen| {
+                let run = &pairs[runs[k].clone()];
+                self.apply_run(run, chosen, fresh, &mut fresh_instances, report)
+            },
+        );
         report.choose_seconds += t.elapsed().as_secs_f64();
         report.pairs_evaluated += pairs.len();
         fresh_instances
