@@ -248,6 +248,115 @@ fn take_from<C: std::hash::Hash + Eq, E>(
     found
 }
 
+/// Points keyed by `K`, bucketed along `y` and `ẏ`: what a [`BoxIndex`] of
+/// degenerate boxes answers, in 32 bytes an entry where the box index keeps 72
+/// (a box and its home bucket), as a point lies in one bucket. The online
+/// planner's goal points (one per instance: most of its entries) are these.
+#[derive(Debug, Clone)]
+pub struct PointIndex<K> {
+    width: f64,
+    ydot_width: f64,
+    buckets: FastMap<Cell, Vec<(K, Apex)>>,
+    /// The `y` and `ẏ` buckets any entry occupies, `lo..=hi`: queries read no others.
+    y_span: (i64, i64),
+    ydot_span: (i64, i64),
+    len: usize,
+}
+
+impl<K: Copy + PartialEq> PointIndex<K> {
+    /// An empty index with buckets `width` metres wide in `y` and `ydot_width`
+    /// m/s in `ẏ`.
+    pub fn new(width: f64, ydot_width: f64) -> Self {
+        PointIndex {
+            width,
+            ydot_width,
+            buckets: FastMap::default(),
+            y_span: (i64::MAX, i64::MIN),
+            ydot_span: (i64::MAX, i64::MIN),
+            len: 0,
+        }
+    }
+
+    fn cell_of(&self, p: &Apex) -> Cell {
+        (
+            BoxIndex::<K>::cell(p.y, self.width),
+            BoxIndex::<K>::cell(p.ydot, self.ydot_width),
+        )
+    }
+
+    /// Number of entries.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether the index is empty.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Adds an entry.
+    pub fn insert(&mut self, key: K, p: Apex) {
+        let c = self.cell_of(&p);
+        self.y_span = (self.y_span.0.min(c.0), self.y_span.1.max(c.0));
+        self.ydot_span = (self.ydot_span.0.min(c.1), self.ydot_span.1.max(c.1));
+        self.buckets.entry(c).or_default().push((key, p));
+        self.len += 1;
+    }
+
+    /// Removes the entry `key` at `p` (as inserted). Returns whether it was there.
+    pub fn remove(&mut self, key: K, p: &Apex) -> bool {
+        let c = self.cell_of(p);
+        let found = take_from(&mut self.buckets, c, |(x, _)| *x == key);
+        self.len -= usize::from(found);
+        found
+    }
+
+    /// Removes, in one pass over each bucket, every entry whose key is `doomed`,
+    /// given the points of those entries as inserted (as
+    /// [`BoxIndex::remove_all`]). Returns how many entries were removed.
+    pub fn remove_all(&mut self, points: &[Apex], doomed: impl Fn(K) -> bool) -> usize {
+        let mut cells: Vec<Cell> = points.iter().map(|p| self.cell_of(p)).collect();
+        cells.sort_unstable();
+        cells.dedup();
+        let mut removed = 0;
+        for c in cells {
+            let Some(e) = self.buckets.get_mut(&c) else {
+                continue;
+            };
+            let before = e.len();
+            e.retain(|(x, _)| !doomed(*x));
+            removed += before - e.len();
+            if e.is_empty() {
+                self.buckets.remove(&c);
+            }
+        }
+        self.len -= removed;
+        removed
+    }
+
+    /// Calls `f` for every entry whose point lies in `q` (bounds included).
+    pub fn for_each_in(&self, q: &Box3, mut f: impl FnMut(K, Apex)) {
+        let cell = |x: f64, w: f64| BoxIndex::<K>::cell(x, w);
+        let (k0, k1) = (
+            cell(q.y.lo, self.width).max(self.y_span.0),
+            cell(q.y.hi, self.width).min(self.y_span.1),
+        );
+        let (v0, v1) = (
+            cell(q.ydot.lo, self.ydot_width).max(self.ydot_span.0),
+            cell(q.ydot.hi, self.ydot_width).min(self.ydot_span.1),
+        );
+        for k in k0..=k1 {
+            for v in v0..=v1 {
+                for &(key, p) in self.buckets.get(&(k, v)).into_iter().flatten() {
+                    if q.contains(p) {
+                        f(key, p);
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// Boxes keyed by `K`, each lying in one of a fixed set of `ẏ` bands, bucketed
 /// along `y` and by band: for point queries over boxes that are short in `y` and
 /// whose `ẏ` extents come in a few classes (the templates' domain boxes: a point
@@ -413,6 +522,71 @@ mod tests {
             assert!(a.iter().all(|&i| !doomed(i)));
             assert_eq!(a, o, "query {b:?}");
         }
+    }
+
+    /// The point index answers as a box index of the same points as degenerate
+    /// boxes, through inserts, single and bulk removals.
+    #[test]
+    fn point_index_answers_as_a_box_index_of_points() {
+        let point = |i: usize| {
+            let f = i as f64;
+            Apex::new(
+                (f * 0.037) % 6.0,
+                0.8 + (f * 0.05) % 0.9,
+                -1.0 + (f * 0.13) % 2.5,
+            )
+        };
+        let as_box = |p: Apex| Box3 {
+            y: Interval::new(p.y, p.y),
+            z: Interval::new(p.z, p.z),
+            ydot: Interval::new(p.ydot, p.ydot),
+        };
+        let (mut pts, mut boxes) = (
+            PointIndex::new(0.25, 0.5),
+            BoxIndex::with_ydot_buckets(0.25, 0.5),
+        );
+        for i in 0..400 {
+            pts.insert(i, point(i));
+            boxes.insert(i, as_box(point(i)));
+        }
+        assert!(pts.remove(7, &point(7)) && boxes.remove(7, &as_box(point(7))));
+        assert!(!pts.remove(7, &point(7)));
+        let doomed = |i: usize| i.is_multiple_of(5) && i != 0;
+        let gone: Vec<Apex> = (1..400).filter(|&i| doomed(i)).map(point).collect();
+        let gone_boxes: Vec<Box3> = gone.iter().map(|&p| as_box(p)).collect();
+        assert_eq!(pts.remove_all(&gone, doomed), gone.len());
+        assert_eq!(boxes.remove_all(&gone_boxes, doomed), gone.len());
+        assert_eq!(pts.len(), boxes.len());
+        let unbounded = Interval::new(f64::NEG_INFINITY, f64::INFINITY);
+        let queries = (0..40).map(|q| {
+            let (y, v) = (q as f64 * 0.15, -1.2 + q as f64 * 0.06);
+            Box3 {
+                y: Interval::new(y, y + 0.7),
+                z: if q % 3 == 0 {
+                    unbounded
+                } else {
+                    Interval::new(1.0, 1.4)
+                },
+                ydot: if q % 4 == 0 {
+                    unbounded
+                } else {
+                    Interval::new(v, v + 0.8)
+                },
+            }
+        });
+        let mut hits = 0;
+        for q in queries {
+            let (mut a, mut b) = (vec![], vec![]);
+            pts.for_each_in(&q, |k, p| {
+                assert!(q.contains(p));
+                a.push(k);
+            });
+            boxes.for_each_intersecting(&q, |k, _| b.push(k));
+            // The same order too: a point's bucket holds it as the box index's does.
+            assert_eq!(a, b, "query {q:?}");
+            hits += a.len();
+        }
+        assert!(hits > 200, "only {hits} hits: the queries miss the points");
     }
 
     #[test]

@@ -52,7 +52,7 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::time::Instant;
 use stride_core::collision::{CollisionError, TerrainGeometry};
-use stride_core::index::{BandIndex, BoxIndex, DEFAULT_BUCKET, POINT_YDOT_BUCKET};
+use stride_core::index::{BandIndex, BoxIndex, PointIndex, DEFAULT_BUCKET, POINT_YDOT_BUCKET};
 use stride_core::instantiate::ChoiceTable;
 use stride_core::model::{Apex, ModelError};
 use stride_core::plan::{ConfigError, PlanConfig, PlanError, PolicyDefinition};
@@ -347,7 +347,7 @@ pub struct OnlinePlanner {
     /// Each template's band in `domain_points`.
     template_band: Vec<usize>,
     goal_boxes: BoxIndex<SituatedId>,
-    goal_points: BoxIndex<PolicyId>,
+    goal_points: PointIndex<PolicyId>,
     /// Instances whose goal was chosen in the key's domain (31).
     targeted_by: SecondaryMap<SituatedId, Vec<PolicyId>>,
     /// The instance of each pair `(i, j)`.
@@ -423,7 +423,7 @@ impl OnlinePlanner {
             graph: PreparesGraph::new(),
             domains: BoxIndex::default(),
             goal_boxes: BoxIndex::default(),
-            goal_points: BoxIndex::with_ydot_buckets(DEFAULT_BUCKET, POINT_YDOT_BUCKET),
+            goal_points: PointIndex::new(DEFAULT_BUCKET, POINT_YDOT_BUCKET),
             targeted_by: SecondaryMap::new(),
             pair_instance: SecondaryMap::new(),
             pair_reads: SecondaryMap::new(),

@@ -237,7 +237,7 @@ impl OnlinePlanner {
         let d = self.cell_reach();
         for &(lo, hi) in &changed {
             self.goal_points
-                .for_each_intersecting(&y_band(lo - d, hi + d), |a, _| ids.push(a));
+                .for_each_in(&y_band(lo - d, hi + d), |a, _| ids.push(a));
         }
         // The test reads only `a`: filtering first sorts fewer.
         ids.retain(|&a| {

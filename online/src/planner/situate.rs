@@ -58,14 +58,6 @@ fn sort_dedup<A: Key + Send, B: Key + Send>(v: &mut Vec<(A, B)>) {
     v.dedup();
 }
 
-fn point_box(z: Apex) -> Box3 {
-    Box3 {
-        y: Interval::new(z.y, z.y),
-        z: Interval::new(z.z, z.z),
-        ydot: Interval::new(z.ydot, z.ydot),
-    }
-}
-
 /// The situated policies an update created, sorted, and marked for membership
 /// tests: every pair an update chooses asks of both its policies.
 struct Fresh(Vec<SituatedId>, SecondaryMap<SituatedId, ()>);
@@ -388,7 +380,7 @@ impl OnlinePlanner {
     ) -> Vec<(PolicyId, SituatedId)> {
         let goal_points = &self.goal_points;
         flat_map_par(&fresh.0, |&s, out| {
-            goal_points.for_each_intersecting(&self.situated[s].domain_box(), |a, _| {
+            goal_points.for_each_in(&self.situated[s].domain_box(), |a, _| {
                 if fresh_instances.binary_search(&a).is_err() {
                     out.push((a, s));
                 }
@@ -408,7 +400,7 @@ impl OnlinePlanner {
         let (lo, hi) = self.fall_band(a, b, fresh);
         let mut aa = Vec::new();
         self.goal_points
-            .for_each_intersecting(&y_band(lo, hi), |x, _| aa.push(x));
+            .for_each_in(&y_band(lo, hi), |x, _| aa.push(x));
         aa.retain(|x| fresh_instances.binary_search(x).is_err());
         let (instantiated, situated) = (&self.instantiated, &self.situated);
         flat_map_par(&aa, |&x, out| {
@@ -490,10 +482,7 @@ impl OnlinePlanner {
         doomed.sort_unstable();
         doomed.dedup();
         doomed.retain(|&a| self.instantiated.contains_key(a));
-        let goals: Vec<Box3> = doomed
-            .iter()
-            .map(|&a| point_box(self.instantiated[a].goal))
-            .collect();
+        let goals: Vec<Apex> = doomed.iter().map(|&a| self.instantiated[a].goal).collect();
         self.goal_points
             .remove_all(&goals, |a| doomed.binary_search(&a).is_ok());
         for a in doomed {
@@ -523,7 +512,7 @@ impl OnlinePlanner {
 
     fn remove_instance(&mut self, a: PolicyId, report: &mut UpdateReport) {
         if let Some(inst) = self.forget_instance(a, report) {
-            self.goal_points.remove(a, &point_box(inst.goal));
+            self.goal_points.remove(a, &inst.goal);
         }
     }
 
@@ -563,7 +552,7 @@ impl OnlinePlanner {
         let k = self.fresh_key(a, f64::INFINITY);
         self.inst_key.insert(a, k);
         self.graph.add_instantiated(a, inst.situated);
-        self.goal_points.insert(a, point_box(inst.goal));
+        self.goal_points.insert(a, inst.goal);
         match inst.target {
             Some(j) => {
                 if self.config.robust {
