@@ -58,6 +58,29 @@ fn sort_dedup<A: Key + Send, B: Key + Send>(v: &mut Vec<(A, B)>) {
     v.dedup();
 }
 
+/// Pairs of situated policies `(i, j)`, `i` preparing `j`.
+type Pairs = Vec<(SituatedId, SituatedId)>;
+
+/// Two sorted lists of id pairs without repeats merged into one (what
+/// [`sort_dedup`] leaves of their concatenation).
+fn merge_sorted<A: Key, B: Key>(a: Vec<(A, B)>, b: Vec<(A, B)>) -> Vec<(A, B)> {
+    let key = |&(x, y): &(A, B)| (ordinal(x), ordinal(y));
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    let (mut a, mut b) = (a.into_iter().peekable(), b.into_iter().peekable());
+    loop {
+        let next = match (a.peek(), b.peek()) {
+            (Some(x), Some(y)) if key(x) <= key(y) => a.next(),
+            (_, Some(_)) => b.next(),
+            (Some(_), None) => a.next(),
+            (None, None) => break,
+        };
+        if let Some(p) = next.filter(|p| out.last() != Some(p)) {
+            out.push(p);
+        }
+    }
+    out
+}
+
 /// The situated policies an update created, sorted, and marked for membership
 /// tests: every pair an update chooses asks of both its policies.
 struct Fresh(Vec<SituatedId>, SecondaryMap<SituatedId, ()>);
@@ -205,18 +228,20 @@ impl OnlinePlanner {
         changed: &[(f64, f64)],
         fresh: &Fresh,
     ) -> Vec<(SituatedId, SituatedId)> {
-        let mut pairs = self.pairs_of_fresh(fresh);
+        let (from_fresh, mut rest) = self.pairs_of_fresh(fresh);
         for &(a, b) in changed {
-            self.pairs_reading(a, b, fresh, &mut pairs);
+            self.pairs_reading(a, b, fresh, &mut rest);
         }
-        sort_dedup(&mut pairs);
-        pairs
+        sort_dedup(&mut rest);
+        merge_sorted(from_fresh, rest)
     }
 
-    /// The pairs with a new policy on either side. Pairs whose energies cannot
-    /// meet (never instantiated, and a pair's height step is fixed for its life)
-    /// are left out. The enumeration only reads: one task per new policy.
-    fn pairs_of_fresh(&self, fresh: &Fresh) -> Vec<(SituatedId, SituatedId)> {
+    /// The pairs with a new policy on either side: those whose `i` is new, sorted
+    /// and without repeats (each `i`'s sorted in its task: the serial sort of
+    /// every pair was 0.2 ms), and the others. Pairs whose energies cannot meet
+    /// (never instantiated, and a pair's height step is fixed for its life) are
+    /// left out. The enumeration only reads: one task per new policy.
+    fn pairs_of_fresh(&self, fresh: &Fresh) -> (Pairs, Pairs) {
         let regions = &self.regions;
         let can = |si: &SituatedPolicy, sj: &SituatedPolicy| {
             can_meet(
@@ -226,23 +251,26 @@ impl OnlinePlanner {
             )
         };
         let (situated, domains, goal_boxes) = (&self.situated, &self.domains, &self.goal_boxes);
-        let mut pairs = flat_map_par(&fresh.0, |&i, out| {
+        // `fresh.0` is sorted, and the index reports each box once.
+        let from_fresh = flat_map_par(&fresh.0, |&i, out| {
             let si = &situated[i];
+            let start = out.len();
             domains.for_each_intersecting(&si.goal_box(), |j, _| {
                 if can(si, &situated[j]) {
                     out.push((i, j));
                 }
             });
+            out[start..].sort_unstable_by_key(|&(_, j)| ordinal(j));
         });
-        pairs.extend(flat_map_par(&fresh.0, |&j, out| {
+        let to_fresh = flat_map_par(&fresh.0, |&j, out| {
             let sj = &situated[j];
             goal_boxes.for_each_intersecting(&sj.domain_box(), |i, _| {
                 if !fresh.contains(i) && can(&situated[i], sj) {
                     out.push((i, j));
                 }
             });
-        }));
-        pairs
+        });
+        (from_fresh, to_fresh)
     }
 
     /// The surviving pairs whose choice read ground in `[a, b]`: among the
@@ -797,5 +825,44 @@ impl OnlinePlanner {
                 report,
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{merge_sorted, sort_dedup};
+    use slotmap::SlotMap;
+    use stride_core::policy::PolicyId;
+
+    /// Merging two sorted, repeat-free lists leaves what sorting their
+    /// concatenation and dropping repeats leaves, repeats across them included.
+    #[test]
+    fn merging_sorted_pair_lists_equals_sorting_their_concatenation() {
+        let mut ids: SlotMap<PolicyId, ()> = SlotMap::with_key();
+        let mut keys: Vec<PolicyId> = (0..40).map(|_| ids.insert(())).collect();
+        // Retired and reused slots: versions above 1, so the order is not the
+        // insertion order.
+        for &k in keys.iter().step_by(3) {
+            ids.remove(k);
+        }
+        keys.retain(|&k| ids.contains_key(k));
+        keys.extend((0..14).map(|_| ids.insert(())));
+        let pair = |n: usize| (keys[(n * 7) % keys.len()], keys[(n * 11) % keys.len()]);
+        let mut a: Vec<_> = (0..60).map(pair).collect();
+        let mut b: Vec<_> = (40..130).map(pair).collect();
+        sort_dedup(&mut a);
+        sort_dedup(&mut b);
+        let mut want = [a.clone(), b.clone()].concat();
+        sort_dedup(&mut want);
+        assert!(
+            want.len() < a.len() + b.len(),
+            "no repeats across the lists"
+        );
+        assert_eq!(merge_sorted(a.clone(), b.clone()), want);
+        assert_eq!(merge_sorted(b, a), want);
+        assert_eq!(
+            merge_sorted(Vec::<(PolicyId, PolicyId)>::new(), Vec::new()),
+            vec![]
+        );
     }
 }
