@@ -359,7 +359,7 @@ impl OnlinePlanner {
         };
         let deployment = &mut self.deployment;
         let n = members.len();
-        let (solved, ()) = rayon::join(
+        let (answer, ()) = rayon::join(
             || {
                 let solved = solve_rows(rows, n, &seeds);
                 let firsts = firsts_of(rows, &solved, keys.inst_key, n);
@@ -367,7 +367,7 @@ impl OnlinePlanner {
             },
             || deployment.redeploy_changed(&keys, changed, Some(local)),
         );
-        solved
+        answer
     }
 }
 
@@ -461,8 +461,8 @@ impl OnlinePlanner {
     /// instances the repair `changed`; writes `R` into the keys, and re-deploys the
     /// window's policies (the re-deployment of the costs left them here: as the
     /// sensed edge moves, the `R` of nearly all of them moves too), whose first
-    /// instances are read off the table's rows as their keys are written, and
-    /// those whose keys moved as they left the window.
+    /// instances are read off the table's rows beside the solve, and those whose
+    /// keys moved as they left the window.
     pub(super) fn refresh_robust(
         &mut self,
         members: Vec<SituatedId>,
