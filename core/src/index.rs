@@ -159,23 +159,13 @@ impl<K: Copy + PartialEq> BoxIndex<K> {
                 cells.extend((v0..=v1).map(|v| (k, v)));
             }
         }
-        cells.sort_unstable();
-        cells.dedup();
         let mut removed = 0;
-        for c in cells {
-            let Some(e) = self.buckets.get_mut(&c) else {
-                continue;
-            };
+        drop_from(&mut self.buckets, cells, |c, (x, _, home)| {
+            let gone = doomed(*x);
             // An entry lies in every bucket its box covers: count it at its own.
-            e.retain(|(x, _, home)| {
-                let gone = doomed(*x);
-                removed += usize::from(gone && *home == c);
-                !gone
-            });
-            if e.is_empty() {
-                self.buckets.remove(&c);
-            }
-        }
+            removed += usize::from(gone && *home == c);
+            gone
+        });
         self.len -= removed;
         removed
     }
@@ -315,21 +305,13 @@ impl<K: Copy + PartialEq> PointIndex<K> {
     /// given the points of those entries as inserted (as
     /// [`BoxIndex::remove_all`]). Returns how many entries were removed.
     pub fn remove_all(&mut self, points: &[Apex], doomed: impl Fn(K) -> bool) -> usize {
-        let mut cells: Vec<Cell> = points.iter().map(|p| self.cell_of(p)).collect();
-        cells.sort_unstable();
-        cells.dedup();
+        let cells: Vec<Cell> = points.iter().map(|p| self.cell_of(p)).collect();
         let mut removed = 0;
-        for c in cells {
-            let Some(e) = self.buckets.get_mut(&c) else {
-                continue;
-            };
-            let before = e.len();
-            e.retain(|(x, _)| !doomed(*x));
-            removed += before - e.len();
-            if e.is_empty() {
-                self.buckets.remove(&c);
-            }
-        }
+        drop_from(&mut self.buckets, cells, |_, (x, _)| {
+            let gone = doomed(*x);
+            removed += usize::from(gone);
+            gone
+        });
         self.len -= removed;
         removed
     }
@@ -353,6 +335,27 @@ impl<K: Copy + PartialEq> PointIndex<K> {
                     }
                 }
             }
+        }
+    }
+}
+
+/// Drops from each of the buckets `cells` (repeats allowed) the entries `gone`
+/// picks (given the bucket), in one pass over each, and the bucket once empty:
+/// the bulk form of [`take_from`].
+fn drop_from<C: std::hash::Hash + Eq + Ord + Copy, E>(
+    buckets: &mut FastMap<C, Vec<E>>,
+    mut cells: Vec<C>,
+    mut gone: impl FnMut(C, &E) -> bool,
+) {
+    cells.sort_unstable();
+    cells.dedup();
+    for c in cells {
+        let Some(e) = buckets.get_mut(&c) else {
+            continue;
+        };
+        e.retain(|x| !gone(c, x));
+        if e.is_empty() {
+            buckets.remove(&c);
         }
     }
 }

@@ -91,7 +91,7 @@ pub(super) fn number_window(
 
 impl RobustTable {
     /// The table of the window numbered in `local` ([`number_window`]), whose
-    /// `rows` are [`CellRows::build`]'s.
+    /// `rows` are [`super::rows::RowsDraft::finish`]'s.
     pub(super) fn new(local: SecondaryMap<SituatedId, u32>, rows: CellRows) -> Self {
         RobustTable { local, rows }
     }

@@ -46,10 +46,15 @@ fn ordinal<K: Key>(k: K) -> u64 {
     k.data().as_ffi().rotate_left(32)
 }
 
+/// An id pair as one `u128`, ordered as the pair is (one comparison each).
+fn pair_key<A: Key, B: Key>(&(a, b): &(A, B)) -> u128 {
+    (u128::from(ordinal(a)) << 64) | u128::from(ordinal(b))
+}
+
 /// Sorts id pairs (in their `Ord` order, by packed keys: one comparison each)
 /// and drops repeats.
 fn sort_dedup<A: Key + Send, B: Key + Send>(v: &mut Vec<(A, B)>) {
-    let key = |&(a, b): &(A, B)| (u128::from(ordinal(a)) << 64) | u128::from(ordinal(b));
+    let key = pair_key::<A, B>;
     if v.len() >= PARALLEL_PAIRS * 16 {
         v.par_sort_unstable_by_key(key);
     } else {
@@ -64,7 +69,7 @@ type Pairs = Vec<(SituatedId, SituatedId)>;
 /// Two sorted lists of id pairs without repeats merged into one (what
 /// [`sort_dedup`] leaves of their concatenation).
 fn merge_sorted<A: Key, B: Key>(a: Vec<(A, B)>, b: Vec<(A, B)>) -> Vec<(A, B)> {
-    let key = |&(x, y): &(A, B)| (ordinal(x), ordinal(y));
+    let key = pair_key::<A, B>;
     let mut out = Vec::with_capacity(a.len() + b.len());
     let (mut a, mut b) = (a.into_iter().peekable(), b.into_iter().peekable());
     loop {
@@ -237,8 +242,8 @@ impl OnlinePlanner {
     }
 
     /// The pairs with a new policy on either side: those whose `i` is new, sorted
-    /// and without repeats (each `i`'s sorted in its task: the serial sort of
-    /// every pair was 0.2 ms), and the others. Pairs whose energies cannot meet
+    /// and without repeats (each `i`'s sorted in its own task, so that only the
+    /// others need the serial sort), and the others. Pairs whose energies cannot meet
     /// (never instantiated, and a pair's height step is fixed for its life) are
     /// left out. The enumeration only reads: one task per new policy.
     fn pairs_of_fresh(&self, fresh: &Fresh) -> (Pairs, Pairs) {
@@ -309,8 +314,9 @@ impl OnlinePlanner {
     }
 
     /// Chooses the pairs' goals (independent: in parallel), records what each
-    /// read, and applies the choices in pair order, each run of pairs while the
-    /// next is chosen ([`super::choose`]); returns the new instances.
+    /// read, and applies the choices in pair order, each run of pairs once it is
+    /// chosen, while the threads choose the next ([`super::choose`]); returns the
+    /// new instances.
     fn choose_pairs(
         &mut self,
         pairs: Vec<(SituatedId, SituatedId)>,
