@@ -16,6 +16,7 @@
 //! | domain (5)/(41), feasible goal (6)/App. B | [`region`] |
 //! | situated (8) and instantiated (9)(31) policies | [`policy`] |
 //! | choice of intermediate goals (31) | [`instantiate`] |
+//! | height steps at which a template pair can meet (31) | [`step_bands`] |
 //! | safety measure (34) | [`safety`] |
 //! | prepares graph, Def. 1 and Def. 2 | [`prepares`] |
 //! | goal policies of Fig. 7 with a success box | [`goal_set`] |
@@ -68,5 +69,6 @@ pub mod prepares;
 pub mod region;
 pub mod robust;
 pub mod safety;
+pub mod step_bands;
 pub mod template;
 pub mod terrain;

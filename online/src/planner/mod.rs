@@ -59,6 +59,7 @@ use stride_core::plan::{ConfigError, PlanConfig, PlanError, PolicyDefinition};
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use stride_core::prepares::PreparesGraph;
 use stride_core::region::TemplateRegions;
+use stride_core::step_bands::StepBands;
 use stride_core::template::Interval;
 use stride_core::terrain::{Segment, Terrain, TerrainError};
 use thiserror::Error;
@@ -364,6 +365,9 @@ pub struct OnlinePlanner {
     inst_key: SecondaryMap<PolicyId, DeployKey>,
     /// The terrain-free part of (31), per pair shape.
     table: ChoiceTable,
+    /// The height steps at which each template pair can have a goal at all:
+    /// pairs outside them are never enumerated.
+    step_bands: StepBands,
     /// Provisional cost-to-go of frontier and hold policies.
     frontier: SecondaryMap<SituatedId, f64>,
     /// Each instance's cells ([`robust`](self) module docs), and what to refresh.
@@ -406,6 +410,7 @@ impl OnlinePlanner {
         }
         let regions = config.plan.template_regions()?;
         let reach = Reach::of(&regions, &config.plan.policy);
+        let step_bands = StepBands::new(&regions, config.plan.policy.half_length);
         let (bands, template_band) = velocity_bands(&regions);
         Ok(OnlinePlanner {
             domain_points: BandIndex::new(DEFAULT_BUCKET, bands),
@@ -431,6 +436,7 @@ impl OnlinePlanner {
             costs: Costs::default(),
             inst_key: SecondaryMap::new(),
             table: ChoiceTable::new(),
+            step_bands,
             frontier: SecondaryMap::new(),
             inst_cells: SecondaryMap::new(),
             cells_stale: Vec::new(),

@@ -20,7 +20,7 @@ use std::collections::BTreeSet;
 use std::sync::Arc;
 use stride_core::goal_set::{goal_in_box, success_box};
 use stride_core::index::FastMap;
-use stride_core::instantiate::{can_meet, ChoiceTable, GoalChoice, PairShape, ShapeChoices};
+use stride_core::instantiate::{ChoiceTable, GoalChoice, PairShape, ShapeChoices};
 use stride_core::model::Apex;
 use stride_core::policy::{InstantiatedPolicy, PolicyId, SituatedId, SituatedPolicy};
 use stride_core::region::Box3;
@@ -243,17 +243,16 @@ impl OnlinePlanner {
 
     /// The pairs with a new policy on either side: those whose `i` is new, sorted
     /// and without repeats (each `i`'s sorted in its own task, so that only the
-    /// others need the serial sort), and the others. Pairs whose energies cannot meet
-    /// (never instantiated, and a pair's height step is fixed for its life) are
-    /// left out. The enumeration only reads: one task per new policy.
+    /// others need the serial sort), and the others. Pairs whose height step lies
+    /// outside their templates' step bands (never instantiated, and a pair's
+    /// step is fixed for its life) are left out. The enumeration only reads: one
+    /// task per new policy.
     fn pairs_of_fresh(&self, fresh: &Fresh) -> (Pairs, Pairs) {
-        let regions = &self.regions;
+        let bands = &self.step_bands;
         let can = |si: &SituatedPolicy, sj: &SituatedPolicy| {
-            can_meet(
-                &regions[si.template()],
-                &regions[sj.template()],
-                si.segment().height() - sj.segment().height(),
-            )
+            let (gi, gj) = (si.segment(), sj.segment());
+            let dk = gj.index() - gi.index();
+            bands.admits(si.template(), sj.template(), dk, gi.height() - gj.height())
         };
         let (situated, domains, goal_boxes) = (&self.situated, &self.domains, &self.goal_boxes);
         // `fresh.0` is sorted, and the index reports each box once.
