@@ -3,6 +3,7 @@
 
 use super::bounds::{count, positive_up_to, unit, within};
 use super::online_args::{peak_rss_mb, sensor_range};
+use super::steal::CpuTicks;
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
@@ -84,6 +85,9 @@ struct AtLength {
     update_ms_p50: f64,
     update_ms_p90: f64,
     update_ms_per_metre_p50: f64,
+    /// Share of the machine's CPU time stolen by the hypervisor while these
+    /// updates ran (Linux only): timings rise with it.
+    steal_share: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -152,9 +156,11 @@ impl OnlineBench {
                 reveal.update()?;
                 bar.set_position(reveal.known() as u64);
             }
+            let ticks = CpuTicks::now();
             let times: Vec<f64> = (0..self.samples)
                 .map(|_| reveal.update().map(|s| s * 1e3))
                 .collect::<anyhow::Result<_>>()?;
+            let steal_share = ticks.and_then(CpuTicks::steal_share_since);
             let p50 = quantile(&times, 0.5);
             if len == self.rebuild_at {
                 rebuild = Some((
@@ -169,6 +175,7 @@ impl OnlineBench {
                     update_ms_p50: p50,
                     update_ms_p90: quantile(&times, 0.9),
                     update_ms_per_metre_p50: p50 / self.step,
+                    steal_share,
                 });
             }
         }
@@ -349,15 +356,19 @@ fn print_text(out: &OnlineBenchOut) {
         out.step_m,
         out.samples
     );
-    outln!("  known (m)   live policies   update p50 (ms)   p90 (ms)   per sensed metre p50 (ms)");
+    outln!("  known (m)   live policies   update p50 (ms)   p90 (ms)   per sensed metre p50 (ms)   steal");
     for l in &out.lengths {
+        let steal = l
+            .steal_share
+            .map_or_else(|| "-".to_string(), |s| format!("{:.0} %", 100.0 * s));
         outln!(
-            "  {:>9.0}   {:>13}   {:>15.2}   {:>8.2}   {:>25.2}",
+            "  {:>9.0}   {:>13}   {:>15.2}   {:>8.2}   {:>25.2}   {:>5}",
             l.known_m,
             l.live_policies,
             l.update_ms_p50,
             l.update_ms_p90,
-            l.update_ms_per_metre_p50
+            l.update_ms_per_metre_p50,
+            steal
         );
     }
     outln!(

@@ -18,6 +18,7 @@ mod model_cmd;
 mod online_args;
 mod plan_cmd;
 mod run_cmd;
+mod steal;
 mod sweep_cmd;
 
 use clap::{Parser, Subcommand};
