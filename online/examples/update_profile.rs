@@ -11,6 +11,14 @@
 //! the same with `30 0`, is the cost of 20 updates.
 
 use std::time::Instant;
+
+/// `println!` that ignores a closed stdout (piped into `head`) instead of panicking.
+macro_rules! outln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
 use stride_core::model::Apex;
 use stride_core::terrain::generate::CourseSpec;
 use stride_online::sensing::patch_of;
@@ -59,7 +67,7 @@ impl Profile {
             v[v.len() / 2]
         };
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-        println!(
+        outln!(
             "{} updates at {known} m known, {} live policies: total median {:.2} ms, mean {:.2} ms",
             self.totals.len(),
             o.live_policies(),
@@ -71,14 +79,14 @@ impl Profile {
             .zip(self.phases.iter_mut())
         {
             let m = mean(v);
-            println!(
+            outln!(
                 "  {name:>7}: median {:8.2}  mean {:8.2}  max {:8.2}",
                 median(v),
                 m,
                 v[v.len() - 1]
             );
         }
-        println!("  stats: {:?}", o.stats());
+        outln!("  stats: {:?}", o.stats());
     }
 }
 
@@ -125,7 +133,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     if profile.totals.is_empty() {
-        println!("{} live policies at {known} m known", o.live_policies());
+        outln!("{} live policies at {known} m known", o.live_policies());
         return Ok(());
     }
     profile.print(known, &o);
