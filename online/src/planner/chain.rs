@@ -1,7 +1,7 @@
 //! The cost graph the repair runs on, the deployment keys, and the frontier's
 //! provisional goals.
 
-use super::deploy::Keys;
+use super::deploy::{Deployment, Keys};
 use super::par::par_map;
 use super::robust::{number_window, CellsJob, RobustTable};
 use super::rows::RowsDraft;
@@ -204,12 +204,18 @@ impl OnlinePlanner {
         changed: Recosted,
         skip: Option<&SecondaryMap<SituatedId, u32>>,
     ) {
+        let (keys, deployment) = self.keys_and_deployment();
+        deployment.redeploy_changed(&keys, changed, skip);
+    }
+
+    /// What choosing a first instance reads, beside the deployment it writes.
+    pub(super) fn keys_and_deployment(&mut self) -> (Keys<'_>, &mut Deployment) {
         let keys = Keys {
             graph: &self.graph,
             situated: &self.situated,
             inst_key: &self.inst_key,
         };
-        self.deployment.redeploy_changed(&keys, changed, skip);
+        (keys, &mut self.deployment)
     }
 
     /// The touches, the repair and the re-costing of [`OnlinePlanner::repair_costs`]
@@ -328,21 +334,6 @@ impl OnlinePlanner {
             safety: Reverse(ordered(i.safety)),
             tie: (s.segment().index(), s.template(), ts, tt),
         }
-    }
-
-    /// The first instance of `s`: the lowest key of finite cost.
-    pub(super) fn first_of(&self, s: SituatedId) -> Option<(DeployKey, PolicyId)> {
-        let keys = Keys {
-            graph: &self.graph,
-            situated: &self.situated,
-            inst_key: &self.inst_key,
-        };
-        keys.first_of(s)
-    }
-
-    /// Makes `best` the deployed first instance of `s` (none: `s` is not deployed).
-    pub(super) fn deploy_first(&mut self, s: SituatedId, best: Option<(DeployKey, PolicyId)>) {
-        self.deployment.set_first(s, best);
     }
 
     /// The provisional cost-to-go of `s`, if any ([`super::viable`] says which

@@ -40,7 +40,7 @@
 //! [`PlanConfig::disturbance`]: stride_core::plan::PlanConfig::disturbance
 
 use super::chain::{DeployKey, Recosted};
-use super::deploy::{offer_first, Keys};
+use super::deploy::offer_first;
 use super::par::par_map_beside;
 use super::rows::{cell_instances, CellRows, RowsSize};
 use super::situate::y_band;
@@ -352,12 +352,7 @@ impl OnlinePlanner {
     ) -> (Vec<f64>, Firsts) {
         let seeds = self.robust_seeds(members);
         let RobustTable { local, rows } = table;
-        let keys = Keys {
-            graph: &self.graph,
-            situated: &self.situated,
-            inst_key: &self.inst_key,
-        };
-        let deployment = &mut self.deployment;
+        let (keys, deployment) = self.keys_and_deployment();
         let n = members.len();
         let (answer, ()) = rayon::join(
             || {
@@ -502,12 +497,12 @@ impl OnlinePlanner {
             }
         }
         self.inst_robust.scratch = table.into_scratch(&members);
+        let (keys, deployment) = self.keys_and_deployment();
         for (&s, b) in members.iter().zip(firsts) {
-            self.deploy_first(s, b);
+            deployment.set_first(s, b);
         }
         for s in moved {
-            let b = self.first_of(s);
-            self.deploy_first(s, b);
+            deployment.set_first(s, keys.first_of(s));
         }
         self.inst_robust.members = members;
     }

@@ -310,9 +310,7 @@ impl CellRows {
         }
         rows
     }
-}
 
-impl CellRows {
     /// Per policy of a window of `members`, this table's instances and edges.
     pub(super) fn size(&self, members: usize) -> RowsSize {
         let per = |x: usize| x as f64 / members.max(1) as f64;
