@@ -105,14 +105,13 @@ fn candidate_bands(
     l: f64,
     per_dk: &mut Vec<Vec<(f64, f64)>>,
 ) -> i64 {
-    let found: Vec<(i64, f64, f64)> = {
-        let vel = rj.template.velocity;
-        let mut found = Vec::new();
-        for &v in ri.goal_velocities.samples_with_speed_in(vel.lo, vel.hi) {
-            Candidate::of(ri, rj, l, v).for_each_band(|dk, lo, hi| found.push((dk, lo, hi)));
+    let vel = rj.template.velocity;
+    let mut found: Vec<(i64, f64, f64)> = Vec::new();
+    for &v in ri.goal_velocities.samples_with_speed_in(vel.lo, vel.hi) {
+        if let Some(c) = Candidate::of(ri, rj, l, v) {
+            c.for_each_band(|dk, lo, hi| found.push((dk, lo, hi)));
         }
-        found
-    };
+    }
     per_dk.clear();
     let Some(dk_lo) = found.iter().map(|f| f.0).min() else {
         return 0;
@@ -155,22 +154,14 @@ struct Candidate {
 }
 
 impl Candidate {
-    /// The candidate `v` of `ri` preparing `rj`, or one that admits nothing.
-    fn of(ri: &TemplateRegions, rj: &TemplateRegions, l: f64, v: [f64; 2]) -> Candidate {
+    /// The candidate `v` of `ri` preparing `rj`; `None` if it admits no step.
+    fn of(ri: &TemplateRegions, rj: &TemplateRegions, l: f64, v: [f64; 2]) -> Option<Candidate> {
         let p = &ri.params;
         let (ydot, zdot) = (v[0], v[1]);
-        let zeta_i = zdot * zdot / (2.0 * p.g);
-        let none = Candidate {
-            ydot,
-            g: p.g,
-            zeta_i,
-            s: (1.0, 0.0),
-            window: (1.0, 0.0),
-            w: 2.0 * l,
-        };
         if !rj.template.velocity.contains(ydot) {
-            return none;
+            return None;
         }
+        let zeta_i = zdot * zdot / (2.0 * p.g);
         // e_j = k + m g Δh in the band, and Δh ≥ −ζ_i.
         let k = 0.5 * p.mass * (ydot * ydot + zdot * zdot);
         let e = rj.template.energy;
@@ -181,15 +172,18 @@ impl Candidate {
         let up = ydot * zdot / p.g;
         let (a1, b1) = (lo_a + up, lo_b + up);
         if dh_lo > dh_hi || a1 > b1 {
-            return none;
+            return None;
         }
         let s = |dh: f64| (2.0 * (zeta_i + dh).max(0.0) / p.g).sqrt();
         let toe = rj.toe_offset(ydot);
-        Candidate {
+        Some(Candidate {
+            ydot,
+            g: p.g,
+            zeta_i,
             s: (s(dh_lo), s(dh_hi)),
             window: (a1 - l + toe - PAD, b1 + l + toe + PAD),
-            ..none
-        }
+            w: 2.0 * l,
+        })
     }
 
     /// Calls `f(Δk, lo, hi)` for every offset at which some step in `[lo, hi]`
@@ -197,9 +191,6 @@ impl Candidate {
     fn for_each_band(&self, mut f: impl FnMut(i64, f64, f64)) {
         let (s0, s1) = self.s;
         let (p, q) = self.window;
-        if s0 > s1 || p > q {
-            return;
-        }
         // Δk·w ∈ [p + ẏ s, q + ẏ s] for s ∈ [s0, s1].
         let (m0, m1) = (
             (self.ydot * s0).min(self.ydot * s1),

@@ -51,9 +51,11 @@ impl Sweep {
     }
 }
 
-/// Every template pair at offsets around its bands: random steps, and each band's
-/// ends just inside and just outside.
-fn sweep(regions: &[TemplateRegions], l: f64, seed: u64) -> Sweep {
+/// Every template pair of `config`'s regions at offsets around its bands: random
+/// steps, and each band's ends just inside and just outside.
+fn sweep(config: &PlanConfig, seed: u64) -> Sweep {
+    let l = config.policy.half_length;
+    let regions = &config.template_regions().unwrap()[..];
     let b = StepBands::new(regions, l);
     let ctx = (regions, &b, l);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -107,21 +109,14 @@ fn assert_sound_and_sharp(name: &str, s: &Sweep) {
 
 #[test]
 fn a_step_the_bands_refuse_has_an_empty_shape_and_most_empty_shapes_are_refused() {
-    let config = PlanConfig::default();
-    let l = config.policy.half_length;
-    let regions = config.template_regions().unwrap();
-    let s = sweep(&regions, l, 1);
-    assert_sound_and_sharp("BHop", &s);
+    assert_sound_and_sharp("BHop", &sweep(&PlanConfig::default(), 1));
 }
 
 #[test]
 fn the_bands_hold_for_the_slip_adjusted_regions() {
     let mut config = PlanConfig::default();
     config.policy.slip = Some(SlipAdjust::default());
-    let l = config.policy.half_length;
-    let regions = config.template_regions().unwrap();
-    let s = sweep(&regions, l, 2);
-    assert_sound_and_sharp("SLIP", &s);
+    assert_sound_and_sharp("SLIP", &sweep(&config, 2));
 }
 
 #[test]
