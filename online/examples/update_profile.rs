@@ -11,6 +11,10 @@
 //! the same with `30 0`, is the cost of 20 updates.
 
 use std::time::Instant;
+use stride_core::model::Apex;
+use stride_core::terrain::generate::CourseSpec;
+use stride_online::sensing::patch_of;
+use stride_online::{OnlineConfig, OnlinePlanner};
 
 /// `println!` that ignores a closed stdout (piped into `head`) instead of panicking.
 macro_rules! outln {
@@ -19,10 +23,6 @@ macro_rules! outln {
         let _ = writeln!(std::io::stdout(), $($t)*);
     }};
 }
-use stride_core::model::Apex;
-use stride_core::terrain::generate::CourseSpec;
-use stride_online::sensing::patch_of;
-use stride_online::{OnlineConfig, OnlinePlanner};
 
 /// One measured update, apart so that a profiler can name it (the update itself
 /// runs on rayon's pool, so callgrind's per-thread `--toggle-collect` misses it).
