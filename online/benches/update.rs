@@ -80,17 +80,23 @@ impl<'a> Reveal<'a> {
     }
 
     /// The robot's apex `RANGE` behind the edge and the next `STEP` of ground, in
-    /// one update (`update_at`, as the runs take a stride).
-    fn update(&mut self) {
+    /// one update (`update_at`, as the runs take a stride); the time of the
+    /// update alone. The robot is where a run could be, a deployed policy's goal
+    /// (as in `stride bench online`; a made-up apex before anything is deployed).
+    fn update(&mut self) -> Duration {
         let t = &self.course.terrain;
         let y = self.edge - RANGE;
-        let robot = t
-            .height_at(y)
-            .map(|h| Apex::new(y, h + 1.3, 0.5))
-            .unwrap_or(Apex::new(y, 1.5, 0.5));
+        let robot = self.planner.deployed_goal_near(y).unwrap_or_else(|| {
+            t.height_at(y)
+                .map(|h| Apex::new(y, h + 1.3, 0.5))
+                .unwrap_or(Apex::new(y, 1.5, 0.5))
+        });
         let patch = patch_of(t, self.edge, self.edge + STEP, 1);
+        let t0 = Instant::now();
         self.planner.update_at(&[patch], robot).expect("update");
+        let took = t0.elapsed();
         self.edge += STEP;
+        took
     }
 }
 
@@ -107,11 +113,7 @@ fn update(c: &mut Criterion) {
                 if r.known() + iters as f64 * STEP > known + DRIFT {
                     r = Reveal::to(&course, known);
                 }
-                let t0 = Instant::now();
-                for _ in 0..iters {
-                    r.update();
-                }
-                t0.elapsed()
+                (0..iters).map(|_| r.update()).sum()
             })
         });
     }

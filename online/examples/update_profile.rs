@@ -109,20 +109,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut o = OnlinePlanner::new(cfg, course.goal)?;
     let (start, _) = t.span();
     let mut edge = start;
-    let robot = |y: f64| {
-        t.height_at(y)
-            .map(|h| Apex::new(y, h + 1.3, 0.5))
-            .unwrap_or(Apex::new(y, 1.5, 0.5))
+    // Where a run could be (as `stride bench online` places it): a deployed
+    // policy's goal, or a made-up apex before anything is deployed.
+    let robot = |o: &OnlinePlanner, y: f64| {
+        o.deployed_goal_near(y).unwrap_or_else(|| {
+            t.height_at(y)
+                .map(|h| Apex::new(y, h + 1.3, 0.5))
+                .unwrap_or(Apex::new(y, 1.5, 0.5))
+        })
     };
     let mut profile = Profile::default();
     while edge - start < known + step * samples as f64 {
         let measuring = edge - start >= known;
+        let z = robot(&o, edge - range);
         let t0 = Instant::now();
         let patch = patch_of(t, edge, edge + step, 1);
         let r = if measuring {
-            measured_step(&mut o, robot(edge - range), &patch)?
+            measured_step(&mut o, z, &patch)?
         } else {
-            o.update_at(&[patch], robot(edge - range))?
+            o.update_at(&[patch], z)?
         };
         edge += step;
         if measuring {

@@ -176,4 +176,32 @@ impl OnlinePlanner {
     pub fn robot(&self) -> Option<Apex> {
         self.robot
     }
+
+    /// An apex a robot running the current deployment can be at near `y`: the
+    /// goal of the deployed policy, goal policies aside, whose goal lies nearest
+    /// `y` (ties: the first in deployed order). Such a goal lies in its target's
+    /// domain (31), and a deployed policy's target is deployed, so a robot there
+    /// has a policy. `None` while no such policy is deployed.
+    ///
+    /// For harnesses that place a robot on a course without simulating its
+    /// strides (`stride bench online`): a made-up apex can lie in no domain,
+    /// where a real run would already have stopped, and the repair then runs
+    /// unfocused.
+    ///
+    /// # Complexity
+    /// `O(deployed)`.
+    pub fn deployed_goal_near(&self, y: f64) -> Option<Apex> {
+        let mut best: Option<Apex> = None;
+        for (_, a) in self.deployment.iter() {
+            let i = &self.instantiated[a];
+            if i.target.is_none() {
+                continue;
+            }
+            let g = i.goal;
+            if best.is_none_or(|b| (g.y - y).abs() < (b.y - y).abs()) {
+                best = Some(g);
+            }
+        }
+        best
+    }
 }
