@@ -1,9 +1,9 @@
 //! Profiling harness for the incremental update: reveals a generated course in
-//! 0.5 m steps with the robot 3 m behind the sensed edge (each step one
-//! `update_at`, the robot's apex and the new ground), and prints where the
-//! time of the last `--samples` updates went, phase by phase.
+//! 0.5 m steps with the robot `range` (3 m) behind the sensed edge (each step
+//! one `update_at`, the robot's apex and the new ground), and prints where the
+//! time of the last `samples` updates went, phase by phase.
 //!
-//! `cargo run --release -p stride-online --example update_profile -- [known_m] [samples]`
+//! `cargo run --release -p stride-online --example update_profile -- [known_m] [samples] [range_m]`
 //!
 //! Instruction counts, which do not drift with the machine's load: the course is
 //! the same for every `samples` up to 200, so the difference of two totals,
@@ -94,7 +94,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let known: f64 = args.next().map_or(Ok(100.0), |s| s.parse())?;
     let samples: usize = args.next().map_or(Ok(100), |s| s.parse())?;
-    let (step, range) = (0.5, 3.0);
+    let range: f64 = args.next().map_or(Ok(3.0), |s| s.parse())?;
+    let step = 0.5;
     let course = CourseSpec {
         length: known + step * samples.max(200) as f64 + 10.0,
         seed: 1,
