@@ -23,7 +23,7 @@ use stride_core::model::Apex;
 use stride_core::plan::Plan;
 use stride_core::terrain::generate::{Course, CourseSpec};
 use stride_core::terrain::Terrain;
-use stride_online::sensing::patch_of;
+use stride_online::sensing::{patch_of, placed_robot};
 use stride_online::{OnlineConfig, OnlinePlanner};
 
 /// Ground sensed per update, m (`stride bench online --step`).
@@ -81,16 +81,12 @@ impl<'a> Reveal<'a> {
 
     /// The robot's apex `RANGE` behind the edge and the next `STEP` of ground, in
     /// one update (`update_at`, as the runs take a stride); the time of the
-    /// update alone. The robot is where a run could be, a deployed policy's goal
-    /// (as in `stride bench online`; a made-up apex before anything is deployed).
+    /// update alone. The robot is where a run could be ([`placed_robot`], as in
+    /// `stride bench online`).
     fn update(&mut self) -> Duration {
         let t = &self.course.terrain;
         let y = self.edge - RANGE;
-        let robot = self.planner.deployed_goal_near(y).unwrap_or_else(|| {
-            t.height_at(y)
-                .map(|h| Apex::new(y, h + 1.3, 0.5))
-                .unwrap_or(Apex::new(y, 1.5, 0.5))
-        });
+        let robot = placed_robot(&self.planner, t, y);
         let patch = patch_of(t, self.edge, self.edge + STEP, 1);
         let t0 = Instant::now();
         self.planner.update_at(&[patch], robot).expect("update");

@@ -13,7 +13,7 @@
 use std::time::Instant;
 use stride_core::model::Apex;
 use stride_core::terrain::generate::CourseSpec;
-use stride_online::sensing::patch_of;
+use stride_online::sensing::{patch_of, placed_robot};
 use stride_online::{OnlineConfig, OnlinePlanner};
 
 /// `println!` that ignores a closed stdout (piped into `head`) instead of panicking.
@@ -110,19 +110,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut o = OnlinePlanner::new(cfg, course.goal)?;
     let (start, _) = t.span();
     let mut edge = start;
-    // Where a run could be (as `stride bench online` places it): a deployed
-    // policy's goal, or a made-up apex before anything is deployed.
-    let robot = |o: &OnlinePlanner, y: f64| {
-        o.deployed_goal_near(y).unwrap_or_else(|| {
-            t.height_at(y)
-                .map(|h| Apex::new(y, h + 1.3, 0.5))
-                .unwrap_or(Apex::new(y, 1.5, 0.5))
-        })
-    };
     let mut profile = Profile::default();
     while edge - start < known + step * samples as f64 {
         let measuring = edge - start >= known;
-        let z = robot(&o, edge - range);
+        let z = placed_robot(&o, t, edge - range);
         let t0 = Instant::now();
         let patch = patch_of(t, edge, edge + step, 1);
         let r = if measuring {

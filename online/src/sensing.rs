@@ -8,9 +8,11 @@
 //! churn the planner.
 
 use crate::patch::TerrainPatch;
+use crate::planner::OnlinePlanner;
 use rand::distr::uniform::{UniformFloat, UniformSampler};
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use stride_core::model::Apex;
 use stride_core::terrain::{Region, Terrain, TerrainError};
 use thiserror::Error;
 
@@ -113,6 +115,20 @@ pub fn patch_of(terrain: &Terrain, from: f64, to: f64, stamp: u64) -> TerrainPat
             })
             .collect(),
     }
+}
+
+/// The apex a harness that reveals `terrain` without simulating strides
+/// (`stride bench online`, the `update_profile` example, the criterion bench)
+/// places its robot at near `y`: where a run could be,
+/// [`OnlinePlanner::deployed_goal_near`]; before anything is deployed, 1.3 m
+/// above the ground at `y` (1.5 m over a hole) at 0.5 m/s.
+pub fn placed_robot(planner: &OnlinePlanner, terrain: &Terrain, y: f64) -> Apex {
+    planner.deployed_goal_near(y).unwrap_or_else(|| {
+        terrain
+            .height_at(y)
+            .map(|h| Apex::new(y, h + 1.3, 0.5))
+            .unwrap_or(Apex::new(y, 1.5, 0.5))
+    })
 }
 
 /// A sensor over the true terrain; see the [module docs](self).

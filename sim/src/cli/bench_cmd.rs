@@ -13,7 +13,7 @@ use stride_core::model::Apex;
 use stride_core::plan::Plan;
 use stride_core::terrain::generate::{Course, CourseSpec};
 use stride_core::terrain::Terrain;
-use stride_online::sensing::patch_of;
+use stride_online::sensing::{patch_of, placed_robot};
 use stride_online::{OnlineConfig, OnlinePlanner};
 
 /// Arguments of `stride bench`.
@@ -267,26 +267,13 @@ impl<'a> Reveal<'a> {
     /// One timed update: the robot's apex and the next `step` of ground, taken
     /// together as the runs take a stride (`update_at`); seconds.
     fn update(&mut self) -> anyhow::Result<f64> {
-        let z = robot(&self.planner, self.terrain, self.edge - self.range);
+        let z = placed_robot(&self.planner, self.terrain, self.edge - self.range);
         let t0 = Instant::now();
         let patch = patch_of(self.terrain, self.edge, self.edge + self.step, 1);
         self.planner.update_at(&[patch], z)?;
         self.edge += self.step;
         Ok(t0.elapsed().as_secs_f64())
     }
-}
-
-/// The robot's apex near `y`, where a run of the deployment could be: a
-/// deployed policy's goal. A made-up apex can lie in no domain, where a run
-/// would have stopped, and would time the unfocused repair such an apex asks
-/// for. Before anything is deployed: 1.3 m above the ground at `y` (1.5 m over
-/// a hole), at 0.5 m/s.
-fn robot(planner: &OnlinePlanner, t: &Terrain, y: f64) -> Apex {
-    planner.deployed_goal_near(y).unwrap_or_else(|| {
-        t.height_at(y)
-            .map(|h| Apex::new(y, h + 1.3, 0.5))
-            .unwrap_or(Apex::new(y, 1.5, 0.5))
-    })
 }
 
 /// A progress bar over the metres revealed, shown only on a terminal.
